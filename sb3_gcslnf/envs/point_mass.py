@@ -1,0 +1,95 @@
+"""Point-mass navigation (paper section 5.1.1).
+
+Position in [-1, 1]^2; five actions up / down / left / right / stay; each step
+moves 0.05 plus N(0, 0.01^2) noise per coordinate; start and goal uniform;
+horizon T = 50 (set by the registration's ``max_episode_steps``).
+"""
+
+from __future__ import annotations
+
+from typing import Any
+
+import numpy as np
+from gymnasium import spaces
+
+from sb3_gcslnf.envs.canvas import GREEN, RED, Canvas
+from sb3_gcslnf.envs.goal_env import GoalEnv
+
+# Action indices, in the paper's order.
+UP, DOWN, LEFT, RIGHT, STAY = range(5)
+MOVES = np.array([[0.0, 1.0], [0.0, -1.0], [-1.0, 0.0], [1.0, 0.0], [0.0, 0.0]])
+
+
+class PointMassEnv(GoalEnv):
+    """The agent moves a point on a square map towards a goal point.
+
+    :param step_size: length of one move (0.05 in the paper).
+    :param noise_std: standard deviation of the Gaussian noise added per coordinate and step (0.01).
+    :param bound: the map is ``[-bound, bound]^2``.
+    """
+
+    ACTION_RIGHT = RIGHT
+
+    def __init__(
+        self,
+        step_size: float = 0.05,
+        noise_std: float = 0.01,
+        bound: float = 1.0,
+        reward_type: str = "sparse",
+        distance_threshold: float = 0.05,
+        render_mode: str | None = None,
+    ):
+        super().__init__(reward_type=reward_type, distance_threshold=distance_threshold, render_mode=render_mode)
+        self.step_size = step_size
+        self.noise_std = noise_std
+        self.bound = bound
+        box = spaces.Box(-bound, bound, shape=(2,), dtype=np.float32)
+        self.observation_space = spaces.Dict({"observation": box, "achieved_goal": box, "desired_goal": box})
+        self.action_space = spaces.Discrete(len(MOVES))
+        self.position = np.zeros(2)
+        self.goal = np.zeros(2)
+
+    def is_free(self, position: np.ndarray) -> bool:
+        """Whether the agent may stand at ``position``; obstacles and walls override this."""
+        return True
+
+    def is_move_allowed(self, start: np.ndarray, end: np.ndarray) -> bool:
+        """A move is refused (the agent stays) when it ends in a blocked place."""
+        return self.is_free(end)
+
+    def _sample_free_position(self) -> np.ndarray:
+        while True:
+            position = self.np_random.uniform(-self.bound, self.bound, size=2)
+            if self.is_free(position):
+                return position
+
+    def _observation(self) -> dict[str, np.ndarray]:
+        position = self.position.astype(np.float32)
+        return {"observation": position, "achieved_goal": position.copy(), "desired_goal": self.goal.astype(np.float32)}
+
+    def reset(self, *, seed: int | None = None, options: dict[str, Any] | None = None):
+        super().reset(seed=seed)
+        self.position = self._sample_free_position()
+        self.goal = self._sample_free_position()
+        return self._observation(), self._info()
+
+    def step(self, action):
+        if not self.action_space.contains(int(action)):
+            raise ValueError(f"action must be an integer in [0, {self.action_space.n}), got {action!r}")
+        move = MOVES[int(action)] * self.step_size + self.np_random.normal(0.0, self.noise_std, size=2)
+        target = np.clip(self.position + move, -self.bound, self.bound)
+        if self.is_move_allowed(self.position, target):
+            self.position = target
+        return self._step_result()
+
+    def draw_map(self, canvas: Canvas) -> None:
+        """Obstacles and walls; the open map draws nothing."""
+
+    def render(self):
+        if self.render_mode != "rgb_array":
+            return None
+        canvas = Canvas(-self.bound, self.bound)
+        self.draw_map(canvas)
+        canvas.star(self.goal, 0.08 * self.bound, GREEN)
+        canvas.disc(self.position, 0.04 * self.bound, RED)
+        return canvas.image
