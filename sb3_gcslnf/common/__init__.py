@@ -1,0 +1,1 @@
+"""Pieces shared by every algorithm: the episode buffer, distance functions, policies and checks."""

@@ -1,0 +1,33 @@
+"""Evaluation by the paper's metric: the distances to the goal at the end of each episode."""
+
+from __future__ import annotations
+
+from collections import defaultdict
+
+import gymnasium as gym
+import numpy as np
+from stable_baselines3.common.base_class import BaseAlgorithm
+from stable_baselines3.common.vec_env import DummyVecEnv, VecEnv
+
+
+def evaluate_final_distance(
+    model: BaseAlgorithm, env: gym.Env | VecEnv, n_episodes: int = 100, deterministic: bool = True
+) -> dict[str, np.ndarray]:
+    """Run ``n_episodes`` episodes and return, per ``info`` key ending in ``distance`` (and ``is_success``),
+    the value at each episode's last step, as an array of length ``n_episodes``."""
+    if not isinstance(env, VecEnv):
+        env = DummyVecEnv([lambda: env])
+    targets = np.array([(n_episodes + i) // env.num_envs for i in range(env.num_envs)])
+    counts = np.zeros(env.num_envs, dtype=int)
+    finals: dict[str, list[float]] = defaultdict(list)
+    observation = env.reset()
+    while np.any(counts < targets):
+        action, _ = model.predict(observation, deterministic=deterministic)
+        observation, _, dones, infos = env.step(action)
+        for column in np.flatnonzero(dones):
+            if counts[column] < targets[column]:
+                counts[column] += 1
+                for key, value in infos[column].items():
+                    if key.endswith("distance") or key == "is_success":
+                        finals[key].append(float(value))
+    return {key: np.asarray(values) for key, values in finals.items()}

@@ -1,0 +1,145 @@
+"""Base class of the package's algorithms: off-policy, goal-conditioned, trained from whole episodes."""
+
+from __future__ import annotations
+
+from typing import Any, ClassVar
+
+import numpy as np
+import torch as th
+from gymnasium import spaces
+from stable_baselines3.common.off_policy_algorithm import OffPolicyAlgorithm
+from stable_baselines3.common.policies import BasePolicy
+from stable_baselines3.common.type_aliases import GymEnv, Schedule
+
+from sb3_gcslnf.common.episode_buffer import EpisodeReplayBuffer
+from sb3_gcslnf.common.goal_env_checks import check_goal_env
+from sb3_gcslnf.common.policies import GoalConditionedPolicy
+
+
+def configure_torch_for_small_networks(threads: int = 1) -> None:
+    """Process-wide torch settings that make [400, 300] MLP updates fast on a CPU: ``threads`` intra-op
+    threads (more do not help at this size) and denormal floats flushed to zero (saturated logistic
+    outputs otherwise make backward passes several times slower)."""
+    th.set_num_threads(threads)
+    th.set_flush_denormal(True)
+
+
+class GoalConditionedAlgorithm(OffPolicyAlgorithm):
+    """Checks the goal env, picks the policy for its action space and keeps episodes in an ``EpisodeReplayBuffer``.
+
+    ``torch_threads`` (default 1; None leaves torch alone) applies ``configure_torch_for_small_networks``.
+    Subclasses set ``policy_classes`` (action space type -> policy class) and implement ``train``.
+    ``"MultiInputPolicy"`` resolves to the policy class for the env's action space.
+    """
+
+    policy_classes: ClassVar[dict[type[spaces.Space], type[GoalConditionedPolicy]]] = {}
+    #: finished episodes the buffer must hold before the first gradient step
+    min_episodes_to_train: ClassVar[int] = 1
+
+    policy: GoalConditionedPolicy
+    replay_buffer: EpisodeReplayBuffer
+
+    def __init__(
+        self,
+        policy: str | type[BasePolicy],
+        env: GymEnv | str | None,
+        learning_rate: float | Schedule,
+        buffer_size: int,
+        learning_starts: int,
+        batch_size: int,
+        gamma: float,
+        train_freq: int | tuple[int, str],
+        gradient_steps: int,
+        replay_buffer_class: type[EpisodeReplayBuffer] | None,
+        replay_buffer_kwargs: dict[str, Any] | None,
+        policy_kwargs: dict[str, Any] | None,
+        stats_window_size: int,
+        tensorboard_log: str | None,
+        verbose: int,
+        device: th.device | str,
+        seed: int | None,
+        action_noise: Any = None,
+        tau: float = 1.0,
+        torch_threads: int | None = 1,
+    ):
+        self.torch_threads = torch_threads
+        replay_buffer_class = replay_buffer_class or EpisodeReplayBuffer
+        if not (isinstance(replay_buffer_class, type) and issubclass(replay_buffer_class, EpisodeReplayBuffer)):
+            raise ValueError(f"replay_buffer_class must be an EpisodeReplayBuffer (sub)class, got {replay_buffer_class!r}")
+        super().__init__(
+            policy,
+            env,
+            learning_rate,
+            buffer_size=buffer_size,
+            learning_starts=learning_starts,
+            batch_size=batch_size,
+            tau=tau,
+            gamma=gamma,
+            train_freq=train_freq,
+            gradient_steps=gradient_steps,
+            action_noise=action_noise,
+            replay_buffer_class=replay_buffer_class,
+            replay_buffer_kwargs=replay_buffer_kwargs,
+            policy_kwargs=policy_kwargs,
+            stats_window_size=stats_window_size,
+            tensorboard_log=tensorboard_log,
+            verbose=verbose,
+            device=device,
+            support_multi_env=True,
+            seed=seed,
+            sde_support=False,
+        )
+        if self.env is not None:
+            check_goal_env(self.env, self.policy_classes, type(self).__name__)
+        if isinstance(self.policy_class, str):
+            if self.env is None:
+                raise ValueError(f"{type(self).__name__} needs an env to choose the policy for {self.policy_class!r}")
+            self.policy_class = self._policy_class_for(self.action_space)
+
+    def _setup_model(self) -> None:
+        if self.torch_threads is not None:
+            configure_torch_for_small_networks(self.torch_threads)
+        super()._setup_model()
+
+    def _get_policy_from_name(self, policy_name: str) -> Any:
+        # Called before the env is known; the alias is resolved in __init__ once the action space is.
+        if policy_name != "MultiInputPolicy":
+            raise ValueError(
+                f"{type(self).__name__} takes 'MultiInputPolicy' (goal envs have Dict observations) "
+                f"or a policy class; got {policy_name!r}"
+            )
+        return policy_name
+
+    def _policy_class_for(self, action_space: spaces.Space) -> type[GoalConditionedPolicy]:
+        for space_type, policy_class in self.policy_classes.items():
+            if isinstance(action_space, space_type):
+                return policy_class
+        raise ValueError(f"{type(self).__name__} has no policy for {action_space}")
+
+    def set_env(self, env: GymEnv, force_reset: bool = True) -> None:
+        env = self._wrap_env(env, self.verbose)
+        check_goal_env(env, self.policy_classes, type(self).__name__)
+        super().set_env(env, force_reset)
+
+    def _setup_learn(self, total_timesteps, callback=None, reset_num_timesteps=True, tb_log_name="run", progress_bar=False):
+        if self.replay_buffer is not None and (reset_num_timesteps or self._last_obs is None):
+            # The env is about to be reset: the episodes it was running will never finish.
+            self.replay_buffer.discard_unfinished_episodes()
+        return super()._setup_learn(total_timesteps, callback, reset_num_timesteps, tb_log_name, progress_bar)
+
+    def _optimizers(self) -> list[th.optim.Optimizer]:
+        return [getattr(self.policy, name) for name in self.policy.optimizer_names]
+
+    def _get_torch_save_params(self) -> tuple[list[str], list[str]]:
+        return ["policy"] + [f"policy.{name}" for name in self.policy.optimizer_names], []
+
+    def _ready_to_train(self) -> bool:
+        return self.replay_buffer.n_finished_episodes >= self.min_episodes_to_train
+
+    def _as_tensor(self, array: np.ndarray) -> th.Tensor:
+        return th.as_tensor(array, device=self.device)
+
+    def _record_means(self, values: dict[str, list[float]]) -> None:
+        self.logger.record("train/n_updates", self._n_updates, exclude="tensorboard")
+        for key, series in values.items():
+            self.logger.record(f"train/{key}", float(np.mean(series)))

@@ -1,0 +1,103 @@
+"""Car-racing point mass with continuous actions (paper section 5.4.2).
+
+State (x, y, vx, vy) with the position in ``[-bound, bound]^2``. The action is
+4-d in [-1, 1]: (gas_x, gas_y, brake_x, brake_y). Each entry maps to a pedal
+level (a + 1) / 2 in [0, 1]; gas accelerates towards +x / +y, the brake
+towards -x / -y, so the acceleration is ``max_accel * (gas - brake) / 2`` per
+axis and the zero action coasts. Semi-implicit Euler with time step ``dt``:
+``v <- clip(v + acceleration * dt, -max_speed, max_speed)`` per axis, then
+``p <- p + v * dt``; at the map border the position is clipped and that
+velocity component set to 0. A move refused by ``is_move_allowed`` (walls,
+in the 4-room subclass) leaves the car where it was, stopped (v = 0). No
+noise. Start: uniform position at rest; goal: uniform position with zero
+velocity, so ``desired_goal = (gx, gy, 0, 0)``. ``info`` adds
+``position_distance`` and ``velocity_distance`` (= speed). Defaults:
+dt = 0.1, max_accel = 1, max_speed = 1; horizon T = 50 (a rest-to-rest
+crossing of the map's diagonal takes about 38 steps).
+"""
+
+from __future__ import annotations
+
+from typing import Any
+
+import numpy as np
+from gymnasium import spaces
+
+from sb3_gcslnf.envs.canvas import BLUE, GREEN, RED, Canvas
+from sb3_gcslnf.envs.goal_env import GoalEnv
+
+
+class CarPointMassEnv(GoalEnv):
+    """:param dt: integration time step.
+    :param max_accel: acceleration at full gas with no brake (and vice versa).
+    :param max_speed: bound on each velocity component.
+    """
+
+    def __init__(
+        self,
+        bound: float = 1.0,
+        dt: float = 0.1,
+        max_accel: float = 1.0,
+        max_speed: float = 1.0,
+        reward_type: str = "sparse",
+        distance_threshold: float = 0.05,
+        render_mode: str | None = None,
+    ):
+        super().__init__(reward_type=reward_type, distance_threshold=distance_threshold, render_mode=render_mode)
+        self.bound, self.dt, self.max_accel, self.max_speed = bound, dt, max_accel, max_speed
+        high = np.array([bound, bound, max_speed, max_speed], dtype=np.float32)
+        box = spaces.Box(-high, high, dtype=np.float32)
+        self.observation_space = spaces.Dict({"observation": box, "achieved_goal": box, "desired_goal": box})
+        self.action_space = spaces.Box(-1.0, 1.0, shape=(4,), dtype=np.float32)
+        self.position, self.velocity, self.goal = np.zeros(2), np.zeros(2), np.zeros(2)
+
+    def is_move_allowed(self, start: np.ndarray, end: np.ndarray) -> bool:
+        """Walls override this; the open map allows every move."""
+        return True
+
+    def acceleration(self, action: np.ndarray) -> np.ndarray:
+        action = np.clip(np.asarray(action, dtype=float), -1.0, 1.0)
+        gas, brake = (action[:2] + 1) / 2, (action[2:] + 1) / 2
+        return self.max_accel * (gas - brake)
+
+    def _observation(self) -> dict[str, np.ndarray]:
+        state = np.concatenate([self.position, self.velocity]).astype(np.float32)
+        goal = np.concatenate([self.goal, np.zeros(2)]).astype(np.float32)
+        return {"observation": state, "achieved_goal": state.copy(), "desired_goal": goal}
+
+    def _extra_distances(self) -> dict[str, float]:
+        return {
+            "position_distance": float(np.linalg.norm(self.position - self.goal)),
+            "velocity_distance": float(np.linalg.norm(self.velocity)),
+        }
+
+    def reset(self, *, seed: int | None = None, options: dict[str, Any] | None = None):
+        super().reset(seed=seed)
+        self.position = self.np_random.uniform(-self.bound, self.bound, size=2)
+        self.velocity = np.zeros(2)
+        self.goal = self.np_random.uniform(-self.bound, self.bound, size=2)
+        return self._observation(), self._info()
+
+    def step(self, action):
+        velocity = np.clip(self.velocity + self.acceleration(action) * self.dt, -self.max_speed, self.max_speed)
+        unclipped = self.position + velocity * self.dt
+        target = np.clip(unclipped, -self.bound, self.bound)
+        velocity[target != unclipped] = 0.0
+        if self.is_move_allowed(self.position, target):
+            self.position, self.velocity = target, velocity
+        else:
+            self.velocity = np.zeros(2)
+        return self._step_result()
+
+    def draw_map(self, canvas: Canvas) -> None:
+        """Walls; the open map draws nothing."""
+
+    def render(self):
+        if self.render_mode != "rgb_array":
+            return None
+        canvas = Canvas(-self.bound, self.bound)
+        self.draw_map(canvas)
+        canvas.star(self.goal, 0.08 * self.bound, GREEN)
+        canvas.segment(self.position, self.position + self.velocity, 0.015 * self.bound, BLUE)
+        canvas.disc(self.position, 0.04 * self.bound, RED)
+        return canvas.image

@@ -1,0 +1,83 @@
+"""Fetch Reach / Fetch Push from gymnasium-robotics (paper section 5.4.2).
+
+``make_fetch_reach`` and ``make_fetch_push`` wrap ``FetchReach-v4`` / ``FetchPush-v4``
+with their default settings (state observations of 10 / 25 dims, 3-d goals,
+the tasks' own vectorised ``compute_reward``) and add ``info["distance"]``
+(= ||achieved_goal - desired_goal||, the number of the paper's table 4); Fetch
+Push also reports ``gripper_object_distance``. The step budget is the tasks'
+standard T = 50 (the registration's ``max_episode_steps``).
+
+gymnasium-robotics is imported only when an env is built; install it with
+``pip install 'sb3-gcslnf[robotics]'`` (mujoco 3.3.7 to 3.11: newer mujoco
+breaks Fetch's reset in gymnasium-robotics 1.4).
+"""
+
+from __future__ import annotations
+
+from typing import Any
+
+import gymnasium as gym
+import numpy as np
+
+
+def _make_robotics_env(env_id: str, **kwargs) -> gym.Env:
+    try:
+        import gymnasium_robotics
+    except ImportError as error:
+        raise ImportError(
+            f"{env_id} needs gymnasium-robotics and mujoco: install the `robotics` extra, "
+            "pip install 'sb3-gcslnf[robotics]'"
+        ) from error
+    gym.register_envs(gymnasium_robotics)
+    # The bare env: the registration of the sb3_gcslnf id adds the time limit and checkers once.
+    return gym.make(env_id, **kwargs).unwrapped
+
+
+class FetchDistanceInfo(gym.Wrapper, gym.utils.RecordConstructorArgs):
+    """Adds ``info["distance"]`` to a Fetch task, returns float rewards and forwards its vectorised
+    ``compute_reward`` (Gymnasium 1.x wrappers do not forward attributes)."""
+
+    def __init__(self, env: gym.Env):
+        gym.utils.RecordConstructorArgs.__init__(self)
+        gym.Wrapper.__init__(self, env)
+
+    def compute_reward(self, achieved_goal: np.ndarray, desired_goal: np.ndarray, info: Any) -> np.ndarray:
+        """The task's own reward; vectorised over leading axes."""
+        return self.env.unwrapped.compute_reward(achieved_goal, desired_goal, info)
+
+    def _extra_distances(self, observation: dict[str, np.ndarray]) -> dict[str, float]:
+        return {}
+
+    def _with_distances(self, observation: dict[str, np.ndarray], info: dict[str, Any]) -> dict[str, Any]:
+        info = dict(info)
+        info["distance"] = float(np.linalg.norm(observation["achieved_goal"] - observation["desired_goal"]))
+        info.update(self._extra_distances(observation))
+        return info
+
+    def reset(self, **kwargs):
+        observation, info = self.env.reset(**kwargs)
+        return observation, self._with_distances(observation, info)
+
+    def step(self, action):
+        observation, reward, terminated, truncated, info = self.env.step(action)
+        # Fetch returns its reward as a 0-d array; SB3's checker (and loggers) want a float.
+        return observation, float(reward), terminated, truncated, self._with_distances(observation, info)
+
+
+class FetchPushDistanceInfo(FetchDistanceInfo):
+    """Also reports how far the gripper is from the block."""
+
+    def _extra_distances(self, observation: dict[str, np.ndarray]) -> dict[str, float]:
+        # Fetch observations start with the gripper position, then the object position.
+        gripper, block = observation["observation"][:3], observation["observation"][3:6]
+        return {"gripper_object_distance": float(np.linalg.norm(gripper - block))}
+
+
+def make_fetch_reach(**kwargs) -> gym.Env:
+    """``FetchReach-v4`` with distances in ``info``; kwargs go to the task (e.g. ``render_mode``)."""
+    return FetchDistanceInfo(_make_robotics_env("FetchReach-v4", **kwargs))
+
+
+def make_fetch_push(**kwargs) -> gym.Env:
+    """``FetchPush-v4`` with distances in ``info``; kwargs go to the task (e.g. ``render_mode``)."""
+    return FetchPushDistanceInfo(_make_robotics_env("FetchPush-v4", **kwargs))

@@ -1,0 +1,169 @@
+"""2D LiDAR navigation with obstacles (paper section 5.1.5).
+
+Map ``[0, 200]^2`` with the rectangles of ``DEFAULT_OBSTACLES`` (an
+asymmetric layout of five blocks, one touching the top border, so that no two
+poses see the same scan by symmetry). Pose (x, y, heading); the heading is a
+multiple of pi/2 (the start heading is drawn uniformly from the four
+multiples and turns are +-pi/2). Actions in the paper's order: forward,
+backward (10 map units along the heading), turn right, turn left (pi/2),
+stay. A move that would end in or pass through an obstacle, or leave the map,
+is refused (the pose is unchanged); the dynamics are deterministic.
+
+Observation and achieved goal: a 64-beam 360-degree range scan, beam k at
+angle heading + 2 pi k / 64, cast analytically against the border and the
+obstacles and divided by ``length_scale`` = 100 (half the map side, so the
+map reads as [0, 2]^2 like the point mass's [-1, 1]^2). Desired goal: the
+scan at a uniformly sampled free pose. ``info`` adds the physical
+``position_distance`` (Euclidean, map units / length_scale) and
+``orientation_distance`` (absolute heading difference wrapped to [0, pi],
+radians), the two numbers of the paper's table 3. ``is_success`` thresholds the
+scan distance (default 1.0). Horizon T = 50.
+"""
+
+from __future__ import annotations
+
+from typing import Any
+
+import numpy as np
+from gymnasium import spaces
+
+from sb3_gcslnf.envs.canvas import BLUE, GREEN, GREY, RED, Canvas
+from sb3_gcslnf.envs.goal_env import GoalEnv
+from sb3_gcslnf.envs.lidar_scan import cast_rays
+
+FORWARD, BACKWARD, TURN_RIGHT, TURN_LEFT, STAY = range(5)
+QUARTER_TURN = np.pi / 2
+# Exact unit vectors of the four headings 0, pi/2, pi, 3 pi/2 (no cos/sin round-off in the pose).
+HEADING_VECTORS = np.array([[1.0, 0.0], [0.0, 1.0], [-1.0, 0.0], [0.0, -1.0]])
+
+# (x_min, y_min, x_max, y_max) in map units.
+DEFAULT_OBSTACLES = (
+    (30.0, 30.0, 70.0, 60.0),
+    (110.0, 20.0, 140.0, 80.0),
+    (20.0, 110.0, 60.0, 170.0),
+    (90.0, 110.0, 170.0, 135.0),
+    (145.0, 165.0, 175.0, 200.0),
+)
+
+
+def wrapped_angle_difference(a: float, b: float) -> float:
+    """|a - b| wrapped to [0, pi]."""
+    return float(np.abs((a - b + np.pi) % (2 * np.pi) - np.pi))
+
+
+class LidarNavEnv(GoalEnv):
+    """:param obstacles: rectangles ``(x_min, y_min, x_max, y_max)`` inside ``[0, map_size]^2``.
+    :param length_scale: map units per unit of scan and of ``position_distance``.
+    :param distance_threshold: success threshold on the scan L2 distance (scaled units); 1.0 is
+        about the median scan distance between two poses 5 map units apart (half a move).
+    """
+
+    def __init__(
+        self,
+        map_size: float = 200.0,
+        obstacles=DEFAULT_OBSTACLES,
+        n_beams: int = 64,
+        move_step: float = 10.0,
+        length_scale: float = 100.0,
+        reward_type: str = "sparse",
+        distance_threshold: float = 1.0,
+        render_mode: str | None = None,
+    ):
+        super().__init__(reward_type=reward_type, distance_threshold=distance_threshold, render_mode=render_mode)
+        self.map_size = map_size
+        self.bounds = np.array([0.0, 0.0, map_size, map_size])
+        self.obstacles = np.asarray(obstacles, dtype=float).reshape(-1, 4)
+        self.beam_offsets = 2 * np.pi * np.arange(n_beams) / n_beams
+        self.move_step = move_step
+        self.length_scale = length_scale
+        scan_box = spaces.Box(0.0, map_size * np.sqrt(2) / length_scale, shape=(n_beams,), dtype=np.float32)
+        self.observation_space = spaces.Dict({"observation": scan_box, "achieved_goal": scan_box, "desired_goal": scan_box})
+        self.action_space = spaces.Discrete(5)
+        self.position, self.heading_index = np.full(2, map_size / 2), 0
+        self.goal_position, self.goal_heading_index = np.full(2, map_size / 2), 0
+        self.goal_scan = np.zeros(n_beams, dtype=np.float32)
+
+    @staticmethod
+    def heading_of(heading_index: int) -> float:
+        return (heading_index % 4) * QUARTER_TURN
+
+    @property
+    def heading(self) -> float:
+        return self.heading_of(self.heading_index)
+
+    def ranges(self, position: np.ndarray, heading: float) -> np.ndarray:
+        """Beam lengths in map units at a pose, beam 0 along the heading."""
+        return cast_rays(position, heading + self.beam_offsets, self.obstacles, self.bounds)
+
+    def scan(self, position: np.ndarray, heading: float) -> np.ndarray:
+        return (self.ranges(position, heading) / self.length_scale).astype(np.float32)
+
+    def is_free(self, position: np.ndarray) -> bool:
+        inside_map = bool(np.all((position > 0) & (position < self.map_size)))
+        low, high = self.obstacles[:, :2], self.obstacles[:, 2:]
+        in_obstacle = bool(np.any(np.all((position >= low) & (position <= high), axis=1)))
+        return inside_map and not in_obstacle
+
+    def _sample_free_pose(self) -> tuple[np.ndarray, int]:
+        while True:
+            position = self.np_random.uniform(0.0, self.map_size, size=2)
+            if self.is_free(position):
+                return position, int(self.np_random.integers(4))
+
+    def _observation(self) -> dict[str, np.ndarray]:
+        scan = self.scan(self.position, self.heading)
+        return {"observation": scan, "achieved_goal": scan.copy(), "desired_goal": self.goal_scan.copy()}
+
+    def _extra_distances(self) -> dict[str, float]:
+        return {
+            "position_distance": float(np.linalg.norm(self.position - self.goal_position) / self.length_scale),
+            "orientation_distance": wrapped_angle_difference(self.heading, self.heading_of(self.goal_heading_index)),
+        }
+
+    def reset(self, *, seed: int | None = None, options: dict[str, Any] | None = None):
+        super().reset(seed=seed)
+        self.position, self.heading_index = self._sample_free_pose()
+        self.goal_position, self.goal_heading_index = self._sample_free_pose()
+        self.goal_scan = self.scan(self.goal_position, self.heading_of(self.goal_heading_index))
+        return self._observation(), self._info()
+
+    def _try_move(self, heading_index: int) -> None:
+        """Move ``move_step`` along a heading unless an obstacle or the border is hit on the way."""
+        clearance = cast_rays(self.position, self.heading_of(heading_index), self.obstacles, self.bounds)[0]
+        if clearance > self.move_step:
+            self.position = self.position + self.move_step * HEADING_VECTORS[heading_index % 4]
+
+    def step(self, action):
+        if not self.action_space.contains(int(action)):
+            raise ValueError(f"action must be an integer in [0, 5), got {action!r}")
+        action = int(action)
+        if action == FORWARD:
+            self._try_move(self.heading_index)
+        elif action == BACKWARD:
+            self._try_move(self.heading_index + 2)
+        elif action == TURN_RIGHT:
+            self.heading_index = (self.heading_index - 1) % 4
+        elif action == TURN_LEFT:
+            self.heading_index = (self.heading_index + 1) % 4
+        return self._step_result()
+
+    def _draw_pose(self, canvas: Canvas, position, heading: float, color) -> None:
+        tip = position + 9.0 * np.array([np.cos(heading), np.sin(heading)])
+        canvas.segment(position, tip, 2.5, color)
+
+    def render(self):
+        if self.render_mode != "rgb_array":
+            return None
+        canvas = Canvas(0.0, self.map_size)
+        for x0, y0, x1, y1 in self.obstacles:
+            canvas.rect(x0, y0, x1, y1, GREY)
+        angles = self.heading + self.beam_offsets
+        for angle, length in zip(angles, self.ranges(self.position, self.heading)):
+            end = self.position + length * np.array([np.cos(angle), np.sin(angle)])
+            canvas.segment(self.position, end, 0.8, BLUE)
+        goal_heading = self.heading_of(self.goal_heading_index)
+        canvas.star(self.goal_position, 9.0, GREEN)
+        self._draw_pose(canvas, self.goal_position, goal_heading, GREEN)
+        canvas.disc(self.position, 5.0, RED)
+        self._draw_pose(canvas, self.position, self.heading, RED)
+        return canvas.image

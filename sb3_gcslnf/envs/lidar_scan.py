@@ -1,0 +1,42 @@
+"""Analytic 2D LiDAR: ray casting against axis-aligned rectangles, vectorised in numpy."""
+
+from __future__ import annotations
+
+import numpy as np
+
+_TINY = 1e-12  # stands in for a zero direction component, so no 0 * inf appears
+
+
+def _slab_times(origin: np.ndarray, directions: np.ndarray, boxes: np.ndarray) -> tuple[np.ndarray, np.ndarray]:
+    """Entry and exit ray parameters of every (ray, box) pair, each of shape (rays, boxes).
+
+    ``boxes`` holds rows ``(x_min, y_min, x_max, y_max)``; ``directions`` unit rows ``(dx, dy)``.
+    """
+    safe = np.where(np.abs(directions) < _TINY, np.where(directions < 0, -_TINY, _TINY), directions)
+    inverse = 1.0 / safe[:, None, :]  # (rays, 1, 2)
+    t_low = (boxes[None, :, :2] - origin) * inverse
+    t_high = (boxes[None, :, 2:] - origin) * inverse
+    entry = np.minimum(t_low, t_high).max(axis=-1)
+    exit_ = np.maximum(t_low, t_high).min(axis=-1)
+    return entry, exit_
+
+
+def cast_rays(origin, angles, obstacles: np.ndarray, bounds: np.ndarray) -> np.ndarray:
+    """Distance from ``origin`` along each angle to the first obstacle or to the map border.
+
+    :param origin: (2,) ray origin, inside ``bounds`` and outside every obstacle.
+    :param angles: (rays,) absolute ray angles in radians (0 = +x, counter-clockwise).
+    :param obstacles: (n, 4) rectangles ``(x_min, y_min, x_max, y_max)``; n may be 0.
+    :param bounds: (4,) the map rectangle; rays leave it through its border.
+    """
+    origin = np.asarray(origin, dtype=float)
+    angles = np.atleast_1d(np.asarray(angles, dtype=float))
+    directions = np.stack([np.cos(angles), np.sin(angles)], axis=-1)
+    _, border_exit = _slab_times(origin, directions, np.asarray(bounds, dtype=float)[None])
+    distance = border_exit[:, 0]
+    obstacles = np.asarray(obstacles, dtype=float).reshape(-1, 4)
+    if len(obstacles):
+        entry, exit_ = _slab_times(origin, directions, obstacles)
+        hit = (entry <= exit_) & (entry >= 0.0)
+        distance = np.minimum(distance, np.where(hit, entry, np.inf).min(axis=1))
+    return distance

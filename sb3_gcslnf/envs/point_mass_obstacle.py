@@ -1,0 +1,40 @@
+"""Point-mass navigation with a disc obstacle (paper section 5.1.3).
+
+The point-mass env of section 5.1.1 plus a disc of radius 0.4 at the origin.
+A move whose end point lies in the disc, or whose segment crosses it, is
+refused: the agent stays where it was. Start and goal are sampled uniformly
+outside the disc. Horizon T = 70.
+"""
+
+from __future__ import annotations
+
+import numpy as np
+
+from sb3_gcslnf.envs.canvas import GREY, Canvas
+from sb3_gcslnf.envs.point_mass import PointMassEnv
+
+
+def segment_distance_to_point(start: np.ndarray, end: np.ndarray, point: np.ndarray) -> float:
+    """Shortest Euclidean distance between the segment ``start -> end`` and ``point``."""
+    direction = end - start
+    length_sq = float(direction @ direction)
+    along = 0.0 if length_sq == 0.0 else float(np.clip((point - start) @ direction / length_sq, 0.0, 1.0))
+    return float(np.linalg.norm(start + along * direction - point))
+
+
+class PointMassObstacleEnv(PointMassEnv):
+    """:param obstacle_radius: radius of the disc obstacle centred at ``obstacle_center``."""
+
+    def __init__(self, obstacle_radius: float = 0.4, obstacle_center=(0.0, 0.0), **kwargs):
+        super().__init__(**kwargs)
+        self.obstacle_radius = obstacle_radius
+        self.obstacle_center = np.asarray(obstacle_center, dtype=float)
+
+    def is_free(self, position: np.ndarray) -> bool:
+        return float(np.linalg.norm(position - self.obstacle_center)) > self.obstacle_radius
+
+    def is_move_allowed(self, start: np.ndarray, end: np.ndarray) -> bool:
+        return segment_distance_to_point(start, end, self.obstacle_center) > self.obstacle_radius
+
+    def draw_map(self, canvas: Canvas) -> None:
+        canvas.disc(self.obstacle_center, self.obstacle_radius, GREY)

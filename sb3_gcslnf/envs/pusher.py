@@ -1,0 +1,109 @@
+"""Object pushing (paper section 5.1.6), a discrete, 2-D version of Fetch Push.
+
+An end-effector point and a square puck (side 0.2) on ``[-0.5, 0.5]^2``.
+Observation, achieved and desired goal: (ee_x, ee_y, puck_x, puck_y). The end
+effector makes the five point-mass moves (up, down, left, right, stay) of
+0.05 plus N(0, 0.01^2) noise per coordinate, clipped to the map.
+
+Contact rule: when the end point of a move lies in the (closed) puck square,
+the end effector pushes: the puck translates by the same noisy move, its
+centre clipped to ``[-0.4, 0.4]^2`` so it stays wholly on the map, and the end
+effector advances by the puck's actual displacement. The end effector thus
+never enters the puck, and a puck against the border does not move further.
+Starts and goals are uniform (end effector on the map, puck centre in
+``[-0.4, 0.4]^2``) with the end effector outside the puck. ``info`` adds
+``puck_distance`` and ``ee_distance``. Horizon T = 50.
+"""
+
+from __future__ import annotations
+
+from typing import Any
+
+import numpy as np
+from gymnasium import spaces
+
+from sb3_gcslnf.envs.canvas import BLUE, GREEN, RED, Canvas
+from sb3_gcslnf.envs.goal_env import GoalEnv
+from sb3_gcslnf.envs.point_mass import MOVES
+
+PALE_GREEN = (170, 225, 180)
+
+
+class PusherEnv(GoalEnv):
+    """:param puck_size: side of the square puck.
+    :param bound: the map is ``[-bound, bound]^2``.
+    """
+
+    def __init__(
+        self,
+        step_size: float = 0.05,
+        noise_std: float = 0.01,
+        bound: float = 0.5,
+        puck_size: float = 0.2,
+        reward_type: str = "sparse",
+        distance_threshold: float = 0.05,
+        render_mode: str | None = None,
+    ):
+        super().__init__(reward_type=reward_type, distance_threshold=distance_threshold, render_mode=render_mode)
+        self.step_size, self.noise_std = step_size, noise_std
+        self.bound, self.puck_size = bound, puck_size
+        self.puck_limit = bound - puck_size / 2
+        box = spaces.Box(-bound, bound, shape=(4,), dtype=np.float32)
+        self.observation_space = spaces.Dict({"observation": box, "achieved_goal": box, "desired_goal": box})
+        self.action_space = spaces.Discrete(len(MOVES))
+        self.ee, self.puck = np.zeros(2), np.zeros(2)
+        self.goal = np.zeros(4)
+
+    def touches_puck(self, point: np.ndarray, puck: np.ndarray | None = None) -> bool:
+        """Whether ``point`` lies in the closed puck square (centred at ``puck``, default the current one)."""
+        puck = self.puck if puck is None else puck
+        return bool(np.max(np.abs(point - puck)) <= self.puck_size / 2)
+
+    def _sample_state(self) -> np.ndarray:
+        while True:
+            ee = self.np_random.uniform(-self.bound, self.bound, size=2)
+            puck = self.np_random.uniform(-self.puck_limit, self.puck_limit, size=2)
+            if not self.touches_puck(ee, puck):
+                return np.concatenate([ee, puck])
+
+    def _observation(self) -> dict[str, np.ndarray]:
+        state = np.concatenate([self.ee, self.puck]).astype(np.float32)
+        return {"observation": state, "achieved_goal": state.copy(), "desired_goal": self.goal.astype(np.float32)}
+
+    def _extra_distances(self) -> dict[str, float]:
+        return {
+            "puck_distance": float(np.linalg.norm(self.puck - self.goal[2:])),
+            "ee_distance": float(np.linalg.norm(self.ee - self.goal[:2])),
+        }
+
+    def reset(self, *, seed: int | None = None, options: dict[str, Any] | None = None):
+        super().reset(seed=seed)
+        state = self._sample_state()
+        self.ee, self.puck = state[:2], state[2:]
+        self.goal = self._sample_state()
+        return self._observation(), self._info()
+
+    def step(self, action):
+        if not self.action_space.contains(int(action)):
+            raise ValueError(f"action must be an integer in [0, {self.action_space.n}), got {action!r}")
+        move = MOVES[int(action)] * self.step_size + self.np_random.normal(0.0, self.noise_std, size=2)
+        target = np.clip(self.ee + move, -self.bound, self.bound)
+        if self.touches_puck(target):
+            new_puck = np.clip(self.puck + move, -self.puck_limit, self.puck_limit)
+            self.ee = np.clip(self.ee + (new_puck - self.puck), -self.bound, self.bound)
+            self.puck = new_puck
+        else:
+            self.ee = target
+        return self._step_result()
+
+    def render(self):
+        if self.render_mode != "rgb_array":
+            return None
+        canvas = Canvas(-self.bound, self.bound)
+        half = self.puck_size / 2
+        goal_ee, goal_puck = self.goal[:2], self.goal[2:]
+        canvas.rect(*(goal_puck - half), *(goal_puck + half), PALE_GREEN)
+        canvas.rect(*(self.puck - half), *(self.puck + half), BLUE)
+        canvas.star(goal_ee, 0.04, GREEN)
+        canvas.disc(self.ee, 0.02, RED)
+        return canvas.image
