@@ -4,7 +4,7 @@ Each picture shows the map after a few random steps from a seeded reset: walls
 and obstacles grey, the agent red, its goal a green star (LiDAR: beams blue,
 headings as short ticks; pushing: puck blue, the puck's goal pale green).
 
-    python examples/render_envs.py [--out docs] [--seed 3]
+    python examples/render_envs.py [--out docs] [--seed SEED]
 """
 
 from __future__ import annotations
@@ -21,6 +21,9 @@ import sb3_gcslnf  # noqa: F401  (registers the envs)
 from sb3_gcslnf.envs import CORE_ENVIRONMENTS, ENVIRONMENTS
 
 os.environ.setdefault("MUJOCO_GL", "egl")  # headless rendering for the Fetch envs
+
+DEFAULT_SEED = 3
+FIGURE_SEEDS = {"sb3_gcslnf/LidarNav-v0": 1}  # a pose in the open, where the beams show
 
 
 def write_png(path: Path, image: np.ndarray) -> None:
@@ -42,20 +45,22 @@ def render_env(env_id: str, seed: int, n_steps: int = 5) -> np.ndarray:
     env.action_space.seed(seed)
     for _ in range(n_steps):
         env.step(env.action_space.sample())
-    image = np.ascontiguousarray(env.render(), dtype=np.uint8)
+    image = np.array(env.render(), dtype=np.uint8)
     env.close()
+    image[[0, -1], :] = image[:, [0, -1]] = 0  # a black frame marks the map's border
     return image
 
 
 def main() -> None:
     parser = argparse.ArgumentParser(description=__doc__.splitlines()[0])
     parser.add_argument("--out", type=Path, default=Path("docs"))
-    parser.add_argument("--seed", type=int, default=3)
+    parser.add_argument("--seed", type=int, default=None, help="one reset seed for every env")
     args = parser.parse_args()
     args.out.mkdir(parents=True, exist_ok=True)
     for env_id in ENVIRONMENTS:
         try:
-            image = render_env(env_id, args.seed)
+            seed = args.seed if args.seed is not None else FIGURE_SEEDS.get(env_id, DEFAULT_SEED)
+            image = render_env(env_id, seed)
         except ImportError as error:
             if env_id in CORE_ENVIRONMENTS:
                 raise

@@ -1,0 +1,87 @@
+"""Small goal envs for the tests: a continuous point mass and deliberately broken variants."""
+
+from __future__ import annotations
+
+import gymnasium as gym
+import numpy as np
+from gymnasium import spaces
+
+from sb3_gcslnf.envs import GoalEnv
+
+
+class ContinuousPointEnv(GoalEnv):
+    """Point in [-1, 1]^2 moved by 0.1 * action, action in [-1, 1]^2; horizon 20."""
+
+    def __init__(self, horizon: int = 20, action_scale: float = 1.0):
+        super().__init__(distance_threshold=0.1)
+        box = spaces.Box(-1, 1, shape=(2,), dtype=np.float32)
+        self.observation_space = spaces.Dict({"observation": box, "achieved_goal": box, "desired_goal": box})
+        self.action_space = spaces.Box(-action_scale, action_scale, shape=(2,), dtype=np.float32)
+        self.action_scale = action_scale
+        self.horizon = horizon
+
+    def _observation(self):
+        p = self.position.astype(np.float32)
+        return {"observation": p, "achieved_goal": p.copy(), "desired_goal": self.goal.astype(np.float32)}
+
+    def reset(self, *, seed=None, options=None):
+        super().reset(seed=seed)
+        self.position, self.goal = self.np_random.uniform(-1, 1, size=(2, 2))
+        self.steps = 0
+        return self._observation(), self._info()
+
+    def step(self, action):
+        self.position = np.clip(self.position + 0.1 * np.asarray(action) / self.action_scale, -1, 1)
+        self.steps += 1
+        obs, reward, terminated, _, info = self._step_result()
+        return obs, reward, terminated, self.steps >= self.horizon, info
+
+
+class NoComputeRewardEnv(gym.Env):
+    """Dict goal observation but no compute_reward method."""
+
+    def __init__(self):
+        box = spaces.Box(-1, 1, shape=(2,), dtype=np.float32)
+        self.observation_space = spaces.Dict({"observation": box, "achieved_goal": box, "desired_goal": box})
+        self.action_space = spaces.Discrete(5)
+
+    def reset(self, *, seed=None, options=None):
+        super().reset(seed=seed)
+        return self.observation_space.sample(), {}
+
+    def step(self, action):
+        return self.observation_space.sample(), 0.0, False, False, {}
+
+
+class ScalarRewardEnv(NoComputeRewardEnv):
+    """compute_reward works only on one pair of goals."""
+
+    def compute_reward(self, achieved_goal, desired_goal, info):
+        return -float(np.dot(achieved_goal, desired_goal))  # raises on (batch, goal_dim) arrays
+
+
+class WrongShapeRewardEnv(NoComputeRewardEnv):
+    """compute_reward returns one number for a whole batch."""
+
+    def compute_reward(self, achieved_goal, desired_goal, info):
+        return np.float32(-np.linalg.norm(achieved_goal - desired_goal))
+
+
+class MultiDiscreteGoalEnv(ContinuousPointEnv):
+    def __init__(self):
+        super().__init__()
+        self.action_space = spaces.MultiDiscrete([3, 3])
+
+
+class NaNAfterStepsEnv(ContinuousPointEnv):
+    """Returns a NaN observation from step 5 on."""
+
+    def __init__(self):
+        super().__init__()
+        self.action_space = spaces.Discrete(5)
+
+    def step(self, action):
+        obs, reward, terminated, truncated, info = super().step(np.zeros(2))
+        if self.steps >= 5:
+            obs["observation"] = np.full(2, np.nan, dtype=np.float32)
+        return obs, reward, terminated, truncated, info

@@ -1,0 +1,77 @@
+"""Bad input gets an error that names the problem."""
+
+import gymnasium as gym
+import numpy as np
+import pytest
+from gymnasium.wrappers import FilterObservation, FlattenObservation
+
+from sb3_gcslnf import GCSLNF
+from tests.goal_envs import MultiDiscreteGoalEnv, NaNAfterStepsEnv, NoComputeRewardEnv, ScalarRewardEnv, WrongShapeRewardEnv
+
+POINT_MASS = "sb3_gcslnf/PointMass-v0"
+
+
+def test_non_dict_observation_space():
+    with pytest.raises(ValueError, match="needs a Dict observation space"):
+        GCSLNF("MultiInputPolicy", FlattenObservation(gym.make(POINT_MASS)))
+
+
+def test_missing_goal_key():
+    env = FilterObservation(gym.make(POINT_MASS), ["observation", "achieved_goal"])
+    with pytest.raises(ValueError, match="lacks the goal key\\(s\\) 'desired_goal'"):
+        GCSLNF("MultiInputPolicy", env)
+
+
+def test_missing_compute_reward():
+    with pytest.raises(ValueError, match="needs a compute_reward"):
+        GCSLNF("MultiInputPolicy", NoComputeRewardEnv())
+
+
+@pytest.mark.parametrize(
+    "env, message",
+    [(ScalarRewardEnv(), "must accept batches of goals"), (WrongShapeRewardEnv(), "must be vectorised")],
+)
+def test_non_vectorised_compute_reward(env, message):
+    with pytest.raises(ValueError, match=message):
+        GCSLNF("MultiInputPolicy", env)
+
+
+def test_unsupported_action_space():
+    with pytest.raises(ValueError, match="GCSLNF supports Discrete or Box action spaces; got MultiDiscrete"):
+        GCSLNF("MultiInputPolicy", MultiDiscreteGoalEnv())
+
+
+def test_unknown_policy_name():
+    with pytest.raises(ValueError, match="takes 'MultiInputPolicy'"):
+        GCSLNF("MlpPolicy", gym.make(POINT_MASS))
+
+
+def test_nan_observation_during_training():
+    model = GCSLNF("MultiInputPolicy", NaNAfterStepsEnv(), batch_size=8, policy_kwargs=dict(net_arch=[8]))
+    with pytest.raises(ValueError, match="'observation' contains NaN"):
+        model.learn(20)
+
+
+def test_nan_observation_in_predict():
+    model = GCSLNF("MultiInputPolicy", POINT_MASS, policy_kwargs=dict(net_arch=[8]))
+    obs = {"observation": np.array([np.nan, 0.0]), "achieved_goal": np.zeros(2), "desired_goal": np.zeros(2)}
+    with pytest.raises(ValueError, match="'observation' contains NaN"):
+        model.predict(obs)
+
+
+def test_set_env_checks_the_new_env():
+    model = GCSLNF("MultiInputPolicy", POINT_MASS, policy_kwargs=dict(net_arch=[8]))
+    with pytest.raises(ValueError, match="needs a compute_reward"):
+        model.set_env(NoComputeRewardEnv())
+
+
+def test_replay_buffer_class_must_know_episodes():
+    from stable_baselines3.common.buffers import DictReplayBuffer
+
+    with pytest.raises(ValueError, match="EpisodeReplayBuffer"):
+        GCSLNF("MultiInputPolicy", POINT_MASS, replay_buffer_class=DictReplayBuffer)
+
+
+def test_distance_threshold_must_be_positive():
+    with pytest.raises(ValueError, match="threshold n must be a positive"):
+        GCSLNF("MultiInputPolicy", POINT_MASS, distance_kwargs=dict(threshold=0))

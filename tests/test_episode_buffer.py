@@ -1,0 +1,208 @@
+"""Property tests of the episode buffer's samplers on tagged episodes.
+
+Every stored value carries (episode id, state index): observation and achieved goal of
+state k are (ep, k), the desired goal is (ep, -1), the action taken at step t is t. A
+sampled value therefore says which episode and which step it came from.
+"""
+
+from __future__ import annotations
+
+import numpy as np
+import pytest
+from gymnasium import spaces
+from hypothesis import HealthCheck, given, settings
+from hypothesis import strategies as st
+
+from sb3_gcslnf.common.episode_buffer import EpisodeReplayBuffer
+
+TAG_BOX = spaces.Box(-1e6, 1e6, shape=(2,), dtype=np.float32)
+OBSERVATION_SPACE = spaces.Dict({"observation": TAG_BOX, "achieved_goal": TAG_BOX, "desired_goal": TAG_BOX})
+ACTION_SPACE = spaces.Box(-1e6, 1e6, shape=(1,), dtype=np.float32)
+
+
+class TaggedFill:
+    """Fills a buffer column-wise with episodes of given lengths and remembers which ones are sampleable."""
+
+    def __init__(self, buffer: EpisodeReplayBuffer, lengths_per_env: list[list[int]]):
+        self.buffer = buffer
+        self.lengths = lengths_per_env
+        self.next_id = 0
+        self.current = [self._new_episode(env) for env in range(buffer.n_envs)]
+        self.finished: dict[int, tuple[int, int]] = {}  # id -> (first add index, length)
+        self.adds = 0
+
+    def _new_episode(self, env: int) -> dict:
+        lengths = self.lengths[env]
+        episode = {"id": self.next_id, "t": 0, "length": lengths[self.next_id % len(lengths)], "first_add": None}
+        self.next_id += 1
+        return episode
+
+    def add(self, steps: int) -> None:
+        n_envs = self.buffer.n_envs
+        for _ in range(steps):
+            obs = {key: np.zeros((n_envs, 2), np.float32) for key in OBSERVATION_SPACE.spaces}
+            next_obs = {key: np.zeros((n_envs, 2), np.float32) for key in OBSERVATION_SPACE.spaces}
+            actions = np.zeros((n_envs, 1), np.float32)
+            dones = np.zeros(n_envs, dtype=bool)
+            for env, episode in enumerate(self.current):
+                ep, t = episode["id"], episode["t"]
+                if episode["first_add"] is None:
+                    episode["first_add"] = self.adds
+                obs["observation"][env] = obs["achieved_goal"][env] = (ep, t)
+                next_obs["observation"][env] = next_obs["achieved_goal"][env] = (ep, t + 1)
+                obs["desired_goal"][env] = next_obs["desired_goal"][env] = (ep, -1)
+                actions[env] = t
+                dones[env] = t + 1 == episode["length"]
+            self.buffer.add(obs, next_obs, actions, np.zeros(n_envs), dones, [{} for _ in range(n_envs)])
+            for env, episode in enumerate(self.current):
+                if dones[env]:
+                    self.finished[episode["id"]] = (episode["first_add"], episode["length"])
+                    self.current[env] = self._new_episode(env)
+                else:
+                    episode["t"] += 1
+            self.adds += 1
+
+    def sampleable(self) -> dict[int, int]:
+        """Finished episodes whose first transition has not been overwritten: id -> length T."""
+        oldest_kept = self.adds - self.buffer.buffer_size
+        return {ep: length for ep, (first, length) in self.finished.items() if first >= oldest_kept}
+
+
+def _ids_and_steps(values: np.ndarray) -> tuple[np.ndarray, np.ndarray]:
+    return values[:, 0].astype(int), values[:, 1].astype(int)
+
+
+buffer_cases = st.integers(1, 3).flatmap(
+    lambda n_envs: st.tuples(
+        st.just(n_envs),
+        st.integers(12, 40),  # transitions per env column
+        st.lists(st.lists(st.integers(1, 12), min_size=1, max_size=4), min_size=n_envs, max_size=n_envs),
+        st.integers(1, 120),  # adds
+        st.integers(1, 4),  # threshold n
+        st.integers(0, 2**31 - 1),  # numpy seed
+    )
+)
+property_settings = settings(max_examples=60, deadline=None, suppress_health_check=[HealthCheck.too_slow])
+
+
+def _filled(case) -> tuple[TaggedFill, int, dict[int, int]]:
+    n_envs, per_env, lengths, adds, threshold, seed = case
+    buffer = EpisodeReplayBuffer(per_env * n_envs, OBSERVATION_SPACE, ACTION_SPACE, device="cpu", n_envs=n_envs)
+    fill = TaggedFill(buffer, lengths)
+    fill.add(adds)
+    np.random.seed(seed)
+    return fill, threshold, fill.sampleable()
+
+
+@property_settings
+@given(buffer_cases)
+def test_finished_episode_count_matches_the_simulation(case):
+    fill, _, sampleable = _filled(case)
+    assert fill.buffer.n_finished_episodes == len(sampleable)
+
+
+@property_settings
+@given(buffer_cases)
+def test_hindsight_goal_is_a_strictly_later_achieved_goal_of_the_same_episode(case):
+    fill, _, sampleable = _filled(case)
+    if not sampleable:
+        with pytest.raises(RuntimeError, match="no finished episode"):
+            fill.buffer.sample_hindsight(8)
+        return
+    batch = fill.buffer.sample_hindsight(64)
+    episode, step = _ids_and_steps(batch.observations)
+    goal_episode, goal_state = _ids_and_steps(batch.goals)
+    assert set(episode) <= set(sampleable)
+    np.testing.assert_array_equal(goal_episode, episode)
+    assert np.all(goal_state > step)
+    assert np.all(goal_state <= [sampleable[ep] for ep in episode])
+    np.testing.assert_array_equal(batch.actions[:, 0], step)
+
+
+@property_settings
+@given(buffer_cases)
+def test_original_tuple_carries_its_episode_goal_final_state_and_remaining_steps(case):
+    fill, _, sampleable = _filled(case)
+    if not sampleable:
+        return
+    batch = fill.buffer.sample_original(64)
+    episode, step = _ids_and_steps(batch.observations)
+    lengths = np.array([sampleable[ep] for ep in episode])
+    np.testing.assert_array_equal(batch.desired_goals, np.stack([episode, -np.ones_like(episode)], 1))
+    np.testing.assert_array_equal(batch.final_achieved_goals, np.stack([episode, lengths], 1))
+    np.testing.assert_array_equal(batch.steps_to_end, lengths - step)
+    assert np.all(batch.steps_to_end >= 1)
+
+
+@property_settings
+@given(buffer_cases)
+def test_distance_pairs_respect_the_threshold_and_episode_boundaries(case):
+    fill, threshold, sampleable = _filled(case)
+    if len(sampleable) < 2:
+        return
+    pairs = fill.buffer.sample_distance_pairs(64, threshold)
+    episode, anchor = _ids_and_steps(pairs.anchors)
+    lengths = np.array([sampleable[ep] for ep in episode])
+    assert set(episode) <= set(sampleable)
+    assert np.all((anchor >= 0) & (anchor <= lengths))
+
+    near_episode, near = _ids_and_steps(pairs.near)  # D+ (eq. 6)
+    np.testing.assert_array_equal(near_episode, episode)
+    assert np.all(np.abs(near - anchor) <= threshold)
+    assert np.all((near >= 0) & (near <= lengths))
+
+    far_episode, far = _ids_and_steps(pairs.far)  # D-1 (eq. 7)
+    np.testing.assert_array_equal(far_episode, episode)
+    has_far = pairs.has_far_partner
+    assert np.all(np.abs(far - anchor)[has_far] > threshold)
+    assert np.all((far >= 0) & (far <= lengths))
+    # a far partner is missing only where the episode has none
+    no_far_possible = (anchor - threshold <= 0) & (anchor + threshold >= lengths)
+    np.testing.assert_array_equal(~has_far, no_far_possible)
+
+    other_episode, other_state = _ids_and_steps(pairs.other_episode)  # D-2 (eq. 8)
+    assert np.all(other_episode != episode)
+    assert set(other_episode) <= set(sampleable)
+    assert np.all(other_state <= [sampleable[ep] for ep in other_episode])
+
+
+def test_triangle_kernel_puts_most_mass_on_the_anchor():
+    fill = TaggedFill(EpisodeReplayBuffer(400, OBSERVATION_SPACE, ACTION_SPACE, device="cpu"), [[50]])
+    fill.add(400)
+    np.random.seed(0)
+    pairs = fill.buffer.sample_distance_pairs(20_000, threshold=5)
+    _, anchor = _ids_and_steps(pairs.anchors)
+    _, near = _ids_and_steps(pairs.near)
+    inner = (anchor >= 5) & (anchor <= 45)  # no clipping at the episode's ends
+    offsets = np.abs(near - anchor)[inner]
+    frequencies = np.bincount(offsets, minlength=6) / len(offsets)
+    # round(j'), j' ~ triangle(-5, 0, 5): P(0) = 0.19, P(|o| = k) = 2 * 0.19 * (5 - k) / 5 roughly, decreasing
+    assert frequencies[0] == pytest.approx(0.19, abs=0.02)
+    assert np.all(np.diff(frequencies[1:]) < 0)
+    assert frequencies[5] < 0.02
+
+
+def test_episode_longer_than_the_buffer_is_refused():
+    fill = TaggedFill(EpisodeReplayBuffer(10, OBSERVATION_SPACE, ACTION_SPACE, device="cpu"), [[11]])
+    fill.add(10)
+    with pytest.raises(ValueError, match="longer than the buffer"):
+        fill.add(1)
+
+
+def test_discarded_unfinished_episode_is_never_sampled():
+    buffer = EpisodeReplayBuffer(100, OBSERVATION_SPACE, ACTION_SPACE, device="cpu")
+    fill = TaggedFill(buffer, [[6]])
+    fill.add(9)  # episode 0 finished, episode 1 half way
+    buffer.discard_unfinished_episodes()
+    fill.current[0] = fill._new_episode(0)  # the env was reset: episode 2 starts afresh
+    fill.add(6)
+    episode, _ = _ids_and_steps(buffer.sample_original(500).observations)
+    assert set(episode) == {0, 2}
+
+
+def test_nan_observation_is_refused_with_the_key_named():
+    buffer = EpisodeReplayBuffer(10, OBSERVATION_SPACE, ACTION_SPACE, device="cpu")
+    obs = {key: np.zeros((1, 2), np.float32) for key in OBSERVATION_SPACE.spaces}
+    bad = {**obs, "achieved_goal": np.array([[np.nan, 0.0]], np.float32)}
+    with pytest.raises(ValueError, match="'achieved_goal' contains NaN"):
+        buffer.add(obs, bad, np.zeros((1, 1)), np.zeros(1), np.zeros(1), [{}])
