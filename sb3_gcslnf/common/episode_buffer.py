@@ -64,6 +64,25 @@ class DistancePairs(NamedTuple):
     has_far_partner: np.ndarray
 
 
+class GoalTransitions(NamedTuple):
+    """TD transitions (s_t, a_t, s_{t+1}, g) for goal-conditioned value learning.
+
+    Relabelled rows take as goal the achieved goal of a state i, t < i <= T, of the same episode
+    (``goal_offsets`` = i - t); the other rows keep the original desired goal (``goal_offsets`` = 0).
+    ``next_achieved_goals`` is the achieved goal of s_{t+1}, the input of ``compute_reward``;
+    ``terminated`` is True only where the env terminated (a time limit is not a termination).
+    """
+
+    observations: np.ndarray
+    actions: np.ndarray
+    next_observations: np.ndarray
+    goals: np.ndarray
+    next_achieved_goals: np.ndarray
+    goal_offsets: np.ndarray
+    relabelled: np.ndarray
+    terminated: np.ndarray
+
+
 class EpisodeReplayBuffer(DictReplayBuffer):
     """Dict replay buffer with episode bookkeeping per env column and vectorised samplers.
 
@@ -249,6 +268,26 @@ class EpisodeReplayBuffer(DictReplayBuffer):
         other = self._index_of(picks)
         state = (np.random.rand(len(picks)) * (other.length + 1)).astype(np.int64)
         return self.achieved_goals(other, state)
+
+    def sample_goal_transitions(self, batch_size: int, relabel_fraction: float) -> GoalTransitions:
+        """Transitions of finished episodes; each row is relabelled with probability ``relabel_fraction``
+        with a future achieved goal, state i ~ U{t+1..T} (HER's "future" strategy), else keeps its desired goal."""
+        index = self.sample_transitions(batch_size)
+        relabelled = np.random.rand(batch_size) < relabel_fraction
+        future_state = index.step + 1 + (np.random.rand(batch_size) * (index.length - index.step)).astype(np.int64)
+        observations, actions = self._observation_and_action(index)
+        desired = self.observations["desired_goal"][index.position, index.env]
+        terminated = self.dones[index.position, index.env] * (1 - self.timeouts[index.position, index.env])
+        return GoalTransitions(
+            observations,
+            actions,
+            self.next_observations["observation"][index.position, index.env],
+            np.where(relabelled[:, None], self.achieved_goals(index, future_state), desired),
+            self.next_observations["achieved_goal"][index.position, index.env],
+            np.where(relabelled, future_state - index.step, 0),
+            relabelled,
+            terminated.astype(bool),
+        )
 
 
 def _far_states(anchor: np.ndarray, n_states: np.ndarray, threshold: int) -> tuple[np.ndarray, np.ndarray]:

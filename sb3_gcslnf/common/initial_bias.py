@@ -1,0 +1,55 @@
+"""The initial-bias protocol of paper section 5.1.2.
+
+Before training, the policy takes ``gradient_steps`` (10) gradient steps that push up
+the score of one action ("right" in the paper) on random states and goals, so that
+the fresh agent starts out preferring it. The same function serves every discrete
+algorithm of the package (their policies expose ``action_scores``) and SB3's DQN
+(its ``q_net``), so that all algorithms of the experiment start from the same kind of bias.
+"""
+
+from __future__ import annotations
+
+import numpy as np
+import torch as th
+import torch.nn.functional as F
+from gymnasium import spaces
+from stable_baselines3.common.base_class import BaseAlgorithm
+
+from sb3_gcslnf.envs.point_mass import RIGHT
+
+
+def _action_scores(model: BaseAlgorithm, observation: dict[str, th.Tensor]) -> th.Tensor:
+    policy = model.policy
+    if hasattr(policy, "action_scores"):
+        return policy.action_scores(observation)
+    if hasattr(policy, "q_net"):  # SB3 DQN
+        return policy.q_net(observation)
+    raise TypeError(f"{type(model).__name__}'s policy exposes neither action_scores nor q_net")
+
+
+def apply_initial_bias(
+    model: BaseAlgorithm,
+    action: int = RIGHT,
+    gradient_steps: int = 10,
+    batch_size: int = 256,
+    learning_rate: float = 1e-3,
+) -> None:
+    """Take ``gradient_steps`` Adam steps of cross entropy towards ``action`` on states and goals drawn
+    uniformly from the observation space. A separate optimizer is used, so every algorithm gets the same
+    update and its own optimizer state stays fresh."""
+    if not isinstance(model.action_space, spaces.Discrete):
+        raise ValueError(f"the initial bias applies to Discrete action spaces, got {model.action_space}")
+    if not 0 <= action < model.action_space.n:
+        raise ValueError(f"action must be in [0, {model.action_space.n}), got {action}")
+    space = model.observation_space
+    target = th.full((batch_size,), action, dtype=th.long, device=model.device)
+    optimizer = th.optim.Adam(model.policy.parameters(), lr=learning_rate)
+    model.policy.set_training_mode(True)
+    for _ in range(gradient_steps):
+        batch = {key: np.stack([space[key].sample() for _ in range(batch_size)]) for key in space.spaces}
+        observation, _ = model.policy.obs_to_tensor(batch)
+        loss = F.cross_entropy(_action_scores(model, observation), target)
+        optimizer.zero_grad()
+        loss.backward()
+        optimizer.step()
+    model.policy.set_training_mode(False)

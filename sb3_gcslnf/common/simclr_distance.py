@@ -1,0 +1,71 @@
+"""SimCLR-TT distance (paper section 6.2, eq. 12, Table 2): cosine similarity of learned representations."""
+
+from __future__ import annotations
+
+from typing import Any
+
+import torch as th
+import torch.nn.functional as F
+from stable_baselines3.common.type_aliases import Schedule
+from torch import nn
+
+from sb3_gcslnf.common.distance import GoalDistance
+from sb3_gcslnf.common.episode_buffer import EpisodeReplayBuffer
+from sb3_gcslnf.common.policies import DEFAULT_NET_ARCH, mlp
+
+
+def nt_xent_loss(anchors: th.Tensor, positives: th.Tensor, temperature: float) -> th.Tensor:
+    """NT-Xent (eq. 12) over 2B views: row k's positive is its partner (anchor i <-> positive i), its negatives are
+    the other 2B - 2 views; the denominator sums over all 2B - 1 views but k itself, as in SimCLR."""
+    views = F.normalize(th.cat([anchors, positives]), dim=1)
+    similarity = views @ views.T / temperature
+    n = len(anchors)
+    similarity = similarity.masked_fill(th.eye(2 * n, dtype=th.bool, device=views.device), float("-inf"))
+    partner = th.cat([th.arange(n, 2 * n), th.arange(n)]).to(views.device)
+    return F.cross_entropy(similarity, partner)
+
+
+class SimCLRTTDistance(GoalDistance):
+    """p_TT(x, x') = (1 + cos(z(x), z(x'))) / 2 with an encoder z trained by NT-Xent on temporal neighbours.
+
+    Positive pairs are the p_phi D+ pairs (eq. 6: a state and its triangle-kernel neighbour, which may be the
+    state itself); negatives are the batch's other states.
+
+    :param threshold: n, half-width of the triangle kernel that draws the temporal neighbour (5, as for p_phi).
+    :param temperature: NT-Xent temperature; 1.0 is eq. 12 as written (plain cosine similarities).
+    :param representation_dim: size of z(x) (64).
+    """
+
+    def __init__(
+        self,
+        goal_dim: int,
+        lr_schedule: Schedule,
+        threshold: int = 5,
+        temperature: float = 1.0,
+        representation_dim: int = 64,
+        net_arch: list[int] | None = None,
+        activation_fn: type[nn.Module] = nn.SiLU,
+        **optimizer: Any,
+    ):
+        super().__init__(goal_dim, lr_schedule, **optimizer)
+        if int(threshold) < 1 or temperature <= 0:
+            raise ValueError(f"need threshold >= 1 step and temperature > 0, got {threshold!r} and {temperature!r}")
+        self.threshold = int(threshold)
+        self.temperature = float(temperature)
+        net_arch = list(DEFAULT_NET_ARCH if net_arch is None else net_arch)
+        self.encoder = mlp(goal_dim, representation_dim, net_arch, activation_fn)
+        self._make_optimizer()
+
+    def embed(self, x: th.Tensor) -> th.Tensor:
+        return self.encoder(x.flatten(1).float())
+
+    def proximity(self, x: th.Tensor, x_prime: th.Tensor) -> th.Tensor:
+        return (1 + F.cosine_similarity(self.embed(x), self.embed(x_prime), dim=1)) / 2
+
+    def sample(self, buffer: EpisodeReplayBuffer, batch_size: int) -> dict[str, th.Tensor]:
+        """``batch_size // 2`` (anchor, temporal neighbour) pairs, i.e. ``batch_size`` states through the encoder."""
+        pairs = buffer.sample_distance_pairs(max(batch_size // 2, 2), self.threshold)
+        return {"anchors": self._to_tensor(pairs.anchors), "near": self._to_tensor(pairs.near)}
+
+    def loss(self, batch: dict[str, th.Tensor]) -> th.Tensor:
+        return nt_xent_loss(self.embed(batch["anchors"]), self.embed(batch["near"]), self.temperature)

@@ -1,0 +1,4 @@
+from sb3_gcslnf.crl.crl import ContrastiveRL
+from sb3_gcslnf.crl.policies import ContinuousContrastivePolicy, DiscreteContrastivePolicy
+
+__all__ = ["ContinuousContrastivePolicy", "ContrastiveRL", "DiscreteContrastivePolicy"]

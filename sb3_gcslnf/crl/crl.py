@@ -1,0 +1,136 @@
+"""Contrastive goal-conditioned RL (paper appendix A, eq. 20-21), the CGCRL baseline of Tables 3-4."""
+
+from __future__ import annotations
+
+from collections import defaultdict
+from typing import Any, ClassVar, TypeVar
+
+import torch as th
+from gymnasium import spaces
+from stable_baselines3.common.noise import ActionNoise
+from stable_baselines3.common.type_aliases import GymEnv, Schedule
+
+from sb3_gcslnf.common.episode_buffer import EpisodeReplayBuffer
+from sb3_gcslnf.common.goal_algorithm import GoalConditionedAlgorithm
+from sb3_gcslnf.crl.losses import actor_loss, binary_nce_loss, logits_accuracy
+from sb3_gcslnf.crl.policies import ContinuousContrastivePolicy, DiscreteContrastivePolicy
+
+SelfContrastiveRL = TypeVar("SelfContrastiveRL", bound="ContrastiveRL")
+
+
+def _step(loss: th.Tensor, optimizer: th.optim.Optimizer) -> None:
+    optimizer.zero_grad(set_to_none=True)
+    loss.backward()
+    optimizer.step()
+
+
+class ContrastiveRL(GoalConditionedAlgorithm):
+    """Contrastive GCRL: the critic f(s, a, g) = phi(s, a)^T psi(g) is trained by binary NCE (eq. 20) and the
+    policy picks the action maximising f for the goal (eq. 21). No reward is used.
+
+    Per gradient step, ``batch_size`` hindsight tuples (s_t, a_t, g = achieved goal at t + i, i ~ U{1..T-t})
+    give the (B, B) logits matrix f(s_i, a_i, g_j): the diagonal are the positives, every other row's goal a
+    negative. Box actions: a deterministic actor pi(s, g) is then trained on the same rows (states and hindsight
+    goals, as in the CRL original, whose goals are future states too) to maximise f(s, pi(s, g), g).
+    Discrete actions: no actor, the policy is argmax_a f(s, a, g).
+
+    Collection follows the policy from the first step (argmax for Discrete, pi(s, g) for Box), plus
+    ``action_noise`` on Box actions if given (none by default; the paper names no exploration noise).
+
+    :param policy: ``"MultiInputPolicy"`` or a policy class.
+    :param env: a goal env (Dict observation with ``observation``, ``achieved_goal``, ``desired_goal``).
+    :param learning_rate: Adam learning rate of critic and actor (1e-3, the paper's appendix B value).
+    :param buffer_size: transitions kept, FIFO over whole episodes.
+    :param learning_starts: steps taken with uniformly random actions before the policy acts (0).
+    :param batch_size: rows of the logits matrix (and of the actor batch); at least 2.
+    :param train_freq: collect this many steps between updates.
+    :param gradient_steps: gradient steps per update; -1: one per env step collected.
+    :param action_noise: SB3 ``ActionNoise`` added to Box actions during collection.
+    :param policy_kwargs: e.g. ``net_arch`` ([400, 300]), ``activation_fn`` (SiLU), ``representation_dim`` (64).
+    :param torch_threads: torch threads for this process (1); None leaves torch's settings alone.
+    """
+
+    policy_classes: ClassVar = {spaces.Discrete: DiscreteContrastivePolicy, spaces.Box: ContinuousContrastivePolicy}
+    min_episodes_to_train: ClassVar[int] = 2  # negatives should come from other episodes
+
+    def __init__(
+        self,
+        policy: str | type[DiscreteContrastivePolicy | ContinuousContrastivePolicy],
+        env: GymEnv | str | None,
+        learning_rate: float | Schedule = 1e-3,
+        buffer_size: int = 1_000_000,
+        learning_starts: int = 0,
+        batch_size: int = 256,
+        train_freq: int | tuple[int, str] = 1,
+        gradient_steps: int = -1,
+        action_noise: ActionNoise | None = None,
+        replay_buffer_class: type[EpisodeReplayBuffer] | None = None,
+        replay_buffer_kwargs: dict[str, Any] | None = None,
+        policy_kwargs: dict[str, Any] | None = None,
+        stats_window_size: int = 100,
+        tensorboard_log: str | None = None,
+        verbose: int = 0,
+        seed: int | None = None,
+        device: th.device | str = "auto",
+        torch_threads: int | None = 1,
+        _init_setup_model: bool = True,
+    ):
+        if batch_size < 2:
+            raise ValueError(f"binary NCE needs other rows as negatives: batch_size must be at least 2, got {batch_size}")
+        super().__init__(
+            policy,
+            env,
+            learning_rate,
+            buffer_size=buffer_size,
+            learning_starts=learning_starts,
+            batch_size=batch_size,
+            gamma=0.99,  # unused: hindsight goals are uniform future states, not geometric ones
+            train_freq=train_freq,
+            gradient_steps=gradient_steps,
+            replay_buffer_class=replay_buffer_class,
+            replay_buffer_kwargs=replay_buffer_kwargs,
+            policy_kwargs=policy_kwargs,
+            stats_window_size=stats_window_size,
+            tensorboard_log=tensorboard_log,
+            verbose=verbose,
+            device=device,
+            seed=seed,
+            action_noise=action_noise,
+            torch_threads=torch_threads,
+        )
+        if _init_setup_model:
+            self._setup_model()
+
+    def train(self, gradient_steps: int, batch_size: int = 256) -> None:
+        if not self._ready_to_train():
+            return
+        self.policy.set_training_mode(True)
+        self._update_learning_rate(self._optimizers())
+        continuous = isinstance(self.action_space, spaces.Box)
+        critic_optimizer = self.policy.critic_optimizer if continuous else self.policy.optimizer
+        logs: dict[str, list[float]] = defaultdict(list)
+        for _ in range(gradient_steps):
+            tuples = self.replay_buffer.sample_hindsight(batch_size)
+            observations, actions, goals = (self._as_tensor(array) for array in tuples)
+            logits = self.policy.critic_logits(observations, actions, goals)
+            critic_loss = binary_nce_loss(logits)
+            _step(critic_loss, critic_optimizer)
+            logs["critic_loss"].append(critic_loss.item())
+            logs["logits_accuracy"].append(logits_accuracy(logits.detach()).item())
+            if continuous:
+                actor = actor_loss(self.policy.policy_action_logits(observations, goals))
+                _step(actor, self.policy.actor_optimizer)
+                logs["actor_loss"].append(actor.item())
+        self._n_updates += gradient_steps
+        self._record_means(logs)
+
+    def learn(
+        self: SelfContrastiveRL,
+        total_timesteps: int,
+        callback=None,
+        log_interval: int = 4,
+        tb_log_name: str = "ContrastiveRL",
+        reset_num_timesteps: bool = True,
+        progress_bar: bool = False,
+    ) -> SelfContrastiveRL:
+        return super().learn(total_timesteps, callback, log_interval, tb_log_name, reset_num_timesteps, progress_bar)

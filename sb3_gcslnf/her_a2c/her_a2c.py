@@ -1,0 +1,116 @@
+"""HER A2C: off-policy advantage actor-critic on relabelled and original goals (paper appendix A, eq. 15-16)."""
+
+from __future__ import annotations
+
+from typing import Any, ClassVar, TypeVar
+
+import numpy as np
+import torch as th
+from gymnasium import spaces
+from stable_baselines3.common.type_aliases import GymEnv, Schedule
+
+from sb3_gcslnf.common.episode_buffer import EpisodeReplayBuffer
+from sb3_gcslnf.common.td_algorithm import GoalTDAlgorithm
+from sb3_gcslnf.her_a2c.losses import a2c_actor_loss
+from sb3_gcslnf.her_a2c.policies import HerA2CPolicy
+
+SelfHerA2C = TypeVar("SelfHerA2C", bound="HerA2C")
+
+REWARD_TYPES = ("inverse_l2", "env")
+
+
+class HerA2C(GoalTDAlgorithm):
+    """Actor loss -log pi(a_t | s_t, g) * A (eq. 15), A = r + gamma V_target(s', g) - V(s, g) held fixed,
+    critic TD loss (eq. 16), on replayed transitions whose goal is a future achieved goal of the same
+    episode (a fraction ``relabel_fraction``, HER's "future" strategy) or the original desired goal.
+    Collection samples actions from the softmax policy; ``predict(deterministic=True)`` takes the argmax.
+
+    :param reward_type: ``"inverse_l2"`` (default, the paper's): r = 1 / (1 + ||ag(s_{t+1}) - g||_2), computed
+        by the algorithm from the goals, so any goal env works as it is; ``"env"``: the env's own
+        ``compute_reward`` (e.g. a ``sb3_gcslnf`` env made with ``reward_type="inverse_l2"`` gives the same).
+        The reward is that of the state reached by a_t, as in Gymnasium goal envs.
+    :param gamma: discount (0.99).
+    :param relabel_fraction: share of rows with a relabelled goal (0.8, as HER with 4 future goals per transition).
+    :param tau: Polyak coefficient of the target value network per gradient step (0.05; 1: the TD
+        target uses the current V, as eq. 16 is written).
+    :param learning_starts: steps collected before training (0: the softmax policy explores from the start).
+    Other parameters as in ``GCSLNF``.
+    """
+
+    policy_classes: ClassVar = {spaces.Discrete: HerA2CPolicy}
+    policy: HerA2CPolicy
+
+    def __init__(
+        self,
+        policy: str | type[HerA2CPolicy],
+        env: GymEnv | str | None,
+        learning_rate: float | Schedule = 1e-3,
+        buffer_size: int = 1_000_000,
+        learning_starts: int = 0,
+        batch_size: int = 256,
+        gamma: float = 0.99,
+        reward_type: str = "inverse_l2",
+        relabel_fraction: float = 0.8,
+        tau: float = 0.05,
+        train_freq: int | tuple[int, str] = 1,
+        gradient_steps: int = -1,
+        replay_buffer_class: type[EpisodeReplayBuffer] | None = None,
+        replay_buffer_kwargs: dict[str, Any] | None = None,
+        policy_kwargs: dict[str, Any] | None = None,
+        stats_window_size: int = 100,
+        tensorboard_log: str | None = None,
+        verbose: int = 0,
+        seed: int | None = None,
+        device: th.device | str = "auto",
+        torch_threads: int | None = 1,
+        _init_setup_model: bool = True,
+    ):
+        if reward_type not in REWARD_TYPES:
+            raise ValueError(f"reward_type must be one of {REWARD_TYPES}, got {reward_type!r}")
+        super().__init__(
+            policy,
+            env,
+            learning_rate,
+            buffer_size=buffer_size,
+            learning_starts=learning_starts,
+            batch_size=batch_size,
+            gamma=gamma,
+            train_freq=train_freq,
+            gradient_steps=gradient_steps,
+            replay_buffer_class=replay_buffer_class,
+            replay_buffer_kwargs=replay_buffer_kwargs,
+            policy_kwargs=policy_kwargs,
+            stats_window_size=stats_window_size,
+            tensorboard_log=tensorboard_log,
+            verbose=verbose,
+            device=device,
+            seed=seed,
+            tau=tau,
+            torch_threads=torch_threads,
+        )
+        self.reward_type = reward_type
+        self.relabel_fraction = relabel_fraction
+        if _init_setup_model:
+            self._setup_model()
+
+    def _rewards(self, next_achieved_goals: np.ndarray, goals: np.ndarray) -> np.ndarray:
+        if self.reward_type == "env":
+            return super()._rewards(next_achieved_goals, goals)
+        distance = np.linalg.norm(next_achieved_goals - goals, axis=-1)
+        return (1.0 / (1.0 + distance)).astype(np.float32)
+
+    def _actor_loss(
+        self, log_probs: th.Tensor, advantages: th.Tensor, batch: dict[str, th.Tensor]
+    ) -> tuple[th.Tensor, dict[str, float]]:
+        return a2c_actor_loss(log_probs, advantages), {}
+
+    def learn(
+        self: SelfHerA2C,
+        total_timesteps: int,
+        callback=None,
+        log_interval: int = 4,
+        tb_log_name: str = "HerA2C",
+        reset_num_timesteps: bool = True,
+        progress_bar: bool = False,
+    ) -> SelfHerA2C:
+        return super().learn(total_timesteps, callback, log_interval, tb_log_name, reset_num_timesteps, progress_bar)

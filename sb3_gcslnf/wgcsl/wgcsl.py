@@ -1,0 +1,127 @@
+"""Weighted GCSL (paper appendix A, eq. 17-19)."""
+
+from __future__ import annotations
+
+from typing import Any, ClassVar, TypeVar
+
+import torch as th
+from gymnasium import spaces
+from stable_baselines3.common.type_aliases import GymEnv, Schedule
+
+from sb3_gcslnf.common.episode_buffer import EpisodeReplayBuffer
+from sb3_gcslnf.common.stepped_training import random_warmup_steps
+from sb3_gcslnf.common.td_algorithm import GoalTDAlgorithm
+from sb3_gcslnf.wgcsl.losses import wgcsl_policy_loss, wgcsl_weights
+from sb3_gcslnf.wgcsl.policies import WGCSLPolicy
+
+SelfWGCSL = TypeVar("SelfWGCSL", bound="WGCSL")
+
+
+class WGCSL(GoalTDAlgorithm):
+    """GCSL whose imitation loss -w_t log pi(a_t | s_t, g) (eq. 17) is weighted by
+    w_t = gamma^(i-t) * clip(exp(A), 0, M) * eps(A) (eq. 18), eps(A) = 1 where A is at or above the
+    batch's ``percentile`` (rising linearly from 0 to ``max_percentile`` over ``learn``), else ``low_weight``.
+    A = r + gamma V_target(s', g) - V(s, g) with V learned by TD (eq. 19) and a Polyak-averaged target.
+
+    Goals are future achieved goals of the same episode (a fraction ``relabel_fraction``; the rest keep the
+    desired goal, with gamma^0); rewards come from the env's ``compute_reward`` (the env's ``reward_type``
+    decides; the paper's envs default to sparse), so training needs the env (also after ``load``).
+    The first ``random_episodes`` trajectories use random actions, then it acts by argmax (appendix A).
+
+    :param gamma: discount of the TD target and of the weight gamma^(i-t) (0.99).
+    :param clip_max: M, the upper clip of exp(A) (10).
+    :param max_percentile: the final advantage percentile of the threshold (80).
+    :param low_weight: eps(A) below the threshold (0.05).
+    :param relabel_fraction: share of rows with a relabelled goal (1.0).
+    :param tau: Polyak coefficient of the target value network per gradient step (0.05; 1: the TD
+        target uses the current V, as eq. 19 is written).
+    :param random_episodes, episode_length: as in ``GCSL``.
+    Other parameters as in ``GCSLNF``.
+    """
+
+    policy_classes: ClassVar = {spaces.Discrete: WGCSLPolicy}
+    policy: WGCSLPolicy
+
+    def __init__(
+        self,
+        policy: str | type[WGCSLPolicy],
+        env: GymEnv | str | None,
+        learning_rate: float | Schedule = 1e-3,
+        buffer_size: int = 1_000_000,
+        random_episodes: int = 200,
+        episode_length: int | None = None,
+        batch_size: int = 256,
+        gamma: float = 0.99,
+        clip_max: float = 10.0,
+        max_percentile: float = 80.0,
+        low_weight: float = 0.05,
+        relabel_fraction: float = 1.0,
+        tau: float = 0.05,
+        train_freq: int | tuple[int, str] = 1,
+        gradient_steps: int = -1,
+        replay_buffer_class: type[EpisodeReplayBuffer] | None = None,
+        replay_buffer_kwargs: dict[str, Any] | None = None,
+        policy_kwargs: dict[str, Any] | None = None,
+        stats_window_size: int = 100,
+        tensorboard_log: str | None = None,
+        verbose: int = 0,
+        seed: int | None = None,
+        device: th.device | str = "auto",
+        torch_threads: int | None = 1,
+        _init_setup_model: bool = True,
+    ):
+        super().__init__(
+            policy,
+            env,
+            learning_rate,
+            buffer_size=buffer_size,
+            learning_starts=0,
+            batch_size=batch_size,
+            gamma=gamma,
+            train_freq=train_freq,
+            gradient_steps=gradient_steps,
+            replay_buffer_class=replay_buffer_class,
+            replay_buffer_kwargs=replay_buffer_kwargs,
+            policy_kwargs=policy_kwargs,
+            stats_window_size=stats_window_size,
+            tensorboard_log=tensorboard_log,
+            verbose=verbose,
+            device=device,
+            seed=seed,
+            tau=tau,
+            torch_threads=torch_threads,
+        )
+        self.clip_max = clip_max
+        self.max_percentile = max_percentile
+        self.low_weight = low_weight
+        self.relabel_fraction = relabel_fraction
+        self.random_episodes = random_episodes
+        self.episode_length = episode_length
+        self.learning_starts = random_warmup_steps(self.env, random_episodes, episode_length)
+        if _init_setup_model:
+            self._setup_model()
+
+    @property
+    def advantage_percentile(self) -> float:
+        """The threshold's percentile now: 0 at the start of ``learn``, ``max_percentile`` at its end."""
+        return self.max_percentile * (1.0 - self._current_progress_remaining)
+
+    def _actor_loss(
+        self, log_probs: th.Tensor, advantages: th.Tensor, batch: dict[str, th.Tensor]
+    ) -> tuple[th.Tensor, dict[str, float]]:
+        percentile = self.advantage_percentile
+        offsets = batch["goal_offsets"]
+        weights = wgcsl_weights(advantages, offsets, self.gamma, percentile, self.clip_max, self.low_weight)
+        logs = {"advantage_percentile": percentile, "weight": weights.mean().item()}
+        return wgcsl_policy_loss(log_probs, weights), logs
+
+    def learn(
+        self: SelfWGCSL,
+        total_timesteps: int,
+        callback=None,
+        log_interval: int = 4,
+        tb_log_name: str = "WGCSL",
+        reset_num_timesteps: bool = True,
+        progress_bar: bool = False,
+    ) -> SelfWGCSL:
+        return super().learn(total_timesteps, callback, log_interval, tb_log_name, reset_num_timesteps, progress_bar)

@@ -1,0 +1,97 @@
+"""HER A2C: its actor loss and reward by hand, softmax sampling, SB3 conventions, and a learning check."""
+
+from __future__ import annotations
+
+import time
+
+import gymnasium as gym
+import numpy as np
+import pytest
+import torch as th
+
+from sb3_gcslnf import evaluate_final_distance
+from sb3_gcslnf.her_a2c import HerA2C, HerA2CPolicy
+from sb3_gcslnf.her_a2c.losses import a2c_actor_loss
+from tests.algorithm_checks import (
+    POINT_MASS,
+    SMALL,
+    action_scores,
+    assert_same_seed_same_parameters,
+    assert_save_load_round_trip,
+    last_logged_row,
+    observations,
+)
+from tests.goal_envs import ContinuousPointEnv
+
+
+def small_model(env=POINT_MASS, seed: int = 0, **kwargs) -> HerA2C:
+    return HerA2C("MultiInputPolicy", env, seed=seed, **{**SMALL, **kwargs})
+
+
+@pytest.fixture(scope="module")
+def trained() -> HerA2C:
+    return small_model().learn(200)
+
+
+def test_actor_loss_by_hand_and_the_advantage_gets_no_gradient():
+    log_probs = th.tensor([-0.5, -2.0, -0.1], requires_grad=True)
+    advantages = th.tensor([1.0, -0.5, 2.0], requires_grad=True)
+    loss = a2c_actor_loss(log_probs, advantages)
+    assert loss.item() == pytest.approx(-(-0.5 * 1.0 + -2.0 * -0.5 + -0.1 * 2.0) / 3)
+    loss.backward()
+    np.testing.assert_allclose(log_probs.grad.numpy(), [-1.0 / 3, 0.5 / 3, -2.0 / 3])
+    assert advantages.grad is None
+
+
+def test_inverse_l2_reward_by_hand_and_from_the_env():
+    achieved, goals = np.array([[0.0, 0.0], [1.0, 1.0]]), np.array([[3.0, 4.0], [1.0, 1.0]])
+    np.testing.assert_allclose(small_model()._rewards(achieved, goals), [1 / 6, 1.0], rtol=1e-6)
+    from_env = small_model(gym.make(POINT_MASS, reward_type="inverse_l2"), reward_type="env")
+    np.testing.assert_allclose(from_env._rewards(achieved, goals), [1 / 6, 1.0], rtol=1e-6)
+    with pytest.raises(ValueError, match="reward_type"):
+        small_model(reward_type="l2")
+
+
+def test_collection_samples_from_the_softmax_and_evaluation_is_greedy(trained):
+    assert isinstance(trained.policy, HerA2CPolicy) and trained.learning_starts == 0
+    obs = {key: np.repeat(value[:1], 400, axis=0) for key, value in observations().items()}
+    greedy = action_scores(trained, obs).argmax(axis=1)
+    np.testing.assert_array_equal(trained.predict(obs, deterministic=True)[0], greedy)
+    sampled = trained.predict(obs, deterministic=False)[0]
+    with th.no_grad():
+        probabilities = th.softmax(th.as_tensor(action_scores(trained, obs)[0]), 0).numpy()
+    frequencies = np.bincount(sampled, minlength=5) / len(sampled)
+    np.testing.assert_allclose(frequencies, probabilities, atol=0.08)
+    assert len(np.unique(trained.replay_buffer.actions[:200])) > 1
+
+
+def test_logger_records_both_losses(tmp_path):
+    row = last_logged_row(small_model(), 150, tmp_path)
+    assert row["train/actor_loss"] != 0 and row["train/value_loss"] > 0 and "train/advantage" in row
+
+
+@pytest.mark.parametrize("with_env", [True, False])
+def test_save_load_round_trip(trained, tmp_path, with_env):
+    loaded = assert_save_load_round_trip(trained, tmp_path / "model", with_env)
+    assert loaded.reward_type == "inverse_l2" and loaded.relabel_fraction == trained.relabel_fraction
+    if with_env:
+        loaded.learn(60)  # training goes on after load
+
+
+def test_same_seed_gives_identical_parameters():
+    # the sampled actions (torch's generator) and the samplers (numpy's) are both seeded
+    assert_same_seed_same_parameters(lambda seed: small_model(seed=seed), 150)
+
+
+def test_unsupported_action_space_is_refused():
+    with pytest.raises(ValueError, match="supports Discrete action spaces"):
+        small_model(ContinuousPointEnv())
+
+
+@pytest.mark.slow
+def test_her_a2c_learns_point_mass():
+    start = time.perf_counter()
+    model = HerA2C("MultiInputPolicy", POINT_MASS, seed=0).learn(8000)
+    distance = evaluate_final_distance(model, gym.make(POINT_MASS), n_episodes=50)["distance"].mean()
+    print(f"HER A2C point mass: final distance {distance:.3f} after {time.perf_counter() - start:.0f} s")
+    assert distance < 0.6  # a random policy ends about 1.05 away

@@ -1,0 +1,38 @@
+"""The initial-bias protocol (paper 5.1.2) makes a fresh policy prefer "right"."""
+
+import gymnasium as gym
+import numpy as np
+import pytest
+
+from sb3_gcslnf import GCSLNF
+from sb3_gcslnf.common.initial_bias import apply_initial_bias
+from sb3_gcslnf.envs.point_mass import RIGHT
+from sb3_gcslnf.her import make_her_dqn
+from tests.goal_envs import ContinuousPointEnv
+
+MAKERS = {
+    "GCSLNF": lambda env: GCSLNF("MultiInputPolicy", env, seed=0),
+    "HER DQN": lambda env: make_her_dqn(env, seed=0),
+}
+
+
+def greedy_action_counts(model, n: int = 500) -> np.ndarray:
+    space = model.observation_space
+    rng = np.random.default_rng(0)
+    obs = {key: rng.uniform(-1, 1, size=(n, 2)).astype(np.float32) for key in space.spaces}
+    return np.bincount(model.predict(obs, deterministic=True)[0], minlength=5)
+
+
+@pytest.mark.parametrize("name", MAKERS)
+def test_biased_policy_prefers_right_on_random_states_and_goals(name):
+    model = MAKERS[name](gym.make("sb3_gcslnf/PointMass-v0", reward_type="l2"))
+    before = greedy_action_counts(model)
+    apply_initial_bias(model)
+    after = greedy_action_counts(model)
+    assert after[RIGHT] >= 0.95 * after.sum()
+    assert before[RIGHT] < 0.95 * before.sum()  # a fresh policy has no such preference
+
+
+def test_bias_needs_discrete_actions():
+    with pytest.raises(ValueError, match="Discrete action spaces"):
+        apply_initial_bias(GCSLNF("MultiInputPolicy", ContinuousPointEnv(), policy_kwargs=dict(net_arch=[8])))
