@@ -4,7 +4,9 @@ import gymnasium as gym
 import numpy as np
 import pytest
 
-from sb3_gcslnf import GCSLNF
+import torch as th
+
+from sb3_gcslnf import GCSL, GCSLNF, WGCSL, ContrastiveRL, HerA2C
 from sb3_gcslnf.common.initial_bias import apply_initial_bias
 from sb3_gcslnf.envs.point_mass import RIGHT
 from sb3_gcslnf.her import make_her_dqn
@@ -12,6 +14,10 @@ from tests.goal_envs import ContinuousPointEnv
 
 MAKERS = {
     "GCSLNF": lambda env: GCSLNF("MultiInputPolicy", env, seed=0),
+    "GCSL": lambda env: GCSL("MultiInputPolicy", env, seed=0),
+    "WGCSL": lambda env: WGCSL("MultiInputPolicy", env, seed=0),
+    "HerA2C": lambda env: HerA2C("MultiInputPolicy", env, seed=0),
+    "ContrastiveRL": lambda env: ContrastiveRL("MultiInputPolicy", env, seed=0),
     "HER DQN": lambda env: make_her_dqn(env, seed=0),
 }
 
@@ -31,6 +37,13 @@ def test_biased_policy_prefers_right_on_random_states_and_goals(name):
     after = greedy_action_counts(model)
     assert after[RIGHT] >= 0.95 * after.sum()
     assert before[RIGHT] < 0.95 * before.sum()  # a fresh policy has no such preference
+
+
+def test_dqn_target_network_starts_from_the_biased_network():
+    model = make_her_dqn(gym.make("sb3_gcslnf/PointMass-v0", reward_type="l2"), seed=0)
+    apply_initial_bias(model)
+    for online, target in zip(model.policy.q_net.parameters(), model.policy.q_net_target.parameters(), strict=True):
+        th.testing.assert_close(online, target)
 
 
 def test_bias_needs_discrete_actions():

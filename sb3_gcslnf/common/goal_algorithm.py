@@ -2,7 +2,8 @@
 
 from __future__ import annotations
 
-from typing import Any, ClassVar
+from collections import defaultdict
+from typing import Any, ClassVar, TypeVar
 
 import numpy as np
 import torch as th
@@ -14,6 +15,8 @@ from stable_baselines3.common.type_aliases import GymEnv, Schedule
 from sb3_gcslnf.common.episode_buffer import EpisodeReplayBuffer
 from sb3_gcslnf.common.goal_env_checks import check_goal_env
 from sb3_gcslnf.common.policies import GoalConditionedPolicy
+
+SelfGoalAlgorithm = TypeVar("SelfGoalAlgorithm", bound="GoalConditionedAlgorithm")
 
 
 def configure_torch_for_small_networks(threads: int = 1) -> None:
@@ -28,7 +31,8 @@ class GoalConditionedAlgorithm(OffPolicyAlgorithm):
     """Checks the goal env, picks the policy for its action space and keeps episodes in an ``EpisodeReplayBuffer``.
 
     ``torch_threads`` (default 1; None leaves torch alone) applies ``configure_torch_for_small_networks``.
-    Subclasses set ``policy_classes`` (action space type -> policy class) and implement ``train``.
+    Subclasses set ``policy_classes`` (action space type -> policy class) and implement ``_gradient_step``:
+    ``train`` runs it ``gradient_steps`` times and logs the mean of each value it returns as ``train/<key>``.
     ``"MultiInputPolicy"`` resolves to the policy class for the env's action space.
     """
 
@@ -127,6 +131,19 @@ class GoalConditionedAlgorithm(OffPolicyAlgorithm):
             self.replay_buffer.discard_unfinished_episodes()
         return super()._setup_learn(total_timesteps, callback, reset_num_timesteps, tb_log_name, progress_bar)
 
+    def learn(
+        self: SelfGoalAlgorithm,
+        total_timesteps: int,
+        callback=None,
+        log_interval: int = 4,
+        tb_log_name: str | None = None,
+        reset_num_timesteps: bool = True,
+        progress_bar: bool = False,
+    ) -> SelfGoalAlgorithm:
+        """SB3's ``learn``; the TensorBoard run is named after the algorithm unless ``tb_log_name`` is given."""
+        tb_log_name = tb_log_name or type(self).__name__
+        return super().learn(total_timesteps, callback, log_interval, tb_log_name, reset_num_timesteps, progress_bar)
+
     def _optimizers(self) -> list[th.optim.Optimizer]:
         return [getattr(self.policy, name) for name in self.policy.optimizer_names]
 
@@ -135,6 +152,31 @@ class GoalConditionedAlgorithm(OffPolicyAlgorithm):
 
     def _ready_to_train(self) -> bool:
         return self.replay_buffer.n_finished_episodes >= self.min_episodes_to_train
+
+    def train(self, gradient_steps: int, batch_size: int = 256) -> None:
+        if not self._ready_to_train():
+            return
+        self.policy.set_training_mode(True)
+        self._update_learning_rate(self._optimizers())
+        logs: dict[str, list[float]] = defaultdict(list)
+        for _ in range(gradient_steps):
+            for key, value in self._gradient_step(batch_size).items():
+                logs[key].append(value)
+        self._n_updates += gradient_steps
+        self._record_means(logs)
+
+    def _gradient_step(self, batch_size: int) -> dict[str, float]:
+        """One update of every network from ``batch_size`` sampled rows; returns the values to log."""
+        raise NotImplementedError
+
+    @staticmethod
+    def _minimise(loss: th.Tensor, optimizers: list[th.optim.Optimizer]) -> None:
+        """One step of each of ``optimizers`` on ``loss``."""
+        for optimizer in optimizers:
+            optimizer.zero_grad(set_to_none=True)
+        loss.backward()
+        for optimizer in optimizers:
+            optimizer.step()
 
     def _as_tensor(self, array: np.ndarray) -> th.Tensor:
         return th.as_tensor(array, device=self.device)

@@ -52,4 +52,6 @@ def apply_initial_bias(
         optimizer.zero_grad()
         loss.backward()
         optimizer.step()
+    if hasattr(model.policy, "q_net_target"):  # SB3 DQN: its TD targets start from the same biased network
+        model.policy.q_net_target.load_state_dict(model.policy.q_net.state_dict())
     model.policy.set_training_mode(False)

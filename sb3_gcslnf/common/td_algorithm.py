@@ -8,7 +8,7 @@ import numpy as np
 import torch as th
 from stable_baselines3.common.utils import polyak_update
 
-from sb3_gcslnf.common.stepped_training import SteppedGoalAlgorithm
+from sb3_gcslnf.common.goal_algorithm import GoalConditionedAlgorithm
 from sb3_gcslnf.common.value_policies import DiscreteActorValuePolicy
 
 
@@ -22,7 +22,7 @@ def td_value_loss(values: th.Tensor, targets: th.Tensor) -> th.Tensor:
     return (targets - values).pow(2).mean()
 
 
-class GoalTDAlgorithm(SteppedGoalAlgorithm):
+class GoalTDAlgorithm(GoalConditionedAlgorithm):
     """Per gradient step: transitions with relabelled goals (``sample_goal_transitions``), rewards from
     ``_rewards``, TD targets from the target value network, the advantage A = target - V(s_t, g)
     (detached) for the subclass's ``_actor_loss``, the TD loss on V, then a Polyak update of the target.
@@ -59,7 +59,7 @@ class GoalTDAlgorithm(SteppedGoalAlgorithm):
         log_probs = self.policy.log_probabilities(batch["observations"], batch["goals"], batch["actions"])
         actor_loss, logs = self._actor_loss(log_probs, advantages, batch)
         value_loss = td_value_loss(values, targets)
-        self._minimise(actor_loss + value_loss)  # disjoint networks: the same as two separate updates
+        self._minimise(actor_loss + value_loss, self._optimizers())  # disjoint networks: the same as two separate updates
         polyak_update(self.policy.value_net.parameters(), self.policy.value_target.parameters(), self.tau)
         losses = {"actor_loss": actor_loss.item(), "value_loss": value_loss.item()}
         return {**losses, "advantage": advantages.mean().item(), **logs}

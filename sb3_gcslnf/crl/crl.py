@@ -2,8 +2,7 @@
 
 from __future__ import annotations
 
-from collections import defaultdict
-from typing import Any, ClassVar, TypeVar
+from typing import Any, ClassVar
 
 import torch as th
 from gymnasium import spaces
@@ -15,13 +14,6 @@ from sb3_gcslnf.common.goal_algorithm import GoalConditionedAlgorithm
 from sb3_gcslnf.crl.losses import actor_loss, binary_nce_loss, logits_accuracy
 from sb3_gcslnf.crl.policies import ContinuousContrastivePolicy, DiscreteContrastivePolicy
 
-SelfContrastiveRL = TypeVar("SelfContrastiveRL", bound="ContrastiveRL")
-
-
-def _step(loss: th.Tensor, optimizer: th.optim.Optimizer) -> None:
-    optimizer.zero_grad(set_to_none=True)
-    loss.backward()
-    optimizer.step()
 
 
 class ContrastiveRL(GoalConditionedAlgorithm):
@@ -101,36 +93,15 @@ class ContrastiveRL(GoalConditionedAlgorithm):
         if _init_setup_model:
             self._setup_model()
 
-    def train(self, gradient_steps: int, batch_size: int = 256) -> None:
-        if not self._ready_to_train():
-            return
-        self.policy.set_training_mode(True)
-        self._update_learning_rate(self._optimizers())
+    def _gradient_step(self, batch_size: int) -> dict[str, float]:
         continuous = isinstance(self.action_space, spaces.Box)
-        critic_optimizer = self.policy.critic_optimizer if continuous else self.policy.optimizer
-        logs: dict[str, list[float]] = defaultdict(list)
-        for _ in range(gradient_steps):
-            tuples = self.replay_buffer.sample_hindsight(batch_size)
-            observations, actions, goals = (self._as_tensor(array) for array in tuples)
-            logits = self.policy.critic_logits(observations, actions, goals)
-            critic_loss = binary_nce_loss(logits)
-            _step(critic_loss, critic_optimizer)
-            logs["critic_loss"].append(critic_loss.item())
-            logs["logits_accuracy"].append(logits_accuracy(logits.detach()).item())
-            if continuous:
-                actor = actor_loss(self.policy.policy_action_logits(observations, goals))
-                _step(actor, self.policy.actor_optimizer)
-                logs["actor_loss"].append(actor.item())
-        self._n_updates += gradient_steps
-        self._record_means(logs)
-
-    def learn(
-        self: SelfContrastiveRL,
-        total_timesteps: int,
-        callback=None,
-        log_interval: int = 4,
-        tb_log_name: str = "ContrastiveRL",
-        reset_num_timesteps: bool = True,
-        progress_bar: bool = False,
-    ) -> SelfContrastiveRL:
-        return super().learn(total_timesteps, callback, log_interval, tb_log_name, reset_num_timesteps, progress_bar)
+        observations, actions, goals = map(self._as_tensor, self.replay_buffer.sample_hindsight(batch_size))
+        logits = self.policy.critic_logits(observations, actions, goals)
+        critic_loss = binary_nce_loss(logits)
+        self._minimise(critic_loss, [self.policy.critic_optimizer if continuous else self.policy.optimizer])
+        logs = {"critic_loss": critic_loss.item(), "logits_accuracy": logits_accuracy(logits.detach()).item()}
+        if continuous:
+            actor = actor_loss(self.policy.policy_action_logits(observations, goals))
+            self._minimise(actor, [self.policy.actor_optimizer])
+            logs["actor_loss"] = actor.item()
+        return logs

@@ -2,7 +2,7 @@
 
 from __future__ import annotations
 
-from typing import Any, ClassVar, TypeVar
+from typing import Any, ClassVar
 
 import torch as th
 from gymnasium import spaces
@@ -10,14 +10,14 @@ from stable_baselines3.common.type_aliases import GymEnv, Schedule
 
 from sb3_gcslnf.common.episode_buffer import EpisodeReplayBuffer
 from sb3_gcslnf.common.policies import DiscreteGoalPolicy
-from sb3_gcslnf.common.stepped_training import SteppedGoalAlgorithm, random_warmup_steps
+from sb3_gcslnf.common.goal_algorithm import GoalConditionedAlgorithm
+from sb3_gcslnf.common.warmup import random_warmup_steps
 from sb3_gcslnf.gcsl.losses import gcsl_loss_continuous, gcsl_loss_discrete
 from sb3_gcslnf.gcsl.policies import GoalActorPolicy
 
-SelfGCSL = TypeVar("SelfGCSL", bound="GCSL")
 
 
-class GCSL(SteppedGoalAlgorithm):
+class GCSL(GoalConditionedAlgorithm):
     """GCSL imitates its own experience with hindsight goals: every tuple (s_t, a_t, g' = achieved goal at
     t + i), i > 0, is treated as a success. Discrete actions: cross entropy of softmax(logits);
     Box actions: mean squared error of a deterministic actor pi(s, g') towards a_t.
@@ -90,16 +90,5 @@ class GCSL(SteppedGoalAlgorithm):
             loss = gcsl_loss_discrete(self.policy.action_logits(observations, goals), actions)
         else:
             loss = gcsl_loss_continuous(self.policy.actor(self.policy.state_goal(observations, goals)), actions)
-        self._minimise(loss)
+        self._minimise(loss, self._optimizers())
         return {"loss": loss.item()}
-
-    def learn(
-        self: SelfGCSL,
-        total_timesteps: int,
-        callback=None,
-        log_interval: int = 4,
-        tb_log_name: str = "GCSL",
-        reset_num_timesteps: bool = True,
-        progress_bar: bool = False,
-    ) -> SelfGCSL:
-        return super().learn(total_timesteps, callback, log_interval, tb_log_name, reset_num_timesteps, progress_bar)

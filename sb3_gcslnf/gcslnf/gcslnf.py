@@ -2,8 +2,7 @@
 
 from __future__ import annotations
 
-from collections import defaultdict
-from typing import Any, ClassVar, TypeVar
+from typing import Any, ClassVar
 
 import numpy as np
 import torch as th
@@ -16,7 +15,6 @@ from sb3_gcslnf.common.goal_algorithm import GoalConditionedAlgorithm
 from sb3_gcslnf.common.policies import ContinuousGoalPolicy, DiscreteGoalPolicy
 from sb3_gcslnf.gcslnf.losses import actor_loss, loss_original, loss_plus_continuous, loss_plus_discrete
 
-SelfGCSLNF = TypeVar("SelfGCSLNF", bound="GCSLNF")
 
 
 class GCSLNF(GoalConditionedAlgorithm):
@@ -118,18 +116,10 @@ class GCSLNF(GoalConditionedAlgorithm):
         return super()._optimizers() + [self.distance.optimizer]
 
     # ------------------------------------------------------------------ training
-    def train(self, gradient_steps: int, batch_size: int = 256) -> None:
-        if not self._ready_to_train():
-            return
-        self.policy.set_training_mode(True)
-        self._update_learning_rate(self._optimizers())
-        step = self._discrete_step if isinstance(self.action_space, spaces.Discrete) else self._continuous_step
-        logs: dict[str, list[float]] = defaultdict(list)
-        for _ in range(gradient_steps):
-            for key, value in step(batch_size).items():
-                logs[key].append(value)
-        self._n_updates += gradient_steps
-        self._record_means(logs)
+    def _gradient_step(self, batch_size: int) -> dict[str, float]:
+        if isinstance(self.action_space, spaces.Discrete):
+            return self._discrete_step(batch_size)
+        return self._continuous_step(batch_size)
 
     def _sample(self, batch_size: int) -> dict[str, th.Tensor]:
         """``batch_size`` rows for the policy: hindsight tuples first, then original-goal tuples (half each)."""
@@ -153,13 +143,6 @@ class GCSLNF(GoalConditionedAlgorithm):
         desired_goals = batch["goals"][-n_original:]
         return self.distance.loss_and_proximity(pairs, batch["final_achieved_goals"], desired_goals)
 
-    def _step_optimizers(self, loss: th.Tensor, optimizers: list[th.optim.Optimizer]) -> None:
-        for optimizer in optimizers:
-            optimizer.zero_grad(set_to_none=True)
-        loss.backward()
-        for optimizer in optimizers:
-            optimizer.step()
-
     def _logs(self, plus: th.Tensor, original: th.Tensor, distance: th.Tensor) -> dict[str, float]:
         plus_value, original_value = plus.item(), original.item()
         return {
@@ -179,7 +162,7 @@ class GCSLNF(GoalConditionedAlgorithm):
         taken = logits[n_hindsight:].gather(1, actions[n_hindsight:, None]).squeeze(1)
         original = loss_original(taken, targets, batch["steps_to_end"], self.gamma)
         total = self.beta_plus * plus + self.beta_original * original + distance_loss
-        self._step_optimizers(total, [self.policy.optimizer, self.distance.optimizer])
+        self._minimise(total, [self.policy.optimizer, self.distance.optimizer])
         return self._logs(plus, original, distance_loss)
 
     def _continuous_step(self, batch_size: int) -> dict[str, float]:
@@ -196,10 +179,10 @@ class GCSLNF(GoalConditionedAlgorithm):
         plus = loss_plus_continuous(taken_hindsight, policy_hindsight, self.alpha)
         original = loss_original(taken_original, targets, batch["steps_to_end"], self.gamma)
         total = self.beta_plus * plus + self.beta_original * original + distance_loss
-        self._step_optimizers(total, [self.policy.critic_optimizer, self.distance.optimizer])
+        self._minimise(total, [self.policy.critic_optimizer, self.distance.optimizer])
 
         actor = actor_loss(self.policy.critic_logits(state_goal, policy_actions))
-        self._step_optimizers(actor, [self.policy.actor_optimizer])
+        self._minimise(actor, [self.policy.actor_optimizer])
         return {**self._logs(plus, original, distance_loss), "actor_loss": actor.item()}
 
     # ------------------------------------------------------------------ inspection
@@ -210,14 +193,3 @@ class GCSLNF(GoalConditionedAlgorithm):
             raise ValueError(f"x and x_prime must have the same shape, got {x.shape} and {x_prime.shape}")
         with th.no_grad():
             return self.distance.proximity(self._as_tensor(x), self._as_tensor(x_prime)).cpu().numpy()
-
-    def learn(
-        self: SelfGCSLNF,
-        total_timesteps: int,
-        callback=None,
-        log_interval: int = 4,
-        tb_log_name: str = "GCSLNF",
-        reset_num_timesteps: bool = True,
-        progress_bar: bool = False,
-    ) -> SelfGCSLNF:
-        return super().learn(total_timesteps, callback, log_interval, tb_log_name, reset_num_timesteps, progress_bar)

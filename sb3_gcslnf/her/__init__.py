@@ -8,6 +8,7 @@ from __future__ import annotations
 
 from typing import Any
 
+import gymnasium as gym
 import numpy as np
 import torch as th
 from stable_baselines3 import DDPG, DQN, HerReplayBuffer
@@ -53,11 +54,13 @@ def her_ddpg_kwargs(action_dim: int, episode_length: int = 50, noise_std: float 
     )
 
 
-def make_her_dqn(env: GymEnv, episode_length: int = 50, **overrides: Any) -> DQN:
+def make_her_dqn(env: GymEnv | str, episode_length: int = 50, **overrides: Any) -> DQN:
     return DQN("MultiInputPolicy", env, **{**her_dqn_kwargs(episode_length), **overrides})
 
 
-def make_her_ddpg(env: GymEnv, episode_length: int = 50, **overrides: Any) -> DDPG:
+def make_her_ddpg(env: GymEnv | str, episode_length: int = 50, **overrides: Any) -> DDPG:
+    if isinstance(env, str):
+        env = gym.make(env)
     action_dim = int(np.prod(env.action_space.shape))
     return DDPG("MultiInputPolicy", env, **{**her_ddpg_kwargs(action_dim, episode_length), **overrides})
 

@@ -2,7 +2,7 @@
 
 from __future__ import annotations
 
-from typing import Any, ClassVar, TypeVar
+from typing import Any, ClassVar
 
 import numpy as np
 import torch as th
@@ -14,7 +14,6 @@ from sb3_gcslnf.common.td_algorithm import GoalTDAlgorithm
 from sb3_gcslnf.her_a2c.losses import a2c_actor_loss
 from sb3_gcslnf.her_a2c.policies import HerA2CPolicy
 
-SelfHerA2C = TypeVar("SelfHerA2C", bound="HerA2C")
 
 REWARD_TYPES = ("inverse_l2", "env")
 
@@ -103,14 +102,3 @@ class HerA2C(GoalTDAlgorithm):
         self, log_probs: th.Tensor, advantages: th.Tensor, batch: dict[str, th.Tensor]
     ) -> tuple[th.Tensor, dict[str, float]]:
         return a2c_actor_loss(log_probs, advantages), {}
-
-    def learn(
-        self: SelfHerA2C,
-        total_timesteps: int,
-        callback=None,
-        log_interval: int = 4,
-        tb_log_name: str = "HerA2C",
-        reset_num_timesteps: bool = True,
-        progress_bar: bool = False,
-    ) -> SelfHerA2C:
-        return super().learn(total_timesteps, callback, log_interval, tb_log_name, reset_num_timesteps, progress_bar)

@@ -2,19 +2,18 @@
 
 from __future__ import annotations
 
-from typing import Any, ClassVar, TypeVar
+from typing import Any, ClassVar
 
 import torch as th
 from gymnasium import spaces
 from stable_baselines3.common.type_aliases import GymEnv, Schedule
 
 from sb3_gcslnf.common.episode_buffer import EpisodeReplayBuffer
-from sb3_gcslnf.common.stepped_training import random_warmup_steps
+from sb3_gcslnf.common.warmup import random_warmup_steps
 from sb3_gcslnf.common.td_algorithm import GoalTDAlgorithm
 from sb3_gcslnf.wgcsl.losses import wgcsl_policy_loss, wgcsl_weights
 from sb3_gcslnf.wgcsl.policies import WGCSLPolicy
 
-SelfWGCSL = TypeVar("SelfWGCSL", bound="WGCSL")
 
 
 class WGCSL(GoalTDAlgorithm):
@@ -114,14 +113,3 @@ class WGCSL(GoalTDAlgorithm):
         weights = wgcsl_weights(advantages, offsets, self.gamma, percentile, self.clip_max, self.low_weight)
         logs = {"advantage_percentile": percentile, "weight": weights.mean().item()}
         return wgcsl_policy_loss(log_probs, weights), logs
-
-    def learn(
-        self: SelfWGCSL,
-        total_timesteps: int,
-        callback=None,
-        log_interval: int = 4,
-        tb_log_name: str = "WGCSL",
-        reset_num_timesteps: bool = True,
-        progress_bar: bool = False,
-    ) -> SelfWGCSL:
-        return super().learn(total_timesteps, callback, log_interval, tb_log_name, reset_num_timesteps, progress_bar)

@@ -1,0 +1,117 @@
+"""Every discrete algorithm of the paper on point mass, side by side with the paper's Table 3 row.
+
+Each algorithm trains for the same env-step budget at one gradient step per env step,
+with its paper defaults, and is evaluated on 100 greedy episodes; the script prints and
+writes mean +- std over seeds of the final distance to the goal, the success rate and
+env steps per second (wall time of ``learn``; runs go in parallel, one core and one
+torch thread each).
+
+    python benchmarks/point_mass.py [--steps 30000] [--seeds 0 1 2] [--workers 2] [--algorithms GCSLNF HER_DQN ...]
+"""
+
+from __future__ import annotations
+
+import argparse
+import json
+import platform
+import time
+from multiprocessing import get_context
+from pathlib import Path
+
+import gymnasium as gym
+import numpy as np
+
+RESULTS = Path(__file__).parent / "results"
+ENV_ID = "sb3_gcslnf/PointMass-v0"
+# Table 3 of the paper, point mass row: final distance, mean over 5 seeds (quoted for comparison)
+PAPER_TABLE_3 = {"GCSLNF": 0.085, "GCSL": 0.187, "HER_DQN": 0.066, "HER_A2C": 0.158, "WGCSL": 0.127, "CGCRL": 0.065}
+
+
+def build(algorithm: str, seed: int):
+    import sb3_gcslnf as package
+
+    classes = {"GCSLNF": package.GCSLNF, "GCSL": package.GCSL, "HER_A2C": package.HerA2C,
+               "WGCSL": package.WGCSL, "CGCRL": package.ContrastiveRL}
+    if algorithm == "HER_DQN":
+        return package.make_her_dqn(gym.make(ENV_ID, reward_type="l2"), seed=seed)
+    return classes[algorithm]("MultiInputPolicy", gym.make(ENV_ID), seed=seed)
+
+
+def run(job: tuple[str, int, int]) -> dict:
+    algorithm, seed, steps = job
+    from sb3_gcslnf import evaluate_final_distance
+    from sb3_gcslnf.common.goal_algorithm import configure_torch_for_small_networks
+
+    configure_torch_for_small_networks(1)  # the same torch settings for SB3's DQN as for ours
+    model = build(algorithm, seed)
+    start = time.perf_counter()
+    model.learn(steps)
+    seconds = time.perf_counter() - start
+    final = evaluate_final_distance(model, gym.make(ENV_ID), n_episodes=100)
+    return {
+        "algorithm": algorithm,
+        "seed": seed,
+        "steps": steps,
+        "updates": int(model._n_updates),
+        "learn_seconds": seconds,
+        "steps_per_second": steps / seconds,
+        "final_distance": float(final["distance"].mean()),
+        "success_rate": float(final["is_success"].mean()),
+    }
+
+
+def versions() -> str:
+    import stable_baselines3
+    import torch
+
+    import sb3_gcslnf
+
+    return (
+        f"sb3_gcslnf {sb3_gcslnf.__version__}, torch {torch.__version__}, stable-baselines3 "
+        f"{stable_baselines3.__version__}, gymnasium {gym.__version__}, python {platform.python_version()}, "
+        f"{platform.machine()}"
+    )
+
+
+def report(runs: list[dict], args: argparse.Namespace) -> str:
+    lines = [
+        f"# Point mass, all discrete algorithms ({Path(__file__).name})",
+        "",
+        f"{args.steps} env steps, 1 gradient step per env step, seeds {args.seeds}, 100 greedy eval episodes, "
+        f"{args.workers} runs in parallel; {versions()}",
+        "",
+        "| algorithm | final distance (mean +- std over seeds) | paper Table 3 | success rate | env steps/s |",
+        "|---|---|---|---|---|",
+    ]
+    for algorithm in args.algorithms:
+        mine = [r for r in runs if r["algorithm"] == algorithm]
+        distance, speed, success = (np.array([r[key] for r in mine]) for key in
+                                    ("final_distance", "steps_per_second", "success_rate"))
+        lines.append(
+            f"| {algorithm} | {distance.mean():.3f} +- {distance.std():.3f} | {PAPER_TABLE_3[algorithm]:.3f} | "
+            f"{success.mean():.2f} | {speed.mean():.0f} +- {speed.std():.0f} |"
+        )
+    return "\n".join(lines) + "\n"
+
+
+def main() -> None:
+    parser = argparse.ArgumentParser(description=__doc__.splitlines()[0])
+    parser.add_argument("--steps", type=int, default=30_000)
+    parser.add_argument("--seeds", type=int, nargs="+", default=[0, 1, 2])
+    parser.add_argument("--workers", type=int, default=2, help="parallel runs (one torch thread each)")
+    parser.add_argument("--algorithms", nargs="+", default=list(PAPER_TABLE_3), choices=list(PAPER_TABLE_3))
+    parser.add_argument("--output", type=Path, default=RESULTS / "point_mass")
+    args = parser.parse_args()
+
+    jobs = [(algorithm, seed, args.steps) for seed in args.seeds for algorithm in args.algorithms]
+    with get_context("spawn").Pool(args.workers) as pool:
+        runs = pool.map(run, jobs, chunksize=1)
+    text = report(runs, args)
+    print(text)
+    args.output.parent.mkdir(parents=True, exist_ok=True)
+    args.output.with_suffix(".md").write_text(text)
+    args.output.with_suffix(".json").write_text(json.dumps({"versions": versions(), "runs": runs}, indent=2))
+
+
+if __name__ == "__main__":
+    main()
