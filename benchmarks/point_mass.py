@@ -104,8 +104,13 @@ def main() -> None:
     args = parser.parse_args()
 
     jobs = [(algorithm, seed, args.steps) for seed in args.seeds for algorithm in args.algorithms]
+    runs = []
     with get_context("spawn").Pool(args.workers) as pool:
-        runs = pool.map(run, jobs, chunksize=1)
+        for result in pool.imap_unordered(run, jobs):
+            runs.append(result)
+            print(f"[{len(runs)}/{len(jobs)}] {result['algorithm']} seed {result['seed']}: final distance "
+                  f"{result['final_distance']:.3f}, {result['steps_per_second']:.0f} steps/s", flush=True)
+    runs.sort(key=lambda r: (args.algorithms.index(r["algorithm"]), r["seed"]))
     text = report(runs, args)
     print(text)
     args.output.parent.mkdir(parents=True, exist_ok=True)

@@ -15,7 +15,6 @@ from sb3_gcslnf.crl.losses import actor_loss, binary_nce_loss, logits_accuracy
 from sb3_gcslnf.crl.policies import ContinuousContrastivePolicy, DiscreteContrastivePolicy
 
 
-
 class ContrastiveRL(GoalConditionedAlgorithm):
     """Contrastive GCRL: the critic f(s, a, g) = phi(s, a)^T psi(g) is trained by binary NCE (eq. 20) and the
     policy picks the action maximising f for the goal (eq. 21). No reward is used.

@@ -16,7 +16,6 @@ from sb3_gcslnf.gcsl.losses import gcsl_loss_continuous, gcsl_loss_discrete
 from sb3_gcslnf.gcsl.policies import GoalActorPolicy
 
 
-
 class GCSL(GoalConditionedAlgorithm):
     """GCSL imitates its own experience with hindsight goals: every tuple (s_t, a_t, g' = achieved goal at
     t + i), i > 0, is treated as a success. Discrete actions: cross entropy of softmax(logits);

@@ -16,7 +16,6 @@ from sb3_gcslnf.common.policies import ContinuousGoalPolicy, DiscreteGoalPolicy
 from sb3_gcslnf.gcslnf.losses import actor_loss, loss_original, loss_plus_continuous, loss_plus_discrete
 
 
-
 class GCSLNF(GoalConditionedAlgorithm):
     """GCSL-NF for Discrete (logistic Q heads) and Box (logistic critic + deterministic actor) actions.
 

@@ -15,7 +15,6 @@ from sb3_gcslnf.wgcsl.losses import wgcsl_policy_loss, wgcsl_weights
 from sb3_gcslnf.wgcsl.policies import WGCSLPolicy
 
 
-
 class WGCSL(GoalTDAlgorithm):
     """GCSL whose imitation loss -w_t log pi(a_t | s_t, g) (eq. 17) is weighted by
     w_t = gamma^(i-t) * clip(exp(A), 0, M) * eps(A) (eq. 18), eps(A) = 1 where A is at or above the
