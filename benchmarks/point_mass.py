@@ -6,7 +6,10 @@ writes mean +- std over seeds of the final distance to the goal, the success rat
 env steps per second (wall time of ``learn``; runs go in parallel, one core and one
 torch thread each).
 
-    python benchmarks/point_mass.py [--steps 30000] [--seeds 0 1 2] [--workers 2] [--algorithms GCSLNF HER_DQN ...]
+    python benchmarks/point_mass.py [--steps 30000] [--seeds 0 1 2] [--workers 2] [--algorithms gcslnf her_dqn ...]
+
+The algorithms are the point-mass row of ``sb3_gcslnf.experiments.tables.ROWS`` (the registry names of
+``sb3_gcslnf.ALGORITHMS``), with the paper's figures from the same place.
 """
 
 from __future__ import annotations
@@ -21,33 +24,22 @@ from pathlib import Path
 import gymnasium as gym
 import numpy as np
 
+from sb3_gcslnf import ALGORITHMS, configure_torch_for_small_networks, evaluate_final_distance
+from sb3_gcslnf.experiments.tables import ROWS
+
 RESULTS = Path(__file__).parent / "results"
-ENV_ID = "sb3_gcslnf/PointMass-v0"
-# Table 3 of the paper, point mass row: final distance, mean over 5 seeds (quoted for comparison)
-PAPER_TABLE_3 = {"GCSLNF": 0.085, "GCSL": 0.187, "HER_DQN": 0.066, "HER_A2C": 0.158, "WGCSL": 0.127, "CGCRL": 0.065}
-
-
-def build(algorithm: str, seed: int):
-    import sb3_gcslnf as package
-
-    classes = {"GCSLNF": package.GCSLNF, "GCSL": package.GCSL, "HER_A2C": package.HerA2C,
-               "WGCSL": package.WGCSL, "CGCRL": package.ContrastiveRL}
-    if algorithm == "HER_DQN":
-        return package.make_her_dqn(gym.make(ENV_ID, reward_type="l2"), seed=seed)
-    return classes[algorithm]("MultiInputPolicy", gym.make(ENV_ID), seed=seed)
+ROW = ROWS["point_mass"]
 
 
 def run(job: tuple[str, int, int]) -> dict:
     algorithm, seed, steps = job
-    from sb3_gcslnf import evaluate_final_distance
-    from sb3_gcslnf.common.goal_algorithm import configure_torch_for_small_networks
-
     configure_torch_for_small_networks(1)  # the same torch settings for SB3's DQN as for ours
-    model = build(algorithm, seed)
+    entry = ALGORITHMS[algorithm]
+    model = entry.make(gym.make(ROW.env_id, **entry.env_kwargs), seed=seed)
     start = time.perf_counter()
     model.learn(steps)
     seconds = time.perf_counter() - start
-    final = evaluate_final_distance(model, gym.make(ENV_ID), n_episodes=100)
+    final = evaluate_final_distance(model, gym.make(ROW.env_id), n_episodes=100)
     return {
         "algorithm": algorithm,
         "seed": seed,
@@ -80,16 +72,17 @@ def report(runs: list[dict], args: argparse.Namespace) -> str:
         f"{args.steps} env steps, 1 gradient step per env step, seeds {args.seeds}, 100 greedy eval episodes, "
         f"{args.workers} runs in parallel; {versions()}",
         "",
-        "| algorithm | final distance (mean +- std over seeds) | paper Table 3 | success rate | env steps/s |",
+        "| algorithm | final distance (mean +- std over seeds) | paper Table 3 (mean +- std, 5 seeds) | success rate | env steps/s |",
         "|---|---|---|---|---|",
     ]
     for algorithm in args.algorithms:
         mine = [r for r in runs if r["algorithm"] == algorithm]
         distance, speed, success = (np.array([r[key] for r in mine]) for key in
                                     ("final_distance", "steps_per_second", "success_rate"))
+        paper = ROW.paper["distance"][algorithm]
         lines.append(
-            f"| {algorithm} | {distance.mean():.3f} +- {distance.std():.3f} | {PAPER_TABLE_3[algorithm]:.3f} | "
-            f"{success.mean():.2f} | {speed.mean():.0f} +- {speed.std():.0f} |"
+            f"| {ALGORITHMS[algorithm].paper_name} | {distance.mean():.3f} +- {distance.std():.3f} | "
+            f"{paper.mean:.3f} +- {paper.std:.3f} | {success.mean():.2f} | {speed.mean():.0f} +- {speed.std():.0f} |"
         )
     return "\n".join(lines) + "\n"
 
@@ -99,7 +92,7 @@ def main() -> None:
     parser.add_argument("--steps", type=int, default=30_000)
     parser.add_argument("--seeds", type=int, nargs="+", default=[0, 1, 2])
     parser.add_argument("--workers", type=int, default=2, help="parallel runs (one torch thread each)")
-    parser.add_argument("--algorithms", nargs="+", default=list(PAPER_TABLE_3), choices=list(PAPER_TABLE_3))
+    parser.add_argument("--algorithms", nargs="+", default=list(ROW.algorithms), choices=list(ROW.algorithms))
     parser.add_argument("--output", type=Path, default=RESULTS / "point_mass")
     args = parser.parse_args()
 

@@ -18,7 +18,7 @@ import gymnasium as gym
 import numpy as np
 
 import sb3_gcslnf  # noqa: F401  (registers the envs)
-from sb3_gcslnf.envs import CORE_ENVIRONMENTS, ENVIRONMENTS
+from sb3_gcslnf.envs import ENVIRONMENTS
 
 os.environ.setdefault("MUJOCO_GL", "egl")  # headless rendering for the Fetch envs
 
@@ -57,16 +57,16 @@ def main() -> None:
     parser.add_argument("--seed", type=int, default=None, help="one reset seed for every env")
     args = parser.parse_args()
     args.out.mkdir(parents=True, exist_ok=True)
-    for env_id in ENVIRONMENTS:
+    for env_id, entry in ENVIRONMENTS.items():
         try:
             seed = args.seed if args.seed is not None else FIGURE_SEEDS.get(env_id, DEFAULT_SEED)
             image = render_env(env_id, seed)
         except ImportError as error:
-            if env_id in CORE_ENVIRONMENTS:
+            if entry.extra is None:
                 raise
             print(f"skipped {env_id}: {error}")
             continue
-        path = args.out / f"{env_id.split('/')[1].removesuffix('-v0')}.png"
+        path = args.out / f"{entry.name}.png"
         write_png(path, image)
         print(f"wrote {path}")
 

@@ -13,7 +13,7 @@ import time
 
 import gymnasium as gym
 
-from sb3_gcslnf import GCSLNF, evaluate_final_distance
+from sb3_gcslnf import GCSLNF, configure_torch_for_small_networks, evaluate_final_distance
 
 
 def main() -> None:
@@ -22,6 +22,7 @@ def main() -> None:
     parser.add_argument("--seed", type=int, default=0)
     args = parser.parse_args()
 
+    configure_torch_for_small_networks(1)  # one thread, denormals flushed: the fast settings for these networks
     model = GCSLNF("MultiInputPolicy", "sb3_gcslnf/PointMass-v0", seed=args.seed, verbose=0)
     start = time.perf_counter()
     model.learn(args.steps, progress_bar=True)

@@ -1,57 +1,72 @@
-"""Checks shared by the baselines' tests: SB3 conventions that every algorithm must keep."""
+"""Helpers shared by the algorithm tests: small models of every registered algorithm, test observations, logs."""
 
 from __future__ import annotations
 
+import copy
 import csv
-from collections.abc import Callable
 
 import gymnasium as gym
 import numpy as np
 import torch as th
+from gymnasium import spaces
 from stable_baselines3.common.base_class import BaseAlgorithm
 from stable_baselines3.common.logger import configure
 
+from sb3_gcslnf import ALGORITHMS
+from tests.goal_envs import ContinuousPointEnv
+
 POINT_MASS = "sb3_gcslnf/PointMass-v0"
 SMALL = dict(batch_size=32, policy_kwargs=dict(net_arch=[32, 32]))
+# What each algorithm needs beyond SMALL to train within a few hundred steps of a small test env.
+SMALL_EXTRA = {
+    "gcslnf": dict(distance_kwargs=dict(net_arch=[32, 32])),
+    "gcsl": dict(random_episodes=2),
+    "wgcsl": dict(random_episodes=2),
+    "crl": dict(policy_kwargs=dict(net_arch=[32, 32], representation_dim=8)),
+}
+CONTINUOUS_HORIZON = 20  # ContinuousPointEnv's; it has no TimeLimit spec
+# (algorithm, action space kind) for every registered algorithm and every kind it supports
+CASES = [
+    (name, kind)
+    for name, entry in ALGORITHMS.items()
+    for kind, space in (("discrete", spaces.Discrete), ("box", spaces.Box))
+    if space in entry.action_spaces
+]
+
+
+def make_env(name: str, kind: str) -> gym.Env:
+    """Point mass (Discrete) or a continuous point (Box, actions in [-2, 2]), with the reward the algorithm needs."""
+    if kind == "discrete":
+        return gym.make(POINT_MASS, **ALGORITHMS[name].env_kwargs)
+    return ContinuousPointEnv(horizon=CONTINUOUS_HORIZON, action_scale=2.0)
+
+
+def small_model(name: str, kind: str = "discrete", env=None, seed: int = 0, **kwargs) -> BaseAlgorithm:
+    """A registered algorithm with small networks and batches, on ``env`` (default: ``make_env``)."""
+    settings = copy.deepcopy({**SMALL, **SMALL_EXTRA.get(name, {}), **kwargs})  # SB3 edits policy_kwargs in place
+    if kind == "box" and name in ("gcsl", "her_ddpg"):
+        settings.setdefault("episode_length", CONTINUOUS_HORIZON)
+    return ALGORITHMS[name].make(make_env(name, kind) if env is None else env, seed=seed, **settings)
 
 
 def parameters(model: BaseAlgorithm) -> list[np.ndarray]:
-    return [p.detach().cpu().numpy().copy() for p in model.policy.state_dict().values()]
+    """Every tensor the model saves (networks, distance, target networks), as numpy arrays."""
+    arrays = []
+    for state_dict in model.get_parameters().values():
+        if "state" not in state_dict:  # a module's state dict; optimizer states are compared separately
+            arrays += [tensor.detach().cpu().numpy().copy() for tensor in state_dict.values()]
+    return arrays
 
 
-def observations(n: int = 16, seed: int = 1) -> dict[str, np.ndarray]:
+def observations(n: int = 16, seed: int = 1, dim: int = 2) -> dict[str, np.ndarray]:
     rng = np.random.default_rng(seed)
-    goals = rng.uniform(-1, 1, size=(2, n, 2)).astype(np.float32)
+    goals = rng.uniform(-1, 1, size=(2, n, dim)).astype(np.float32)
     return {"observation": goals[0], "achieved_goal": goals[0], "desired_goal": goals[1]}
 
 
 def action_scores(model: BaseAlgorithm, obs: dict[str, np.ndarray]) -> np.ndarray:
     with th.no_grad():
         return model.policy.action_scores({k: th.as_tensor(v) for k, v in obs.items()}).numpy()
-
-
-def assert_save_load_round_trip(model: BaseAlgorithm, path, with_env: bool, env_id: str = POINT_MASS) -> BaseAlgorithm:
-    """Parameters, optimizer states and greedy predictions survive save/load, with or without an env."""
-    model.save(path)
-    loaded = type(model).load(path, env=gym.make(env_id) if with_env else None)
-    for a, b in zip(parameters(model), parameters(loaded), strict=True):
-        np.testing.assert_array_equal(a, b)
-    for name in model.policy.optimizer_names:
-        saved, restored = (getattr(m.policy, name).state_dict()["state"] for m in (model, loaded))
-        assert saved.keys() == restored.keys() and len(saved) > 0
-        for key in saved:
-            th.testing.assert_close(saved[key]["exp_avg"], restored[key]["exp_avg"])
-    obs = observations()
-    np.testing.assert_array_equal(model.predict(obs, deterministic=True)[0], loaded.predict(obs, deterministic=True)[0])
-    assert loaded.learning_starts == model.learning_starts
-    return loaded
-
-
-def assert_same_seed_same_parameters(make: Callable[[int], BaseAlgorithm], steps: int) -> None:
-    first, second, other = make(3).learn(steps), make(3).learn(steps), make(4).learn(steps)
-    for a, b in zip(parameters(first), parameters(second), strict=True):
-        np.testing.assert_array_equal(a, b)
-    assert any(not np.array_equal(a, b) for a, b in zip(parameters(first), parameters(other)))
 
 
 def last_logged_row(model: BaseAlgorithm, steps: int, tmp_path) -> dict[str, float]:

@@ -1,7 +1,8 @@
 import pytest
-import torch
 
-torch.set_num_threads(1)
+from sb3_gcslnf import configure_torch_for_small_networks
+
+configure_torch_for_small_networks(1)  # as the examples and benchmarks do; models never set it themselves
 
 
 def pytest_addoption(parser):

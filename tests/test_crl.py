@@ -1,37 +1,19 @@
-"""ContrastiveRL (Contrastive GCRL, paper appendix A): losses by hand, the critic's factorisation, SB3 conventions."""
+"""ContrastiveRL (Contrastive GCRL, paper appendix A): losses by hand, the critic's factorisation, the actor
+(SB3 conventions: tests/test_conventions.py)."""
 
 from __future__ import annotations
 
-import csv
 import math
 
-import gymnasium as gym
 import numpy as np
 import pytest
 import torch as th
 from stable_baselines3.common.env_util import make_vec_env
-from stable_baselines3.common.logger import configure
 
 from sb3_gcslnf import evaluate_final_distance
 from sb3_gcslnf.crl import ContinuousContrastivePolicy, ContrastiveRL, DiscreteContrastivePolicy
 from sb3_gcslnf.crl.losses import actor_loss, binary_nce_loss, logits_accuracy
-from tests.goal_envs import ContinuousPointEnv
-
-POINT_MASS = "sb3_gcslnf/PointMass-v0"
-SMALL = dict(batch_size=32, policy_kwargs=dict(net_arch=[32, 32], representation_dim=8))
-
-
-def small_model(env=POINT_MASS, **kwargs) -> ContrastiveRL:
-    return ContrastiveRL("MultiInputPolicy", env, seed=kwargs.pop("seed", 0), **{**SMALL, **kwargs})
-
-
-def parameters(model: ContrastiveRL) -> list[np.ndarray]:
-    return [p.detach().cpu().numpy().copy() for p in model.policy.parameters()]
-
-
-def observations(n: int = 16, seed: int = 1) -> dict[str, np.ndarray]:
-    goals = np.random.default_rng(seed).uniform(-1, 1, size=(2, n, 2)).astype(np.float32)
-    return {"observation": goals[0], "achieved_goal": goals[0], "desired_goal": goals[1]}
+from tests.algorithm_checks import POINT_MASS, last_logged_row, observations, small_model
 
 
 def as_tensors(obs: dict[str, np.ndarray]) -> dict[str, th.Tensor]:
@@ -40,12 +22,12 @@ def as_tensors(obs: dict[str, np.ndarray]) -> dict[str, th.Tensor]:
 
 @pytest.fixture(scope="module")
 def discrete() -> ContrastiveRL:
-    return small_model().learn(250)
+    return small_model("crl").learn(250)
 
 
 @pytest.fixture(scope="module")
 def continuous() -> ContrastiveRL:
-    return small_model(ContinuousPointEnv(action_scale=2.0)).learn(150)
+    return small_model("crl", "box").learn(150)
 
 
 def softplus(x: float) -> float:
@@ -99,45 +81,20 @@ def test_continuous_actor_maximises_the_critic_and_stays_in_bounds(continuous):
 
 
 def test_logger_records_critic_and_actor_losses(tmp_path):
-    model = small_model(ContinuousPointEnv())
-    model.set_logger(configure(str(tmp_path), ["csv"]))
-    model.learn(100, log_interval=1)
-    with open(tmp_path / "progress.csv") as handle:
-        last = list(csv.DictReader(handle))[-1]
-    assert float(last["train/critic_loss"]) > 0
-    assert 0 <= float(last["train/logits_accuracy"]) <= 1
-    assert last["train/actor_loss"] != ""
+    row = last_logged_row(small_model("crl", "box"), 100, tmp_path)
+    assert row["train/critic_loss"] > 0
+    assert 0 <= row["train/logits_accuracy"] <= 1
+    assert "train/actor_loss" in row
 
 
-def test_same_seed_gives_identical_parameters():
-    first, second = small_model(seed=3).learn(150), small_model(seed=3).learn(150)
-    for a, b in zip(parameters(first), parameters(second)):
-        np.testing.assert_array_equal(a, b)
-    assert any(not np.array_equal(a, b) for a, b in zip(parameters(first), parameters(small_model(seed=4).learn(150))))
-
-
-@pytest.mark.parametrize("kind", ["discrete", "continuous"])
-@pytest.mark.parametrize("with_env", [True, False])
-def test_save_load_round_trip(request, tmp_path, kind, with_env):
-    model = request.getfixturevalue(kind)
-    model.save(tmp_path / "model")
-    env = (gym.make(POINT_MASS) if kind == "discrete" else ContinuousPointEnv(action_scale=2.0)) if with_env else None
-    loaded = ContrastiveRL.load(tmp_path / "model", env=env)
-    for a, b in zip(parameters(model), parameters(loaded)):
-        np.testing.assert_array_equal(a, b)
-    obs = observations()
-    np.testing.assert_array_equal(model.predict(obs, deterministic=True)[0], loaded.predict(obs, deterministic=True)[0])
-    assert loaded.policy.representation_dim == 8
-    for name in model.policy.optimizer_names:
-        saved, restored = (getattr(m.policy, name).state_dict()["state"] for m in (model, loaded))
-        assert saved.keys() == restored.keys() and len(saved) > 0
-        for key in saved:
-            th.testing.assert_close(saved[key]["exp_avg"], restored[key]["exp_avg"])
+def test_representation_size_survives_save_load(discrete, tmp_path):
+    discrete.save(tmp_path / "model")
+    assert ContrastiveRL.load(tmp_path / "model").policy.representation_dim == 8
 
 
 def test_batch_of_one_is_refused():
     with pytest.raises(ValueError, match="at least 2"):
-        small_model(batch_size=1)
+        small_model("crl", batch_size=1)
 
 
 @pytest.mark.slow

@@ -11,8 +11,9 @@ import pytest
 import torch as th
 
 from sb3_gcslnf import GCSLNF
-from sb3_gcslnf.common.simclr_distance import SimCLRTTDistance, nt_xent_loss
-from sb3_gcslnf.common.successor_distance import SuccessorDistance, successor_td_target
+from sb3_gcslnf.distances import DISTANCES as REGISTERED_DISTANCES
+from sb3_gcslnf.distances.simclr_tt import SimCLRTTDistance, nt_xent_loss
+from sb3_gcslnf.distances.successor import SuccessorBatch, SuccessorDistance, successor_td_target
 
 POINT_MASS = "sb3_gcslnf/PointMass-v0"
 DISTANCES = [SimCLRTTDistance, SuccessorDistance]
@@ -85,15 +86,15 @@ def test_successor_td_target_by_hand():
 def test_successor_loss_regresses_on_the_td_target_and_sets_the_quantile():
     distance = SuccessorDistance(2, lambda _: 1e-3, gamma=0.8, net_arch=[8])
     state, next_state, other = [0.1, 0.2], [0.15, 0.2], [-0.5, 0.7]
-    batch = {
-        "states": th.tensor([state, state]),
-        "next_states": th.tensor([next_state, next_state]),
-        "queries": th.tensor([state, other]),  # itself (indicator 1), another state (indicator 0)
-        "bootstrap": th.tensor([1.0, 1.0]),
-    }
+    batch = SuccessorBatch(
+        states=th.tensor([state, state]),
+        next_states=th.tensor([next_state, next_state]),
+        queries=th.tensor([state, other]),  # itself (indicator 1), another state (indicator 0)
+        bootstrap=th.tensor([1.0, 1.0]),
+    )
     with th.no_grad():
-        value = distance.occupancy(batch["states"], batch["queries"]).tolist()
-        next_value = distance.occupancy(batch["next_states"], batch["queries"]).tolist()  # target net = net at init
+        value = distance.occupancy(batch.states, batch.queries).tolist()
+        next_value = distance.occupancy(batch.next_states, batch.queries).tolist()  # target net = net at init
     expected = ((value[0] - (1 + 0.8 * next_value[0])) ** 2 + (value[1] - 0.8 * next_value[1]) ** 2) / 2
     assert distance.loss(batch).item() == pytest.approx(expected, rel=1e-5)
     assert distance.m_hat.item() == pytest.approx(max(np.quantile(value, 0.95), 1e-6), rel=1e-5)
@@ -102,12 +103,12 @@ def test_successor_loss_regresses_on_the_td_target_and_sets_the_quantile():
 def test_successor_batch_queries_the_state_itself_its_episode_and_the_buffer():
     trained = trained_model(SuccessorDistance)
     batch = trained.distance.sample(trained.replay_buffer, 30)
-    assert {key: tuple(value.shape) for key, value in batch.items()} == {
+    assert {key: tuple(value.shape) for key, value in batch._asdict().items()} == {
         "states": (30, 2), "next_states": (30, 2), "queries": (30, 2), "bootstrap": (30,)
     }
-    th.testing.assert_close(batch["queries"][:10], batch["states"][:10])
-    assert th.all(batch["bootstrap"] == 1)  # point-mass episodes end by time limit only
-    assert th.all((batch["next_states"] - batch["states"]).norm(dim=1) < 0.2)  # one step of 0.05 plus noise
+    th.testing.assert_close(batch.queries[:10], batch.states[:10])
+    assert th.all(batch.bootstrap == 1)  # point-mass episodes end by time limit only
+    assert th.all((batch.next_states - batch.states).norm(dim=1) < 0.2)  # one step of 0.05 plus noise
 
 
 def test_proximity_is_in_unit_interval_with_one_value_per_pair(trained):
@@ -148,6 +149,15 @@ def test_successor_target_network_follows_slowly_and_is_not_optimised():
     assert not th.equal(online, target)
     optimised = {id(p) for group in distance.optimizer.param_groups for p in group["params"] if p.requires_grad}
     assert optimised == {id(p) for p in distance.net.parameters()}
+
+
+def test_distances_are_named_in_the_registry():
+    model = small_model("successor")
+    assert isinstance(model.distance, SuccessorDistance) and REGISTERED_DISTANCES["successor"] is SuccessorDistance
+    with pytest.raises(ValueError, match="unknown distance 'euclid'; registered: learned, simclr_tt, successor"):
+        small_model("euclid")
+    with pytest.raises(ValueError, match="GoalDistance subclass"):
+        small_model(th.nn.Linear)
 
 
 def test_bad_arguments_are_refused():

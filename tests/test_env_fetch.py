@@ -23,7 +23,9 @@ def test_a_missing_robotics_package_names_the_extra(monkeypatch):
         make_fetch_reach()
 
 
-pytest.importorskip("gymnasium_robotics", reason="the Fetch envs need the `robotics` extra: pip install 'sb3-gcslnf[robotics]'")
+pytest.importorskip(
+    "gymnasium_robotics", reason="the Fetch envs need the `robotics` extra: pip install 'sb3-gcslnf[robotics]'"
+)
 
 
 @pytest.mark.parametrize("env_id, obs_dim", [("sb3_gcslnf/FetchReach-v0", 10), ("sb3_gcslnf/FetchPush-v0", 25)])
@@ -48,7 +50,7 @@ def test_fetch_steps_report_the_goal_distance_and_truncate_at_50(env_id, obs_dim
     compute_reward = env.get_wrapper_attr("compute_reward")
     batched = compute_reward(achieved, desired, None)
     assert batched.shape == (50,)
-    np.testing.assert_array_equal(batched, [compute_reward(a, d, None) for a, d in zip(achieved, desired)])
+    np.testing.assert_array_equal(batched, [compute_reward(a, d, None) for a, d in zip(achieved, desired, strict=True)])
 
 
 def test_fetch_seeded_resets_reproduce():

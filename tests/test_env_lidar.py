@@ -92,7 +92,7 @@ def test_reset_samples_free_poses_with_right_angle_headings_and_goal_scans():
     env = LidarNavEnv()
     headings = []
     for seed in range(200):
-        obs, info = env.reset(seed=seed)
+        obs, _ = env.reset(seed=seed)
         assert env.is_free(env.position) and env.is_free(env.goal_position)
         headings += [env.heading_index, env.goal_heading_index]
         np.testing.assert_array_equal(obs["desired_goal"], env.scan(env.goal_position, env.heading_of(env.goal_heading_index)))

@@ -34,7 +34,9 @@ def test_a_move_is_step_0_05_plus_gaussian_noise_0_01(env_class):
     np.testing.assert_allclose(displacements.std(axis=0), [0.01, 0.01], atol=0.001)
 
 
-@pytest.mark.parametrize("action, direction", [(UP, (0, 1)), (DOWN, (0, -1)), (LEFT, (-1, 0)), (RIGHT, (1, 0)), (STAY, (0, 0))])
+@pytest.mark.parametrize(
+    "action, direction", [(UP, (0, 1)), (DOWN, (0, -1)), (LEFT, (-1, 0)), (RIGHT, (1, 0)), (STAY, (0, 0))]
+)
 def test_the_five_moves_without_noise(action, direction):
     env = PointMassEnv(noise_std=0.0)
     env.reset(seed=0)

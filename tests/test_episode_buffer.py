@@ -9,6 +9,7 @@ from __future__ import annotations
 
 import numpy as np
 import pytest
+import torch as th
 from gymnasium import spaces
 from hypothesis import HealthCheck, given, settings
 from hypothesis import strategies as st
@@ -68,7 +69,13 @@ class TaggedFill:
         return {ep: length for ep, (first, length) in self.finished.items() if first >= oldest_kept}
 
 
-def _ids_and_steps(values: np.ndarray) -> tuple[np.ndarray, np.ndarray]:
+def as_numpy(samples):
+    """A sampler's typed batch of tensors as the same NamedTuple of numpy arrays."""
+    return type(samples)(*(field.numpy() for field in samples))
+
+
+def _ids_and_steps(values) -> tuple[np.ndarray, np.ndarray]:
+    values = np.asarray(values)
     return values[:, 0].astype(int), values[:, 1].astype(int)
 
 
@@ -109,7 +116,7 @@ def test_hindsight_goal_is_a_strictly_later_achieved_goal_of_the_same_episode(ca
         with pytest.raises(RuntimeError, match="no finished episode"):
             fill.buffer.sample_hindsight(8)
         return
-    batch = fill.buffer.sample_hindsight(64)
+    batch = as_numpy(fill.buffer.sample_hindsight(64))
     episode, step = _ids_and_steps(batch.observations)
     goal_episode, goal_state = _ids_and_steps(batch.goals)
     assert set(episode) <= set(sampleable)
@@ -125,7 +132,7 @@ def test_original_tuple_carries_its_episode_goal_final_state_and_remaining_steps
     fill, _, sampleable = _filled(case)
     if not sampleable:
         return
-    batch = fill.buffer.sample_original(64)
+    batch = as_numpy(fill.buffer.sample_original(64))
     episode, step = _ids_and_steps(batch.observations)
     lengths = np.array([sampleable[ep] for ep in episode])
     np.testing.assert_array_equal(batch.desired_goals, np.stack([episode, -np.ones_like(episode)], 1))
@@ -140,7 +147,7 @@ def test_distance_pairs_respect_the_threshold_and_episode_boundaries(case):
     fill, threshold, sampleable = _filled(case)
     if len(sampleable) < 2:
         return
-    pairs = fill.buffer.sample_distance_pairs(64, threshold)
+    pairs = as_numpy(fill.buffer.sample_distance_pairs(64, threshold))
     episode, anchor = _ids_and_steps(pairs.anchors)
     lengths = np.array([sampleable[ep] for ep in episode])
     assert set(episode) <= set(sampleable)
@@ -170,7 +177,7 @@ def test_triangle_kernel_puts_most_mass_on_the_anchor():
     fill = TaggedFill(EpisodeReplayBuffer(400, OBSERVATION_SPACE, ACTION_SPACE, device="cpu"), [[50]])
     fill.add(400)
     np.random.seed(0)
-    pairs = fill.buffer.sample_distance_pairs(20_000, threshold=5)
+    pairs = as_numpy(fill.buffer.sample_distance_pairs(20_000, threshold=5))
     _, anchor = _ids_and_steps(pairs.anchors)
     _, near = _ids_and_steps(pairs.near)
     inner = (anchor >= 5) & (anchor <= 45)  # no clipping at the episode's ends
@@ -198,6 +205,20 @@ def test_discarded_unfinished_episode_is_never_sampled():
     fill.add(6)
     episode, _ = _ids_and_steps(buffer.sample_original(500).observations)
     assert set(episode) == {0, 2}
+
+
+def test_samplers_return_typed_tensor_batches_on_the_buffer_device():
+    fill = TaggedFill(EpisodeReplayBuffer(100, OBSERVATION_SPACE, ACTION_SPACE, device="cpu"), [[6]])
+    fill.add(30)
+    hindsight, original = fill.buffer.sample_hindsight(4), fill.buffer.sample_original(3)
+    assert type(hindsight).__name__ == "HindsightSamples" and type(original).__name__ == "OriginalGoalSamples"
+    assert hindsight.goals.shape == (4, 2) and original.steps_to_end.shape == (3,)
+    assert all(isinstance(field, th.Tensor) and field.device.type == "cpu" for field in (*hindsight, *original))
+    transitions = fill.buffer.sample_state_transitions(5)
+    _, step = _ids_and_steps(transitions.states)
+    _, next_step = _ids_and_steps(transitions.next_states)
+    np.testing.assert_array_equal(next_step, step + 1)
+    assert fill.buffer.sample_states(7).shape == (7, 2)
 
 
 def test_nan_observation_is_refused_with_the_key_named():

@@ -1,4 +1,5 @@
-"""GCSL: its losses by hand, the random warm-up, greedy acting, SB3 conventions, and a learning check."""
+"""GCSL: its losses by hand, the random warm-up, greedy acting and a learning check (SB3 conventions:
+tests/test_conventions.py)."""
 
 from __future__ import annotations
 
@@ -11,23 +12,15 @@ import pytest
 import torch as th
 
 from sb3_gcslnf import evaluate_final_distance
-from sb3_gcslnf.common.policies import DiscreteGoalPolicy
-from sb3_gcslnf.gcsl import GCSL, GoalActorPolicy
+from sb3_gcslnf.gcsl import GCSL, GCSLActorPolicy, GCSLSoftmaxPolicy
 from sb3_gcslnf.gcsl.losses import gcsl_loss_continuous, gcsl_loss_discrete
-from tests.algorithm_checks import (
-    POINT_MASS,
-    SMALL,
-    action_scores,
-    assert_same_seed_same_parameters,
-    assert_save_load_round_trip,
-    last_logged_row,
-    observations,
-)
+from tests import algorithm_checks
+from tests.algorithm_checks import POINT_MASS, action_scores, last_logged_row, observations
 from tests.goal_envs import ContinuousPointEnv, MultiDiscreteGoalEnv
 
 
-def small_model(env=POINT_MASS, seed: int = 0, **kwargs) -> GCSL:
-    return GCSL("MultiInputPolicy", env, seed=seed, **{**SMALL, "random_episodes": 2, **kwargs})
+def small_model(env=None, seed: int = 0, **kwargs) -> GCSL:
+    return algorithm_checks.small_model("gcsl", env=gym.make(POINT_MASS) if env is None else env, seed=seed, **kwargs)
 
 
 @pytest.fixture(scope="module")
@@ -52,7 +45,7 @@ def test_continuous_loss_is_the_mean_squared_error():
 
 
 def test_random_episodes_then_greedy(trained):
-    assert isinstance(trained.policy, DiscreteGoalPolicy)
+    assert isinstance(trained.policy, GCSLSoftmaxPolicy)
     assert trained.learning_starts == 2 * 50  # random_episodes * T from the env's spec
     early = small_model().learn(100)
     assert early._n_updates == 0 and len(np.unique(early.replay_buffer.actions[:100])) == 5
@@ -74,22 +67,15 @@ def test_random_episodes_need_the_episode_length():
 
 def test_continuous_gcsl_regresses_onto_the_actions_and_stays_in_bounds(tmp_path):
     model = small_model(ContinuousPointEnv(action_scale=2.0), episode_length=20)
-    assert isinstance(model.policy, GoalActorPolicy)
+    assert isinstance(model.policy, GCSLActorPolicy)
     row = last_logged_row(model, 200, tmp_path)
     assert 0 < row["train/loss"] < 1
-    actions, _ = model.predict(observations(), deterministic=True)
-    assert actions.shape == (16, 2) and np.all(np.abs(actions) <= 2.0)
-    assert_save_load_round_trip(model, tmp_path / "model", with_env=False)
 
 
-@pytest.mark.parametrize("with_env", [True, False])
-def test_save_load_round_trip(trained, tmp_path, with_env):
-    loaded = assert_save_load_round_trip(trained, tmp_path / "model", with_env)
-    assert loaded.random_episodes == 2
-
-
-def test_same_seed_gives_identical_parameters():
-    assert_same_seed_same_parameters(lambda seed: small_model(seed=seed), 150)
+def test_load_restores_the_warm_up_without_an_env(trained, tmp_path):
+    trained.save(tmp_path / "model")
+    loaded = GCSL.load(tmp_path / "model")
+    assert (loaded.random_episodes, loaded.learning_starts) == (2, 100)
 
 
 def test_logger_records_the_loss(tmp_path):

@@ -14,9 +14,14 @@ from tests.test_episode_buffer import (
     TaggedFill,
     _filled,
     _ids_and_steps,
+    as_numpy,
     buffer_cases,
     property_settings,
 )
+
+
+def negative_l1(achieved: np.ndarray, goals: np.ndarray) -> np.ndarray:
+    return -np.abs(achieved - goals).sum(axis=1)
 
 
 @property_settings
@@ -25,9 +30,9 @@ def test_goal_transitions_follow_their_episode_and_relabel_only_with_future_goal
     fill, _, sampleable = _filled(case)
     if not sampleable:
         with pytest.raises(RuntimeError, match="no finished episode"):
-            fill.buffer.sample_goal_transitions(8, relabel_fraction)
+            fill.buffer.sample_goal_transitions(8, relabel_fraction, negative_l1)
         return
-    batch = fill.buffer.sample_goal_transitions(64, relabel_fraction)
+    batch = as_numpy(fill.buffer.sample_goal_transitions(64, relabel_fraction, negative_l1))
     episode, step = _ids_and_steps(batch.observations)
     lengths = np.array([sampleable[ep] for ep in episode])
     assert set(episode) <= set(sampleable)
@@ -35,6 +40,7 @@ def test_goal_transitions_follow_their_episode_and_relabel_only_with_future_goal
     np.testing.assert_array_equal(batch.next_observations, np.stack([episode, step + 1], 1))
     np.testing.assert_array_equal(batch.next_achieved_goals, np.stack([episode, step + 1], 1))
     np.testing.assert_array_equal(batch.terminated, step + 1 == lengths)  # TaggedFill's dones carry no time limit
+    np.testing.assert_allclose(batch.rewards, negative_l1(batch.next_achieved_goals, batch.goals))
 
     relabelled = batch.relabelled
     if relabel_fraction in (0.0, 1.0):
@@ -52,7 +58,7 @@ def test_relabel_fraction_and_future_goals_are_uniform():
     fill = TaggedFill(EpisodeReplayBuffer(400, OBSERVATION_SPACE, ACTION_SPACE, device="cpu"), [[10]])
     fill.add(400)
     np.random.seed(0)
-    batch = fill.buffer.sample_goal_transitions(20_000, 0.3)
+    batch = as_numpy(fill.buffer.sample_goal_transitions(20_000, 0.3, negative_l1))
     assert batch.relabelled.mean() == pytest.approx(0.3, abs=0.02)
     _, step = _ids_and_steps(batch.observations)
     first = batch.relabelled & (step == 0)  # i uniform over 1..10
@@ -66,5 +72,5 @@ def test_time_limit_is_not_a_termination():
     for t in range(4):
         done = np.array([t == 3])
         buffer.add(obs, obs, np.full((1, 1), t), np.zeros(1), done, [{"TimeLimit.truncated": bool(done[0])}])
-    batch = buffer.sample_goal_transitions(200, 1.0)
+    batch = as_numpy(buffer.sample_goal_transitions(200, 1.0, negative_l1))
     assert batch.actions.max() == 3 and not batch.terminated.any()

@@ -1,7 +1,9 @@
-"""HER A2C: its actor loss and reward by hand, softmax sampling, SB3 conventions, and a learning check."""
+"""HER A2C: its actor loss, entropy and reward by hand, softmax sampling and a learning check (SB3 conventions:
+tests/test_conventions.py)."""
 
 from __future__ import annotations
 
+import math
 import time
 
 import gymnasium as gym
@@ -11,21 +13,14 @@ import torch as th
 
 from sb3_gcslnf import evaluate_final_distance
 from sb3_gcslnf.her_a2c import HerA2C, HerA2CPolicy
-from sb3_gcslnf.her_a2c.losses import a2c_actor_loss
-from tests.algorithm_checks import (
-    POINT_MASS,
-    SMALL,
-    action_scores,
-    assert_same_seed_same_parameters,
-    assert_save_load_round_trip,
-    last_logged_row,
-    observations,
-)
+from sb3_gcslnf.her_a2c.losses import a2c_actor_loss, policy_entropy
+from tests import algorithm_checks
+from tests.algorithm_checks import POINT_MASS, action_scores, last_logged_row, observations
 from tests.goal_envs import ContinuousPointEnv
 
 
-def small_model(env=POINT_MASS, seed: int = 0, **kwargs) -> HerA2C:
-    return HerA2C("MultiInputPolicy", env, seed=seed, **{**SMALL, **kwargs})
+def small_model(env=None, seed: int = 0, **kwargs) -> HerA2C:
+    return algorithm_checks.small_model("her_a2c", env=gym.make(POINT_MASS) if env is None else env, seed=seed, **kwargs)
 
 
 @pytest.fixture(scope="module")
@@ -41,6 +36,20 @@ def test_actor_loss_by_hand_and_the_advantage_gets_no_gradient():
     loss.backward()
     np.testing.assert_allclose(log_probs.grad.numpy(), [-1.0 / 3, 0.5 / 3, -2.0 / 3])
     assert advantages.grad is None
+
+
+def test_entropy_by_hand():
+    probabilities = [[0.5, 0.25, 0.25], [1.0, 0.0, 0.0]]
+    expected = -(0.5 * math.log(0.5) + 2 * 0.25 * math.log(0.25)) / 2  # the second row is certain: entropy 0
+    log_pi = th.log(th.tensor(probabilities))
+    assert policy_entropy(log_pi.clamp(min=-1e9)).item() == pytest.approx(expected, rel=1e-6)
+
+
+def test_entropy_bonus_is_logged_and_changes_the_update(tmp_path):
+    row = last_logged_row(small_model(), 150, tmp_path)
+    assert 0 < row["train/entropy"] <= math.log(5) + 1e-6
+    plain, bonus = small_model().learn(150), small_model(ent_coef=0.5).learn(150)
+    assert not th.equal(plain.policy.logits_net[0].weight, bonus.policy.logits_net[0].weight)
 
 
 def test_inverse_l2_reward_by_hand_and_from_the_env():
@@ -70,17 +79,10 @@ def test_logger_records_both_losses(tmp_path):
     assert row["train/actor_loss"] != 0 and row["train/value_loss"] > 0 and "train/advantage" in row
 
 
-@pytest.mark.parametrize("with_env", [True, False])
-def test_save_load_round_trip(trained, tmp_path, with_env):
-    loaded = assert_save_load_round_trip(trained, tmp_path / "model", with_env)
-    assert loaded.reward_type == "inverse_l2" and loaded.relabel_fraction == trained.relabel_fraction
-    if with_env:
-        loaded.learn(60)  # training goes on after load
-
-
-def test_same_seed_gives_identical_parameters():
-    # the sampled actions (torch's generator) and the samplers (numpy's) are both seeded
-    assert_same_seed_same_parameters(lambda seed: small_model(seed=seed), 150)
+def test_load_keeps_the_reward_settings(trained, tmp_path):
+    trained.save(tmp_path / "model")
+    loaded = HerA2C.load(tmp_path / "model")
+    assert (loaded.reward_type, loaded.relabel_fraction, loaded.ent_coef) == ("inverse_l2", trained.relabel_fraction, 0.0)
 
 
 def test_unsupported_action_space_is_refused():

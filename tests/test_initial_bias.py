@@ -3,23 +3,15 @@
 import gymnasium as gym
 import numpy as np
 import pytest
-
 import torch as th
 
-from sb3_gcslnf import GCSL, GCSLNF, WGCSL, ContrastiveRL, HerA2C
-from sb3_gcslnf.common.initial_bias import apply_initial_bias
-from sb3_gcslnf.envs.point_mass import RIGHT
+from sb3_gcslnf import ALGORITHMS, ENVIRONMENTS, GCSLNF, apply_initial_bias
 from sb3_gcslnf.her import make_her_dqn
 from tests.goal_envs import ContinuousPointEnv
 
-MAKERS = {
-    "GCSLNF": lambda env: GCSLNF("MultiInputPolicy", env, seed=0),
-    "GCSL": lambda env: GCSL("MultiInputPolicy", env, seed=0),
-    "WGCSL": lambda env: WGCSL("MultiInputPolicy", env, seed=0),
-    "HerA2C": lambda env: HerA2C("MultiInputPolicy", env, seed=0),
-    "ContrastiveRL": lambda env: ContrastiveRL("MultiInputPolicy", env, seed=0),
-    "HER DQN": lambda env: make_her_dqn(env, seed=0),
-}
+POINT_MASS = "sb3_gcslnf/PointMass-v0"
+RIGHT = ENVIRONMENTS[POINT_MASS].initial_bias_action
+DISCRETE = [name for name, entry in ALGORITHMS.items() if entry.supports(gym.make(POINT_MASS).action_space)]
 
 
 def greedy_action_counts(model, n: int = 500) -> np.ndarray:
@@ -29,23 +21,27 @@ def greedy_action_counts(model, n: int = 500) -> np.ndarray:
     return np.bincount(model.predict(obs, deterministic=True)[0], minlength=5)
 
 
-@pytest.mark.parametrize("name", MAKERS)
+def test_the_point_mass_registry_names_right():
+    assert RIGHT == 3  # up, down, left, right, stay
+
+
+@pytest.mark.parametrize("name", DISCRETE)
 def test_biased_policy_prefers_right_on_random_states_and_goals(name):
-    model = MAKERS[name](gym.make("sb3_gcslnf/PointMass-v0", reward_type="l2"))
+    model = ALGORITHMS[name].make(gym.make(POINT_MASS, reward_type="l2"), seed=0)
     before = greedy_action_counts(model)
-    apply_initial_bias(model)
+    apply_initial_bias(model, RIGHT)
     after = greedy_action_counts(model)
     assert after[RIGHT] >= 0.95 * after.sum()
     assert before[RIGHT] < 0.95 * before.sum()  # a fresh policy has no such preference
 
 
 def test_dqn_target_network_starts_from_the_biased_network():
-    model = make_her_dqn(gym.make("sb3_gcslnf/PointMass-v0", reward_type="l2"), seed=0)
-    apply_initial_bias(model)
+    model = make_her_dqn(gym.make(POINT_MASS, reward_type="l2"), seed=0)
+    apply_initial_bias(model, RIGHT)
     for online, target in zip(model.policy.q_net.parameters(), model.policy.q_net_target.parameters(), strict=True):
         th.testing.assert_close(online, target)
 
 
 def test_bias_needs_discrete_actions():
     with pytest.raises(ValueError, match="Discrete action spaces"):
-        apply_initial_bias(GCSLNF("MultiInputPolicy", ContinuousPointEnv(), policy_kwargs=dict(net_arch=[8])))
+        apply_initial_bias(GCSLNF("MultiInputPolicy", ContinuousPointEnv(), policy_kwargs=dict(net_arch=[8])), 0)

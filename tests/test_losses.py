@@ -5,8 +5,8 @@ import math
 import pytest
 import torch as th
 
-from sb3_gcslnf.common.distance import contrastive_distance_loss
-from sb3_gcslnf.gcslnf.losses import actor_loss, loss_original, loss_plus_continuous, loss_plus_discrete
+from sb3_gcslnf.distances.learned import contrastive_distance_loss
+from sb3_gcslnf.gcslnf.losses import actor_loss, feedback_loss, loss_original, loss_plus
 
 
 def sigmoid(x: float) -> float:
@@ -26,14 +26,16 @@ def test_loss_plus_discrete_eq2():
     expected = sum(
         bce(sigmoid(row[a]), 1) + alpha * sum(bce(sigmoid(x), 0) for x in row) for row, a in zip(LOGITS, actions)
     ) / len(LOGITS)
-    got = loss_plus_discrete(th.tensor(LOGITS), th.tensor(actions), alpha)
-    assert got.item() == pytest.approx(expected, rel=1e-6)
+    logits = th.tensor(LOGITS)
+    taken = logits.gather(1, th.tensor(actions)[:, None]).squeeze(1)
+    assert loss_plus(taken, logits, alpha).item() == pytest.approx(expected, rel=1e-6)  # every action a negative
 
 
 def test_loss_plus_continuous_eq10():
     alpha, taken, policy = 0.2, [0.4, -1.2], [1.5, -0.2]
     expected = sum(bce(sigmoid(t), 1) + alpha * bce(sigmoid(p), 0) for t, p in zip(taken, policy)) / 2
-    assert loss_plus_continuous(th.tensor(taken), th.tensor(policy), alpha).item() == pytest.approx(expected, rel=1e-6)
+    got = loss_plus(th.tensor(taken), th.tensor(policy)[:, None], alpha)  # the actor's action, the one negative
+    assert got.item() == pytest.approx(expected, rel=1e-6)
 
 
 def test_loss_original_eq4():
@@ -41,6 +43,10 @@ def test_loss_original_eq4():
     expected = sum(gamma**r * bce(sigmoid(x), p) for x, p, r in zip(taken, targets, remaining)) / 3
     got = loss_original(th.tensor(taken), th.tensor(targets), th.tensor(remaining), gamma)
     assert got.item() == pytest.approx(expected, rel=1e-6)
+
+
+def test_feedback_loss_eq5():
+    assert feedback_loss(th.tensor(0.5), th.tensor(2.0), 1.0, 0.25).item() == pytest.approx(0.5 + 0.25 * 2.0)
 
 
 def test_contrastive_distance_loss_eq9_masks_missing_far_pairs():

@@ -1,4 +1,5 @@
-"""Weighted GCSL: its weights and losses by hand, the rising percentile, SB3 conventions, a learning check."""
+"""Weighted GCSL: its weights and losses by hand, the rising percentile and a learning check (SB3 conventions:
+tests/test_conventions.py)."""
 
 from __future__ import annotations
 
@@ -14,20 +15,13 @@ from sb3_gcslnf import evaluate_final_distance
 from sb3_gcslnf.common.td_algorithm import td_targets, td_value_loss
 from sb3_gcslnf.wgcsl import WGCSL, WGCSLPolicy
 from sb3_gcslnf.wgcsl.losses import wgcsl_policy_loss, wgcsl_weights
-from tests.algorithm_checks import (
-    POINT_MASS,
-    SMALL,
-    action_scores,
-    assert_same_seed_same_parameters,
-    assert_save_load_round_trip,
-    last_logged_row,
-    observations,
-)
+from tests import algorithm_checks
+from tests.algorithm_checks import POINT_MASS, action_scores, last_logged_row, observations
 from tests.goal_envs import ContinuousPointEnv
 
 
-def small_model(env=POINT_MASS, seed: int = 0, **kwargs) -> WGCSL:
-    return WGCSL("MultiInputPolicy", env, seed=seed, **{**SMALL, "random_episodes": 2, **kwargs})
+def small_model(env=None, seed: int = 0, **kwargs) -> WGCSL:
+    return algorithm_checks.small_model("wgcsl", env=gym.make(POINT_MASS) if env is None else env, seed=seed, **kwargs)
 
 
 @pytest.fixture(scope="module")
@@ -100,17 +94,12 @@ def test_acts_greedily_after_the_random_episodes(trained):
     np.testing.assert_array_equal(trained.predict(obs, deterministic=False)[0], action_scores(trained, obs).argmax(axis=1))
 
 
-@pytest.mark.parametrize("with_env", [True, False])
-def test_save_load_round_trip(trained, tmp_path, with_env):
-    loaded = assert_save_load_round_trip(trained, tmp_path / "model", with_env)
+def test_load_without_env_keeps_the_weights_and_asks_for_the_env_to_train(trained, tmp_path):
+    trained.save(tmp_path / "model")
+    loaded = WGCSL.load(tmp_path / "model")
     assert loaded.clip_max == trained.clip_max and loaded.max_percentile == trained.max_percentile
-    if not with_env:
-        with pytest.raises(RuntimeError, match="needs an env"):
-            loaded._rewards(np.zeros((2, 2)), np.zeros((2, 2)))
-
-
-def test_same_seed_gives_identical_parameters():
-    assert_same_seed_same_parameters(lambda seed: small_model(seed=seed), 150)
+    with pytest.raises(RuntimeError, match="needs an env"):
+        loaded._rewards(np.zeros((2, 2)), np.zeros((2, 2)))
 
 
 def test_unsupported_action_space_is_refused():

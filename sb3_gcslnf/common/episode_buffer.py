@@ -12,7 +12,8 @@ holds T transitions and T + 1 achieved goals.
 
 from __future__ import annotations
 
-from typing import Any, NamedTuple
+from collections.abc import Callable
+from typing import Any, NamedTuple, TypeVar
 
 import numpy as np
 import torch as th
@@ -20,6 +21,7 @@ from gymnasium import spaces
 from stable_baselines3.common.buffers import DictReplayBuffer
 
 GOAL_KEYS = ("observation", "achieved_goal", "desired_goal")
+Samples = TypeVar("Samples", bound=tuple)
 
 
 class EpisodeIndex(NamedTuple):
@@ -32,55 +34,69 @@ class EpisodeIndex(NamedTuple):
     step: np.ndarray
 
 
-class HindsightTuples(NamedTuple):
-    """(s_t, a_t, g' = achieved goal at t + i), i > 0 (paper eq. 1)."""
+class HindsightSamples(NamedTuple):
+    """(s_t, a_t, g' = achieved goal at t + i), i > 0 (paper eq. 1), as tensors: (batch, ...) each."""
 
-    observations: np.ndarray
-    actions: np.ndarray
-    goals: np.ndarray
+    observations: th.Tensor
+    actions: th.Tensor
+    goals: th.Tensor
 
 
-class OriginalTuples(NamedTuple):
-    """(s_t, a_t, s_T, g) with the original desired goal g (paper eq. 3)."""
+class OriginalGoalSamples(NamedTuple):
+    """(s_t, a_t, s_T, g) with the original desired goal g (paper eq. 3) and T - t, as tensors."""
 
-    observations: np.ndarray
-    actions: np.ndarray
-    desired_goals: np.ndarray
-    final_achieved_goals: np.ndarray
-    steps_to_end: np.ndarray  # T - t
+    observations: th.Tensor
+    actions: th.Tensor
+    desired_goals: th.Tensor
+    final_achieved_goals: th.Tensor
+    steps_to_end: th.Tensor  # T - t, (batch,)
 
 
 class DistancePairs(NamedTuple):
-    """Goal pairs for the learned distance: each anchor s_i with a D+ partner (eq. 6),
-    a same-episode partner more than n steps away (D-1, eq. 7) and a partner from
-    another episode (D-2, eq. 8). ``has_far_partner`` is False where the episode is
-    too short for a D-1 partner; those rows carry the anchor itself and must be masked.
+    """Goal pairs for a learned distance, as tensors: each anchor s_i with a D+ partner (eq. 6), a
+    same-episode partner more than n steps away (D-1, eq. 7) and a partner from another episode (D-2, eq. 8).
+    ``has_far_partner`` is False where the episode is too short for a D-1 partner; those rows carry the
+    anchor itself and must be masked.
     """
 
-    anchors: np.ndarray
-    near: np.ndarray
-    far: np.ndarray
-    other_episode: np.ndarray
-    has_far_partner: np.ndarray
+    anchors: th.Tensor
+    near: th.Tensor
+    far: th.Tensor
+    other_episode: th.Tensor
+    has_far_partner: th.Tensor
 
 
 class GoalTransitions(NamedTuple):
-    """TD transitions (s_t, a_t, s_{t+1}, g) for goal-conditioned value learning.
+    """TD transitions (s_t, a_t, r_t, s_{t+1}, g) for goal-conditioned value learning, as tensors.
 
     Relabelled rows take as goal the achieved goal of a state i, t < i <= T, of the same episode
     (``goal_offsets`` = i - t); the other rows keep the original desired goal (``goal_offsets`` = 0).
-    ``next_achieved_goals`` is the achieved goal of s_{t+1}, the input of ``compute_reward``;
+    ``next_achieved_goals`` is the achieved goal of s_{t+1}, the input of the reward function;
     ``terminated`` is True only where the env terminated (a time limit is not a termination).
     """
 
-    observations: np.ndarray
-    actions: np.ndarray
-    next_observations: np.ndarray
-    goals: np.ndarray
-    next_achieved_goals: np.ndarray
-    goal_offsets: np.ndarray
-    relabelled: np.ndarray
-    terminated: np.ndarray
+    observations: th.Tensor
+    actions: th.Tensor
+    next_observations: th.Tensor
+    goals: th.Tensor
+    next_achieved_goals: th.Tensor
+    rewards: th.Tensor
+    goal_offsets: th.Tensor
+    relabelled: th.Tensor
+    terminated: th.Tensor
+
+
+class StateTransitions(NamedTuple):
+    """Achieved goals of s_t and s_{t+1}, of a uniform state of the same episode, and whether the env
+    terminated at t + 1 (not by time limit), as tensors."""
+
+    states: th.Tensor
+    next_states: th.Tensor
+    same_episode_states: th.Tensor
+    terminated: th.Tensor
+
+
+RewardFunction = Callable[[np.ndarray, np.ndarray], np.ndarray]
 
 
 class EpisodeReplayBuffer(DictReplayBuffer):
@@ -211,19 +227,36 @@ class EpisodeReplayBuffer(DictReplayBuffer):
             self.actions[index.position, index.env],
         )
 
+    def _uniform_states(self, index: EpisodeIndex) -> np.ndarray:
+        """A state uniform over {0..T} of each sampled episode."""
+        return (np.random.rand(len(index.position)) * (index.length + 1)).astype(np.int64)
+
+    def _future_states(self, index: EpisodeIndex) -> np.ndarray:
+        """A state i uniform over {t+1..T} of each sampled transition's episode."""
+        return index.step + 1 + (np.random.rand(len(index.position)) * (index.length - index.step)).astype(np.int64)
+
+    def _terminated(self, index: EpisodeIndex) -> np.ndarray:
+        """Whether the env terminated after each sampled transition (a time limit is no termination)."""
+        return (self.dones[index.position, index.env] * (1 - self.timeouts[index.position, index.env])).astype(bool)
+
+    def _to_samples(self, samples_class: type[Samples], *arrays: np.ndarray) -> Samples:
+        """The typed batch, each numpy array converted to a tensor once (as SB3's ``to_torch``)."""
+        return samples_class(*(self.to_torch(array, copy=False) for array in arrays))
+
     # ------------------------------------------------------------------ samplers
-    def sample_hindsight(self, batch_size: int) -> HindsightTuples:
+    def sample_hindsight(self, batch_size: int) -> HindsightSamples:
         """Hindsight tuples of eq. 1: the goal is a strictly later achieved goal, i ~ U{1..T-t}."""
         index = self.sample_transitions(batch_size)
-        future_state = index.step + 1 + (np.random.rand(batch_size) * (index.length - index.step)).astype(np.int64)
+        future_state = self._future_states(index)
         observations, actions = self._observation_and_action(index)
-        return HindsightTuples(observations, actions, self.achieved_goals(index, future_state))
+        return self._to_samples(HindsightSamples, observations, actions, self.achieved_goals(index, future_state))
 
-    def sample_original(self, batch_size: int) -> OriginalTuples:
+    def sample_original(self, batch_size: int) -> OriginalGoalSamples:
         """Original-goal tuples of eq. 3 with the episode's final achieved goal and T - t."""
         index = self.sample_transitions(batch_size)
         observations, actions = self._observation_and_action(index)
-        return OriginalTuples(
+        return self._to_samples(
+            OriginalGoalSamples,
             observations,
             actions,
             self.observations["desired_goal"][index.position, index.env],
@@ -238,12 +271,12 @@ class EpisodeReplayBuffer(DictReplayBuffer):
         D-1: j uniform over {0..T} with |i - j| > n; D-2: a state of another episode.
         """
         index = self.sample_transitions(batch_size)
-        n_states = index.length + 1
-        anchor = (np.random.rand(batch_size) * n_states).astype(np.int64)
+        anchor = self._uniform_states(index)
         near = np.clip(np.rint(np.random.triangular(-threshold, 0.0, threshold, batch_size) + anchor), 0, index.length)
-        far, has_far = _far_states(anchor, n_states, threshold)
+        far, has_far = _far_states(anchor, index.length + 1, threshold)
         other = self._sample_other_episode_states(index)
-        return DistancePairs(
+        return self._to_samples(
+            DistancePairs,
             self.achieved_goals(index, anchor),
             self.achieved_goals(index, near.astype(np.int64)),
             self.achieved_goals(index, far),
@@ -266,28 +299,50 @@ class EpisodeReplayBuffer(DictReplayBuffer):
         else:
             raise RuntimeError("could not draw states of other episodes: one episode fills nearly all of the buffer")
         other = self._index_of(picks)
-        state = (np.random.rand(len(picks)) * (other.length + 1)).astype(np.int64)
-        return self.achieved_goals(other, state)
+        return self.achieved_goals(other, self._uniform_states(other))
 
-    def sample_goal_transitions(self, batch_size: int, relabel_fraction: float) -> GoalTransitions:
+    def sample_goal_transitions(
+        self, batch_size: int, relabel_fraction: float, reward_function: RewardFunction
+    ) -> GoalTransitions:
         """Transitions of finished episodes; each row is relabelled with probability ``relabel_fraction``
-        with a future achieved goal, state i ~ U{t+1..T} (HER's "future" strategy), else keeps its desired goal."""
+        with a future achieved goal, state i ~ U{t+1..T} (HER's "future" strategy), else keeps its desired goal.
+        ``reward_function(next achieved goals, goals)`` gives the rewards, one batched call on numpy arrays."""
         index = self.sample_transitions(batch_size)
         relabelled = np.random.rand(batch_size) < relabel_fraction
-        future_state = index.step + 1 + (np.random.rand(batch_size) * (index.length - index.step)).astype(np.int64)
+        future_state = self._future_states(index)
         observations, actions = self._observation_and_action(index)
         desired = self.observations["desired_goal"][index.position, index.env]
-        terminated = self.dones[index.position, index.env] * (1 - self.timeouts[index.position, index.env])
-        return GoalTransitions(
+        goals = np.where(relabelled[:, None], self.achieved_goals(index, future_state), desired)
+        next_achieved_goals = self.next_observations["achieved_goal"][index.position, index.env]
+        return self._to_samples(
+            GoalTransitions,
             observations,
             actions,
             self.next_observations["observation"][index.position, index.env],
-            np.where(relabelled[:, None], self.achieved_goals(index, future_state), desired),
-            self.next_observations["achieved_goal"][index.position, index.env],
+            goals,
+            next_achieved_goals,
+            np.asarray(reward_function(next_achieved_goals, goals), dtype=np.float32),
             np.where(relabelled, future_state - index.step, 0),
             relabelled,
-            terminated.astype(bool),
+            self._terminated(index),
         )
+
+    def sample_state_transitions(self, batch_size: int) -> StateTransitions:
+        """Achieved goals of (s_t, s_{t+1}) of uniform transitions, of a uniform state of the same episode,
+        and whether the env terminated at t + 1."""
+        index = self.sample_transitions(batch_size)
+        return self._to_samples(
+            StateTransitions,
+            self.achieved_goals(index, index.step),
+            self.achieved_goals(index, index.step + 1),
+            self.achieved_goals(index, self._uniform_states(index)),
+            self._terminated(index),
+        )
+
+    def sample_states(self, batch_size: int) -> th.Tensor:
+        """Achieved goals of states drawn as a uniform transition's episode, then a uniform state {0..T} of it."""
+        index = self.sample_transitions(batch_size)
+        return self.to_torch(self.achieved_goals(index, self._uniform_states(index)), copy=False)
 
 
 def _far_states(anchor: np.ndarray, n_states: np.ndarray, threshold: int) -> tuple[np.ndarray, np.ndarray]:

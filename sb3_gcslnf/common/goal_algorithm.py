@@ -10,33 +10,25 @@ import torch as th
 from gymnasium import spaces
 from stable_baselines3.common.off_policy_algorithm import OffPolicyAlgorithm
 from stable_baselines3.common.policies import BasePolicy
-from stable_baselines3.common.type_aliases import GymEnv, Schedule
+from stable_baselines3.common.type_aliases import GymEnv, MaybeCallback, Schedule
 
 from sb3_gcslnf.common.episode_buffer import EpisodeReplayBuffer
 from sb3_gcslnf.common.goal_env_checks import check_goal_env
-from sb3_gcslnf.common.policies import GoalConditionedPolicy
+from sb3_gcslnf.common.policies import ActionSpaceSelector, GoalConditionedPolicy
 
 SelfGoalAlgorithm = TypeVar("SelfGoalAlgorithm", bound="GoalConditionedAlgorithm")
-
-
-def configure_torch_for_small_networks(threads: int = 1) -> None:
-    """Process-wide torch settings that make [400, 300] MLP updates fast on a CPU: ``threads`` intra-op
-    threads (more do not help at this size) and denormal floats flushed to zero (saturated logistic
-    outputs otherwise make backward passes several times slower)."""
-    th.set_num_threads(threads)
-    th.set_flush_denormal(True)
 
 
 class GoalConditionedAlgorithm(OffPolicyAlgorithm):
     """Checks the goal env, picks the policy for its action space and keeps episodes in an ``EpisodeReplayBuffer``.
 
-    ``torch_threads`` (default 1; None leaves torch alone) applies ``configure_torch_for_small_networks``.
-    Subclasses set ``policy_classes`` (action space type -> policy class) and implement ``_gradient_step``:
-    ``train`` runs it ``gradient_steps`` times and logs the mean of each value it returns as ``train/<key>``.
-    ``"MultiInputPolicy"`` resolves to the policy class for the env's action space.
+    Subclasses set ``policy_aliases = {"MultiInputPolicy": <their ActionSpaceSelector>}``, whose ``policies``
+    also say which action spaces the algorithm supports, and implement ``_gradient_step``: ``train`` runs it
+    ``gradient_steps`` times and logs the mean of each value it returns as ``train/<key>``.
+    The parameters are SB3's ``OffPolicyAlgorithm``'s; each subclass documents those it takes.
     """
 
-    policy_classes: ClassVar[dict[type[spaces.Space], type[GoalConditionedPolicy]]] = {}
+    policy_aliases: ClassVar[dict[str, type[BasePolicy]]] = {}
     #: finished episodes the buffer must hold before the first gradient step
     min_episodes_to_train: ClassVar[int] = 1
 
@@ -64,9 +56,7 @@ class GoalConditionedAlgorithm(OffPolicyAlgorithm):
         seed: int | None,
         action_noise: Any = None,
         tau: float = 1.0,
-        torch_threads: int | None = 1,
     ):
-        self.torch_threads = torch_threads
         replay_buffer_class = replay_buffer_class or EpisodeReplayBuffer
         if not (isinstance(replay_buffer_class, type) and issubclass(replay_buffer_class, EpisodeReplayBuffer)):
             raise ValueError(f"replay_buffer_class must be an EpisodeReplayBuffer (sub)class, got {replay_buffer_class!r}")
@@ -94,35 +84,26 @@ class GoalConditionedAlgorithm(OffPolicyAlgorithm):
             sde_support=False,
         )
         if self.env is not None:
-            check_goal_env(self.env, self.policy_classes, type(self).__name__)
-        if isinstance(self.policy_class, str):
-            if self.env is None:
-                raise ValueError(f"{type(self).__name__} needs an env to choose the policy for {self.policy_class!r}")
-            self.policy_class = self._policy_class_for(self.action_space)
+            check_goal_env(self.env, self.supported_action_spaces(), type(self).__name__)
 
-    def _setup_model(self) -> None:
-        if self.torch_threads is not None:
-            configure_torch_for_small_networks(self.torch_threads)
-        super()._setup_model()
+    @classmethod
+    def supported_action_spaces(cls) -> tuple[type[spaces.Space], ...]:
+        """The action space types this algorithm has a policy for."""
+        selector = cls.policy_aliases["MultiInputPolicy"]
+        assert issubclass(selector, ActionSpaceSelector)
+        return tuple(selector.policies)
 
-    def _get_policy_from_name(self, policy_name: str) -> Any:
-        # Called before the env is known; the alias is resolved in __init__ once the action space is.
-        if policy_name != "MultiInputPolicy":
+    def _get_policy_from_name(self, policy_name: str) -> type[BasePolicy]:
+        if policy_name not in self.policy_aliases:
             raise ValueError(
                 f"{type(self).__name__} takes 'MultiInputPolicy' (goal envs have Dict observations) "
                 f"or a policy class; got {policy_name!r}"
             )
-        return policy_name
-
-    def _policy_class_for(self, action_space: spaces.Space) -> type[GoalConditionedPolicy]:
-        for space_type, policy_class in self.policy_classes.items():
-            if isinstance(action_space, space_type):
-                return policy_class
-        raise ValueError(f"{type(self).__name__} has no policy for {action_space}")
+        return self.policy_aliases[policy_name]
 
     def set_env(self, env: GymEnv, force_reset: bool = True) -> None:
         env = self._wrap_env(env, self.verbose)
-        check_goal_env(env, self.policy_classes, type(self).__name__)
+        check_goal_env(env, self.supported_action_spaces(), type(self).__name__)
         super().set_env(env, force_reset)
 
     def _setup_learn(self, total_timesteps, callback=None, reset_num_timesteps=True, tb_log_name="run", progress_bar=False):
@@ -134,7 +115,7 @@ class GoalConditionedAlgorithm(OffPolicyAlgorithm):
     def learn(
         self: SelfGoalAlgorithm,
         total_timesteps: int,
-        callback=None,
+        callback: MaybeCallback = None,
         log_interval: int = 4,
         tb_log_name: str | None = None,
         reset_num_timesteps: bool = True,
@@ -145,7 +126,8 @@ class GoalConditionedAlgorithm(OffPolicyAlgorithm):
         return super().learn(total_timesteps, callback, log_interval, tb_log_name, reset_num_timesteps, progress_bar)
 
     def _optimizers(self) -> list[th.optim.Optimizer]:
-        return [getattr(self.policy, name) for name in self.policy.optimizer_names]
+        """Every optimizer of the model (their learning rates follow the schedule)."""
+        return self.policy.optimizers
 
     def _get_torch_save_params(self) -> tuple[list[str], list[str]]:
         return ["policy"] + [f"policy.{name}" for name in self.policy.optimizer_names], []
@@ -168,18 +150,6 @@ class GoalConditionedAlgorithm(OffPolicyAlgorithm):
     def _gradient_step(self, batch_size: int) -> dict[str, float]:
         """One update of every network from ``batch_size`` sampled rows; returns the values to log."""
         raise NotImplementedError
-
-    @staticmethod
-    def _minimise(loss: th.Tensor, optimizers: list[th.optim.Optimizer]) -> None:
-        """One step of each of ``optimizers`` on ``loss``."""
-        for optimizer in optimizers:
-            optimizer.zero_grad(set_to_none=True)
-        loss.backward()
-        for optimizer in optimizers:
-            optimizer.step()
-
-    def _as_tensor(self, array: np.ndarray) -> th.Tensor:
-        return th.as_tensor(array, device=self.device)
 
     def _record_means(self, values: dict[str, list[float]]) -> None:
         self.logger.record("train/n_updates", self._n_updates, exclude="tensorboard")

@@ -1,7 +1,8 @@
 """The initial-bias protocol of paper section 5.1.2.
 
 Before training, the policy takes ``gradient_steps`` (10) gradient steps that push up
-the score of one action ("right" in the paper) on random states and goals, so that
+the score of one action ("right" in the paper: the env registry's ``initial_bias_action``,
+``PointMass``'s ``RIGHT``) on random states and goals, so that
 the fresh agent starts out preferring it. The same function serves every discrete
 algorithm of the package (their policies expose ``action_scores``) and SB3's DQN
 (its ``q_net``), so that all algorithms of the experiment start from the same kind of bias.
@@ -15,8 +16,6 @@ import torch.nn.functional as F
 from gymnasium import spaces
 from stable_baselines3.common.base_class import BaseAlgorithm
 
-from sb3_gcslnf.envs.point_mass import RIGHT
-
 
 def _action_scores(model: BaseAlgorithm, observation: dict[str, th.Tensor]) -> th.Tensor:
     policy = model.policy
@@ -29,14 +28,21 @@ def _action_scores(model: BaseAlgorithm, observation: dict[str, th.Tensor]) -> t
 
 def apply_initial_bias(
     model: BaseAlgorithm,
-    action: int = RIGHT,
+    action: int,
     gradient_steps: int = 10,
     batch_size: int = 256,
     learning_rate: float = 1e-3,
 ) -> None:
     """Take ``gradient_steps`` Adam steps of cross entropy towards ``action`` on states and goals drawn
     uniformly from the observation space. A separate optimizer is used, so every algorithm gets the same
-    update and its own optimizer state stays fresh."""
+    update and its own optimizer state stays fresh.
+
+    :param model: a fresh model with Discrete actions (any of this package's, or SB3's DQN).
+    :param action: the action to favour (the paper's "right": ``sb3_gcslnf.envs.point_mass.RIGHT``).
+    :param gradient_steps: number of steps (10).
+    :param batch_size: random (state, goal) rows per step.
+    :param learning_rate: Adam learning rate of the bias steps.
+    """
     if not isinstance(model.action_space, spaces.Discrete):
         raise ValueError(f"the initial bias applies to Discrete action spaces, got {model.action_space}")
     if not 0 <= action < model.action_space.n:

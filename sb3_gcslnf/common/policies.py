@@ -1,30 +1,18 @@
-"""Goal-conditioned policies: networks on concat(observation, goal) built from Dict observations."""
+"""Goal-conditioned policies: the base every policy of the package shares, the ``MultiInputPolicy`` selector
+and the softmax policy of the imitation baselines."""
 
 from __future__ import annotations
 
-from typing import Any
+from typing import Any, ClassVar
 
 import numpy as np
 import torch as th
 from gymnasium import spaces
 from stable_baselines3.common.policies import BasePolicy
-from stable_baselines3.common.torch_layers import create_mlp
-from stable_baselines3.common.type_aliases import Schedule
+from stable_baselines3.common.type_aliases import PyTorchObs, Schedule
 from torch import nn
 
-DEFAULT_NET_ARCH = [400, 300]  # paper appendix B
-
-
-def mlp(input_dim: int, output_dim: int, net_arch: list[int], activation_fn: type[nn.Module], squash: bool = False) -> nn.Sequential:
-    """Fully connected network, ``net_arch`` hidden layers (the paper's [400, 300] SiLU by default)."""
-    return nn.Sequential(*create_mlp(input_dim, output_dim, net_arch, activation_fn, squash_output=squash))
-
-
-def default_optimizer_kwargs(optimizer_class: type[th.optim.Optimizer], kwargs: dict[str, Any] | None) -> dict[str, Any]:
-    """Adam runs fused (the same update in one kernel, about 0.3 ms less per step on a CPU) unless told otherwise."""
-    if kwargs is None and optimizer_class is th.optim.Adam:
-        return {"fused": True}
-    return dict(kwargs or {})
+from sb3_gcslnf.common.torch_layers import DEFAULT_NET_ARCH, concat_state_goal, default_optimizer_kwargs, mlp
 
 
 def check_finite(observation: dict[str, Any]) -> None:
@@ -37,12 +25,18 @@ def check_finite(observation: dict[str, Any]) -> None:
 class GoalConditionedPolicy(BasePolicy):
     """Base of every policy in the package: holds the sizes and turns observations into (s, g) inputs.
 
-    :param net_arch: hidden layer sizes of each network.
-    :param activation_fn: activation after each hidden layer.
+    :param observation_space: the goal env's Dict space (``observation``, ``achieved_goal``, ``desired_goal``).
+    :param action_space: the env's action space.
+    :param lr_schedule: learning rate schedule of every optimizer (its value at progress 1 builds them).
+    :param net_arch: hidden layer sizes of each network (the paper's [400, 300]).
+    :param activation_fn: activation after each hidden layer (SiLU).
+    :param optimizer_class: optimizer of every network (Adam).
+    :param optimizer_kwargs: its keyword arguments (None: Adam runs fused).
+    :param squash_output: whether actions come out of a tanh (set by the Box policies).
     """
 
     #: attribute names of the optimizers this policy owns (saved and loaded with the model)
-    optimizer_names: tuple[str, ...] = ("optimizer",)
+    optimizer_names: ClassVar[tuple[str, ...]] = ("optimizer",)
 
     def __init__(
         self,
@@ -68,15 +62,23 @@ class GoalConditionedPolicy(BasePolicy):
         self.observation_dim = spaces.flatdim(observation_space["observation"])
         self.goal_dim = spaces.flatdim(observation_space["desired_goal"])
 
+    def _mlp(self, input_dim: int, output_dim: int, squash: bool = False) -> nn.Sequential:
+        return mlp(input_dim, output_dim, self.net_arch, self.activation_fn, squash=squash)
+
     def _make_optimizer(self, module: nn.Module, lr_schedule: Schedule) -> th.optim.Optimizer:
         return self.optimizer_class(module.parameters(), lr=lr_schedule(1), **self.optimizer_kwargs)
+
+    @property
+    def optimizers(self) -> list[th.optim.Optimizer]:
+        return [getattr(self, name) for name in self.optimizer_names]
 
     @staticmethod
     def state_goal(observation: th.Tensor, goal: th.Tensor) -> th.Tensor:
         """The networks' input: concat(s, g), each flattened per row."""
-        return th.cat([observation.flatten(1).float(), goal.flatten(1).float()], dim=1)
+        return concat_state_goal(observation, goal)
 
-    def _state_desired_goal(self, observation: dict[str, th.Tensor]) -> th.Tensor:
+    def _state_desired_goal(self, observation: PyTorchObs) -> th.Tensor:
+        assert isinstance(observation, dict)
         return self.state_goal(observation["observation"], observation["desired_goal"])
 
     def predict(self, observation, state=None, episode_start=None, deterministic: bool = False):
@@ -97,43 +99,42 @@ class GoalConditionedPolicy(BasePolicy):
         return data
 
 
-class DiscreteGoalPolicy(GoalConditionedPolicy):
-    """One logistic output per action, Q(a | s, g) = sigmoid(logit_a); acts greedily (argmax)."""
+class ActionSpaceSelector(BasePolicy):
+    """``MultiInputPolicy`` of an algorithm: building it builds the policy class of the env's action space.
+
+    Subclasses set ``policies`` (action space type -> policy class); an algorithm lists its subclass in
+    ``policy_aliases["MultiInputPolicy"]``, so the string works as in SB3 and ``load`` picks the same class.
+    """
+
+    policies: ClassVar[dict[type[spaces.Space], type[GoalConditionedPolicy]]] = {}
+
+    def __new__(cls, observation_space: spaces.Space, action_space: spaces.Space, *args, **kwargs):  # type: ignore[misc]
+        return cls.policy_class_for(action_space)(observation_space, action_space, *args, **kwargs)
+
+    @classmethod
+    def policy_class_for(cls, action_space: spaces.Space) -> type[GoalConditionedPolicy]:
+        for space_type, policy_class in cls.policies.items():
+            if isinstance(action_space, space_type):
+                return policy_class
+        raise ValueError(f"{cls.__qualname__} has no policy for {action_space}")
+
+
+class SoftmaxGoalPolicy(GoalConditionedPolicy):
+    """pi(a | s, g) = softmax(logits), the logits an MLP on concat(s, g) (``logits_net``); acts greedily (argmax)."""
 
     def __init__(self, observation_space: spaces.Dict, action_space: spaces.Discrete, lr_schedule: Schedule, **kwargs):
         super().__init__(observation_space, action_space, lr_schedule, **kwargs)
-        self.q_net = mlp(self.observation_dim + self.goal_dim, int(action_space.n), self.net_arch, self.activation_fn)
-        self.optimizer = self._make_optimizer(self.q_net, lr_schedule)
+        self.logits_net = self._mlp(self.observation_dim + self.goal_dim, int(action_space.n))
+        self.optimizer = self._make_optimizer(self.logits_net, lr_schedule)
 
     def action_logits(self, observation: th.Tensor, goal: th.Tensor) -> th.Tensor:
-        """Logits of all actions, shape (batch, n_actions)."""
-        return self.q_net(self.state_goal(observation, goal))
+        """Softmax logits of every action, shape (batch, n_actions)."""
+        return self.logits_net(self.state_goal(observation, goal))
 
-    def action_scores(self, observation: dict[str, th.Tensor]) -> th.Tensor:
-        """Per-action scores for the desired goal; the greedy action is their argmax."""
+    def action_scores(self, observation: PyTorchObs) -> th.Tensor:
+        """Per-action scores for the desired goal (the logits); the greedy action is their argmax."""
+        assert isinstance(observation, dict)
         return self.action_logits(observation["observation"], observation["desired_goal"])
 
-    def _predict(self, observation: dict[str, th.Tensor], deterministic: bool = True) -> th.Tensor:
+    def _predict(self, observation: PyTorchObs, deterministic: bool = True) -> th.Tensor:
         return self.action_scores(observation).argmax(dim=1)
-
-
-class ContinuousGoalPolicy(GoalConditionedPolicy):
-    """Deterministic actor pi(s, g) in [-1, 1] (tanh) and logistic critic Q(a, s, g) (paper section 5.4.1)."""
-
-    optimizer_names = ("actor_optimizer", "critic_optimizer")
-
-    def __init__(self, observation_space: spaces.Dict, action_space: spaces.Box, lr_schedule: Schedule, **kwargs):
-        super().__init__(observation_space, action_space, lr_schedule, squash_output=True, **kwargs)
-        action_dim = spaces.flatdim(action_space)
-        inputs = self.observation_dim + self.goal_dim
-        self.actor = mlp(inputs, action_dim, self.net_arch, self.activation_fn, squash=True)
-        self.critic = mlp(inputs + action_dim, 1, self.net_arch, self.activation_fn)
-        self.actor_optimizer = self._make_optimizer(self.actor, lr_schedule)
-        self.critic_optimizer = self._make_optimizer(self.critic, lr_schedule)
-
-    def critic_logits(self, state_goal: th.Tensor, action: th.Tensor) -> th.Tensor:
-        """Logit of Q(a, s, g), shape (batch,)."""
-        return self.critic(th.cat([state_goal, action.flatten(1).float()], dim=1)).squeeze(1)
-
-    def _predict(self, observation: dict[str, th.Tensor], deterministic: bool = True) -> th.Tensor:
-        return self.actor(self._state_desired_goal(observation))

@@ -2,23 +2,23 @@
 
 from __future__ import annotations
 
-from typing import Any
-
 import numpy as np
 import torch as th
 from stable_baselines3.common.utils import polyak_update
 
+from sb3_gcslnf.common.episode_buffer import GoalTransitions
 from sb3_gcslnf.common.goal_algorithm import GoalConditionedAlgorithm
-from sb3_gcslnf.common.value_policies import DiscreteActorValuePolicy
+from sb3_gcslnf.common.torch_layers import minimise
+from sb3_gcslnf.common.value_policies import ActorValuePolicy
 
 
 def td_targets(rewards: th.Tensor, next_values: th.Tensor, terminated: th.Tensor, gamma: float) -> th.Tensor:
-    # eq. 16 / 19: r_t + gamma * V(s_{t+1}, g), without bootstrapping from a terminal state
+    """Eq. 16 / 19: r_t + gamma * V(s_{t+1}, g), without bootstrapping from a terminal state; all shapes (B,)."""
     return rewards + gamma * (1.0 - terminated.float()) * next_values
 
 
 def td_value_loss(values: th.Tensor, targets: th.Tensor) -> th.Tensor:
-    # eq. 16 / 19: E[(r_t + gamma * V(s_{t+1}, g) - V(s_t, g))^2]
+    """Eq. 16 / 19: E[(r_t + gamma * V(s_{t+1}, g) - V(s_t, g))^2], from V(s_t, g) and the targets, shapes (B,)."""
     return (targets - values).pow(2).mean()
 
 
@@ -30,7 +30,7 @@ class GoalTDAlgorithm(GoalConditionedAlgorithm):
     Subclasses set ``relabel_fraction`` and ``tau`` and implement ``_actor_loss``.
     """
 
-    policy: DiscreteActorValuePolicy
+    policy: ActorValuePolicy
     relabel_fraction: float
     tau: float
 
@@ -43,29 +43,24 @@ class GoalTDAlgorithm(GoalConditionedAlgorithm):
         rewards = self.env.env_method("compute_reward", next_achieved_goals, goals, infos, indices=[0])[0]
         return np.asarray(rewards, dtype=np.float32)
 
-    def _sample_td_batch(self, batch_size: int) -> dict[str, th.Tensor]:
-        transitions = self.replay_buffer.sample_goal_transitions(batch_size, self.relabel_fraction)
-        arrays: dict[str, Any] = transitions._asdict()
-        arrays["rewards"] = self._rewards(transitions.next_achieved_goals, transitions.goals)
-        return {key: self._as_tensor(value) for key, value in arrays.items()}
-
     def _gradient_step(self, batch_size: int) -> dict[str, float]:
-        batch = self._sample_td_batch(batch_size)
-        values = self.policy.value(batch["observations"], batch["goals"])
+        batch = self.replay_buffer.sample_goal_transitions(batch_size, self.relabel_fraction, self._rewards)
+        values = self.policy.value(batch.observations, batch.goals)
         with th.no_grad():
-            next_values = self.policy.value(batch["next_observations"], batch["goals"], target=True)
-            targets = td_targets(batch["rewards"], next_values, batch["terminated"], self.gamma)
+            next_values = self.policy.value(batch.next_observations, batch.goals, target=True)
+            targets = td_targets(batch.rewards, next_values, batch.terminated, self.gamma)
         advantages = (targets - values).detach()
-        log_probs = self.policy.log_probabilities(batch["observations"], batch["goals"], batch["actions"])
-        actor_loss, logs = self._actor_loss(log_probs, advantages, batch)
+        log_pi = self.policy.log_policy(batch.observations, batch.goals)
+        actor_loss, logs = self._actor_loss(log_pi, advantages, batch)
         value_loss = td_value_loss(values, targets)
-        self._minimise(actor_loss + value_loss, self._optimizers())  # disjoint networks: the same as two separate updates
+        minimise(actor_loss + value_loss, self._optimizers())  # disjoint networks: the same as two separate updates
         polyak_update(self.policy.value_net.parameters(), self.policy.value_target.parameters(), self.tau)
         losses = {"actor_loss": actor_loss.item(), "value_loss": value_loss.item()}
         return {**losses, "advantage": advantages.mean().item(), **logs}
 
     def _actor_loss(
-        self, log_probs: th.Tensor, advantages: th.Tensor, batch: dict[str, th.Tensor]
+        self, log_pi: th.Tensor, advantages: th.Tensor, batch: GoalTransitions
     ) -> tuple[th.Tensor, dict[str, float]]:
-        """The policy's loss and extra values to log, from log pi(a_t | s_t, g) and the detached advantages."""
+        """The policy's loss and extra values to log, from log pi(. | s_t, g) of every action, shape
+        (B, n_actions), and the detached advantages, shape (B,)."""
         raise NotImplementedError

@@ -5,14 +5,14 @@ from __future__ import annotations
 from typing import Any, ClassVar
 
 import torch as th
-from gymnasium import spaces
 from stable_baselines3.common.noise import ActionNoise
 from stable_baselines3.common.type_aliases import GymEnv, Schedule
 
 from sb3_gcslnf.common.episode_buffer import EpisodeReplayBuffer
 from sb3_gcslnf.common.goal_algorithm import GoalConditionedAlgorithm
-from sb3_gcslnf.crl.losses import actor_loss, binary_nce_loss, logits_accuracy
-from sb3_gcslnf.crl.policies import ContinuousContrastivePolicy, DiscreteContrastivePolicy
+from sb3_gcslnf.common.torch_layers import minimise
+from sb3_gcslnf.crl.losses import binary_nce_loss, logits_accuracy
+from sb3_gcslnf.crl.policies import ContinuousContrastivePolicy, ContrastivePolicy, DiscreteContrastivePolicy, MultiInputPolicy
 
 
 class ContrastiveRL(GoalConditionedAlgorithm):
@@ -28,21 +28,31 @@ class ContrastiveRL(GoalConditionedAlgorithm):
     Collection follows the policy from the first step (argmax for Discrete, pi(s, g) for Box), plus
     ``action_noise`` on Box actions if given (none by default; the paper names no exploration noise).
 
-    :param policy: ``"MultiInputPolicy"`` or a policy class.
-    :param env: a goal env (Dict observation with ``observation``, ``achieved_goal``, ``desired_goal``).
-    :param learning_rate: Adam learning rate of critic and actor (1e-3, the paper's appendix B value).
+    :param policy: ``"MultiInputPolicy"`` or a policy class (``DiscreteContrastivePolicy``,
+        ``ContinuousContrastivePolicy``).
+    :param env: a goal env (Dict observation with ``observation``, ``achieved_goal``, ``desired_goal``), its
+        id, or None (only for ``load``).
+    :param learning_rate: Adam learning rate of critic and actor (1e-3, the paper's appendix B value), or a schedule.
     :param buffer_size: transitions kept, FIFO over whole episodes.
     :param learning_starts: steps taken with uniformly random actions before the policy acts (0).
     :param batch_size: rows of the logits matrix (and of the actor batch); at least 2.
-    :param train_freq: collect this many steps between updates.
+    :param train_freq: collect this many steps (or ``(n, "episode")``) between updates.
     :param gradient_steps: gradient steps per update; -1: one per env step collected.
     :param action_noise: SB3 ``ActionNoise`` added to Box actions during collection.
+    :param replay_buffer_class: an ``EpisodeReplayBuffer`` (sub)class (the default).
+    :param replay_buffer_kwargs: its keyword arguments.
     :param policy_kwargs: e.g. ``net_arch`` ([400, 300]), ``activation_fn`` (SiLU), ``representation_dim`` (64).
-    :param torch_threads: torch threads for this process (1); None leaves torch's settings alone.
+    :param stats_window_size: episodes in the rollout/ means of the logger.
+    :param tensorboard_log: TensorBoard log folder (None: no TensorBoard).
+    :param verbose: 0 silent, 1 info, 2 debug.
+    :param seed: seed of numpy, torch, the env and the action space.
+    :param device: torch device ("auto": CUDA when available).
+    :param _init_setup_model: build the networks now (False only inside ``load``).
     """
 
-    policy_classes: ClassVar = {spaces.Discrete: DiscreteContrastivePolicy, spaces.Box: ContinuousContrastivePolicy}
+    policy_aliases: ClassVar = {"MultiInputPolicy": MultiInputPolicy}
     min_episodes_to_train: ClassVar[int] = 2  # negatives should come from other episodes
+    policy: ContrastivePolicy
 
     def __init__(
         self,
@@ -63,7 +73,6 @@ class ContrastiveRL(GoalConditionedAlgorithm):
         verbose: int = 0,
         seed: int | None = None,
         device: th.device | str = "auto",
-        torch_threads: int | None = 1,
         _init_setup_model: bool = True,
     ):
         if batch_size < 2:
@@ -87,20 +96,14 @@ class ContrastiveRL(GoalConditionedAlgorithm):
             device=device,
             seed=seed,
             action_noise=action_noise,
-            torch_threads=torch_threads,
         )
         if _init_setup_model:
             self._setup_model()
 
     def _gradient_step(self, batch_size: int) -> dict[str, float]:
-        continuous = isinstance(self.action_space, spaces.Box)
-        observations, actions, goals = map(self._as_tensor, self.replay_buffer.sample_hindsight(batch_size))
-        logits = self.policy.critic_logits(observations, actions, goals)
+        hindsight = self.replay_buffer.sample_hindsight(batch_size)
+        logits = self.policy.critic_logits(hindsight.observations, hindsight.actions, hindsight.goals)
         critic_loss = binary_nce_loss(logits)
-        self._minimise(critic_loss, [self.policy.critic_optimizer if continuous else self.policy.optimizer])
+        minimise(critic_loss, [self.policy.critic_optimizer])
         logs = {"critic_loss": critic_loss.item(), "logits_accuracy": logits_accuracy(logits.detach()).item()}
-        if continuous:
-            actor = actor_loss(self.policy.policy_action_logits(observations, goals))
-            self._minimise(actor, [self.policy.actor_optimizer])
-            logs["actor_loss"] = actor.item()
-        return logs
+        return {**logs, **self.policy.actor_step(hindsight)}

@@ -11,17 +11,23 @@ def binary_nce_loss(logits: th.Tensor) -> th.Tensor:
     goal of row i's episode), the off-diagonal entries the negatives (other rows' goals).
 
     -[mean_i log sigma(f_ii) + mean_{i != j} log(1 - sigma(f_ij))]: positives and negatives weigh equally, as in
-    eq. 20, so the optimal critic is log p(g | s, a) / p(g)."""
+    eq. 20, so the optimal critic is log p(g | s, a) / p(g).
+
+    :param logits: f(s_i, a_i, g_j), shape (B, B), B >= 2.
+    """
     positives = logits.diagonal()
     negatives = logits[~th.eye(len(logits), dtype=th.bool, device=logits.device)]
     return F.softplus(-positives).mean() + F.softplus(negatives).mean()
 
 
 def logits_accuracy(logits: th.Tensor) -> th.Tensor:
-    """Fraction of rows whose own goal scores highest among the batch's goals."""
+    """Fraction of rows of the (B, B) logits whose own goal scores highest among the batch's goals."""
     return (logits.argmax(dim=1) == th.arange(len(logits), device=logits.device)).float().mean()
 
 
 def actor_loss(policy_action_logits: th.Tensor) -> th.Tensor:
-    # eq. 21: the actor maximises E[f(s, pi(s, g), g)]
+    """Eq. 21: the actor maximises E[f(s, pi(s, g), g)].
+
+    :param policy_action_logits: f(s, pi(s, g), g) per row, shape (B,).
+    """
     return -policy_action_logits.mean()

@@ -2,12 +2,17 @@
 
 from __future__ import annotations
 
+from typing import ClassVar
+
 import torch as th
 from gymnasium import spaces
-from stable_baselines3.common.type_aliases import Schedule
+from stable_baselines3.common.type_aliases import PyTorchObs, Schedule
 from torch import nn
 
-from sb3_gcslnf.common.policies import GoalConditionedPolicy, mlp
+from sb3_gcslnf.common.episode_buffer import HindsightSamples
+from sb3_gcslnf.common.policies import ActionSpaceSelector, GoalConditionedPolicy
+from sb3_gcslnf.common.torch_layers import mlp, minimise
+from sb3_gcslnf.crl.losses import actor_loss
 
 
 class ContrastiveCritic(nn.Module):
@@ -35,12 +40,17 @@ class ContrastiveCritic(nn.Module):
 
 
 class ContrastivePolicy(GoalConditionedPolicy):
-    """Base of both variants: ``critic_logits`` gives the (B, B) matrix f(s_i, a_i, g_j) of eq. 20.
+    """Base of both variants: ``critic_logits`` gives the (B, B) matrix f(s_i, a_i, g_j) of eq. 20, trained with
+    ``critic_optimizer``; the Box variant adds an actor.
 
+    :param observation_space, action_space, lr_schedule: as in ``GoalConditionedPolicy``.
     :param representation_dim: size of phi(s, a) and psi(g) (64).
     :param n_heads: phi's outputs per input row (set by the subclass: one per action, or one).
     :param state_action_dim: size of phi's input (set by the subclass; default: the observation's).
+    :param kwargs: ``net_arch``, ``activation_fn``, ``optimizer_class``, ``optimizer_kwargs``.
     """
+
+    optimizer_names: ClassVar[tuple[str, ...]] = ("critic_optimizer",)
 
     def __init__(
         self,
@@ -58,13 +68,19 @@ class ContrastivePolicy(GoalConditionedPolicy):
             state_action_dim or self.observation_dim, self.goal_dim, representation_dim, n_heads,
             self.net_arch, self.activation_fn,
         )
+        self.critic_optimizer = self._make_optimizer(self.critic, lr_schedule)
 
     def state_action_representation(self, observation: th.Tensor, action: th.Tensor) -> th.Tensor:
         """phi(s, a), shape (batch, representation_dim)."""
         raise NotImplementedError
 
     def critic_logits(self, observation: th.Tensor, action: th.Tensor, goal: th.Tensor) -> th.Tensor:
+        """f(s_i, a_i, g_j) for every pair of rows i, j, shape (B, B)."""
         return self.state_action_representation(observation, action) @ self.critic.goal(goal).T
+
+    def actor_step(self, hindsight: HindsightSamples) -> dict[str, float]:
+        """After the critic's update: one update of the actor, if the policy has one (Box); returns the values to log."""
+        return {}
 
     def _get_constructor_parameters(self):
         return {**super()._get_constructor_parameters(), "representation_dim": self.representation_dim}
@@ -75,25 +91,25 @@ class DiscreteContrastivePolicy(ContrastivePolicy):
 
     def __init__(self, observation_space: spaces.Dict, action_space: spaces.Discrete, lr_schedule: Schedule, **kwargs):
         super().__init__(observation_space, action_space, lr_schedule, n_heads=int(action_space.n), **kwargs)
-        self.optimizer = self._make_optimizer(self.critic, lr_schedule)
 
     def state_action_representation(self, observation: th.Tensor, action: th.Tensor) -> th.Tensor:
         heads = self.critic.state_action(observation.flatten(1).float())
         return heads[th.arange(len(heads), device=heads.device), action.long().view(-1)]
 
-    def action_scores(self, observation: dict[str, th.Tensor]) -> th.Tensor:
+    def action_scores(self, observation: PyTorchObs) -> th.Tensor:
         """f(s, a, g) of every action for the desired goal, shape (batch, n_actions)."""
+        assert isinstance(observation, dict)
         heads = self.critic.state_action(observation["observation"].flatten(1).float())
         return th.einsum("bad,bd->ba", heads, self.critic.goal(observation["desired_goal"]))
 
-    def _predict(self, observation: dict[str, th.Tensor], deterministic: bool = True) -> th.Tensor:
+    def _predict(self, observation: PyTorchObs, deterministic: bool = True) -> th.Tensor:
         return self.action_scores(observation).argmax(dim=1)
 
 
 class ContinuousContrastivePolicy(ContrastivePolicy):
     """phi on concat(s, a) and a deterministic actor pi(s, g) in [-1, 1] (tanh) that maximises f (eq. 21)."""
 
-    optimizer_names = ("actor_optimizer", "critic_optimizer")
+    optimizer_names: ClassVar[tuple[str, ...]] = ("critic_optimizer", "actor_optimizer")
 
     def __init__(self, observation_space: spaces.Dict, action_space: spaces.Box, lr_schedule: Schedule, **kwargs):
         action_dim = spaces.flatdim(action_space)
@@ -101,9 +117,8 @@ class ContinuousContrastivePolicy(ContrastivePolicy):
         kwargs.update(squash_output=True, state_action_dim=state_action_dim)
         super().__init__(observation_space, action_space, lr_schedule, **kwargs)
         state_goal_dim = self.observation_dim + self.goal_dim
-        self.actor = mlp(state_goal_dim, action_dim, self.net_arch, self.activation_fn, squash=True)
+        self.actor = self._mlp(state_goal_dim, action_dim, squash=True)
         self.actor_optimizer = self._make_optimizer(self.actor, lr_schedule)
-        self.critic_optimizer = self._make_optimizer(self.critic, lr_schedule)
 
     def state_action_representation(self, observation: th.Tensor, action: th.Tensor) -> th.Tensor:
         inputs = th.cat([observation.flatten(1).float(), action.flatten(1).float()], dim=1)
@@ -114,5 +129,17 @@ class ContinuousContrastivePolicy(ContrastivePolicy):
         action = self.actor(self.state_goal(observation, goal))
         return (self.state_action_representation(observation, action) * self.critic.goal(goal)).sum(dim=1)
 
-    def _predict(self, observation: dict[str, th.Tensor], deterministic: bool = True) -> th.Tensor:
+    def actor_step(self, hindsight: HindsightSamples) -> dict[str, float]:
+        """Eq. 21 on the same rows (states and hindsight goals, as in the CRL original); the critic is not stepped."""
+        loss = actor_loss(self.policy_action_logits(hindsight.observations, hindsight.goals))
+        minimise(loss, [self.actor_optimizer])
+        return {"actor_loss": loss.item()}
+
+    def _predict(self, observation: PyTorchObs, deterministic: bool = True) -> th.Tensor:
         return self.actor(self._state_desired_goal(observation))
+
+
+class MultiInputPolicy(ActionSpaceSelector):
+    """Contrastive GCRL's ``"MultiInputPolicy"``: the Discrete or the Box policy, by the env's action space."""
+
+    policies: ClassVar = {spaces.Discrete: DiscreteContrastivePolicy, spaces.Box: ContinuousContrastivePolicy}

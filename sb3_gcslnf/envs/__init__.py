@@ -1,41 +1,43 @@
-"""The paper's environments, registered with Gymnasium under ``sb3_gcslnf/...``."""
+"""The paper's environments, registered with Gymnasium under ``sb3_gcslnf/...``.
 
-from gymnasium.envs.registration import register, registry
+Each env module declares its :class:`EnvEntry`; ``ENVIRONMENTS`` collects them (id -> entry).
+"""
 
-from sb3_gcslnf.envs.car import CarPointMassEnv
-from sb3_gcslnf.envs.car_four_room import CarFourRoomEnv
-from sb3_gcslnf.envs.fetch import FetchDistanceInfo, make_fetch_push, make_fetch_reach
-from sb3_gcslnf.envs.four_room import FourRoomEnv
+from sb3_gcslnf.envs.car import CAR_POINT_MASS_ENTRY, CarPointMassEnv
+from sb3_gcslnf.envs.car_four_room import CAR_FOUR_ROOM_ENTRY, CarFourRoomEnv
+from sb3_gcslnf.envs.fetch import FETCH_PUSH_ENTRY, FETCH_REACH_ENTRY, FetchDistanceInfo, make_fetch_push, make_fetch_reach
+from sb3_gcslnf.envs.four_room import FOUR_ROOM_ENTRY, FourRoomEnv
 from sb3_gcslnf.envs.four_room_layout import FourRoomLayout
 from sb3_gcslnf.envs.goal_env import GoalEnv
-from sb3_gcslnf.envs.lidar_nav import LidarNavEnv
-from sb3_gcslnf.envs.point_mass import PointMassEnv
-from sb3_gcslnf.envs.point_mass_obstacle import PointMassObstacleEnv
-from sb3_gcslnf.envs.pusher import PusherEnv
+from sb3_gcslnf.envs.lidar_nav import LIDAR_NAV_ENTRY, LidarNavEnv
+from sb3_gcslnf.envs.point_mass import POINT_MASS_ENTRY, PointMassEnv
+from sb3_gcslnf.envs.point_mass_obstacle import POINT_MASS_OBSTACLE_ENTRY, PointMassObstacleEnv
+from sb3_gcslnf.envs.pusher import PUSHER_ENTRY, PusherEnv
+from sb3_gcslnf.envs.registry import EnvEntry
 
-# id -> (entry point, horizon T)
-ENVIRONMENTS = {
-    "sb3_gcslnf/PointMass-v0": ("sb3_gcslnf.envs.point_mass:PointMassEnv", 50),
-    "sb3_gcslnf/PointMassObstacle-v0": ("sb3_gcslnf.envs.point_mass_obstacle:PointMassObstacleEnv", 70),
-    "sb3_gcslnf/FourRoom-v0": ("sb3_gcslnf.envs.four_room:FourRoomEnv", 70),
-    "sb3_gcslnf/LidarNav-v0": ("sb3_gcslnf.envs.lidar_nav:LidarNavEnv", 50),
-    "sb3_gcslnf/Pusher-v0": ("sb3_gcslnf.envs.pusher:PusherEnv", 50),
-    "sb3_gcslnf/CarPointMass-v0": ("sb3_gcslnf.envs.car:CarPointMassEnv", 50),
-    "sb3_gcslnf/CarFourRoom-v0": ("sb3_gcslnf.envs.car_four_room:CarFourRoomEnv", 100),
-    # Need the `robotics` extra (gymnasium-robotics, mujoco < 3.12).
-    "sb3_gcslnf/FetchReach-v0": ("sb3_gcslnf.envs.fetch:make_fetch_reach", 50),
-    "sb3_gcslnf/FetchPush-v0": ("sb3_gcslnf.envs.fetch:make_fetch_push", 50),
+ENVIRONMENTS: dict[str, EnvEntry] = {
+    entry.id: entry
+    for entry in (
+        POINT_MASS_ENTRY,
+        POINT_MASS_OBSTACLE_ENTRY,
+        FOUR_ROOM_ENTRY,
+        LIDAR_NAV_ENTRY,
+        PUSHER_ENTRY,
+        CAR_POINT_MASS_ENTRY,
+        CAR_FOUR_ROOM_ENTRY,
+        FETCH_REACH_ENTRY,  # Fetch needs the `robotics` extra (gymnasium-robotics, mujoco < 3.12).
+        FETCH_PUSH_ENTRY,
+    )
 }
 
 # The envs that need nothing beyond the core dependencies.
-CORE_ENVIRONMENTS = tuple(env_id for env_id in ENVIRONMENTS if "Fetch" not in env_id)
+CORE_ENVIRONMENTS = tuple(env_id for env_id, entry in ENVIRONMENTS.items() if entry.extra is None)
 
 
 def register_envs() -> None:
     """Register every environment once; importing ``sb3_gcslnf`` calls this."""
-    for env_id, (entry_point, horizon) in ENVIRONMENTS.items():
-        if env_id not in registry:
-            register(id=env_id, entry_point=entry_point, max_episode_steps=horizon)
+    for entry in ENVIRONMENTS.values():
+        entry.register()
 
 
 __all__ = [
@@ -43,6 +45,7 @@ __all__ = [
     "ENVIRONMENTS",
     "CarFourRoomEnv",
     "CarPointMassEnv",
+    "EnvEntry",
     "FetchDistanceInfo",
     "FourRoomEnv",
     "FourRoomLayout",

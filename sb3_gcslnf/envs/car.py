@@ -13,7 +13,8 @@ noise. Start: uniform position at rest; goal: uniform position with zero
 velocity, so ``desired_goal = (gx, gy, 0, 0)``. ``info`` adds
 ``position_distance`` and ``velocity_distance`` (= speed). Defaults:
 dt = 0.1, max_accel = 1, max_speed = 1; horizon T = 50 (a rest-to-rest
-crossing of the map's diagonal takes about 38 steps).
+crossing of the map's diagonal takes about 38 steps). The scripted policy
+:func:`car_pd` is a PD controller towards the goal.
 """
 
 from __future__ import annotations
@@ -25,6 +26,7 @@ from gymnasium import spaces
 
 from sb3_gcslnf.envs.canvas import BLUE, GREEN, RED, Canvas
 from sb3_gcslnf.envs.goal_env import GoalEnv
+from sb3_gcslnf.envs.registry import EnvEntry
 
 
 class CarPointMassEnv(GoalEnv):
@@ -92,12 +94,29 @@ class CarPointMassEnv(GoalEnv):
     def draw_map(self, canvas: Canvas) -> None:
         """Walls; the open map draws nothing."""
 
-    def render(self):
-        if self.render_mode != "rgb_array":
-            return None
-        canvas = Canvas(-self.bound, self.bound)
+    def _canvas(self) -> Canvas:
+        return Canvas(-self.bound, self.bound)
+
+    def draw(self, canvas: Canvas) -> None:
         self.draw_map(canvas)
         canvas.star(self.goal, 0.08 * self.bound, GREEN)
         canvas.segment(self.position, self.position + self.velocity, 0.015 * self.bound, BLUE)
         canvas.disc(self.position, 0.04 * self.bound, RED)
-        return canvas.image
+
+
+def car_pd(env: CarPointMassEnv, obs: dict[str, np.ndarray], kp: float = 4.0, kd: float = 4.0) -> np.ndarray:
+    """Scripted policy: acceleration kp * (goal - position) - kd * velocity, as gas (+) and brake (-) pedals."""
+    state, goal = obs["observation"], obs["desired_goal"]
+    accel = kp * (goal[:2] - state[:2]) - kd * state[2:]
+    u = np.clip(accel / env.max_accel, -1.0, 1.0)
+    return np.concatenate([u, -u]).astype(np.float32)  # max_accel * (gas - brake) / 2 = accel
+
+
+CAR_POINT_MASS_ENTRY = EnvEntry(
+    id="sb3_gcslnf/CarPointMass-v0",
+    entry_point="sb3_gcslnf.envs.car:CarPointMassEnv",
+    max_episode_steps=50,
+    table_metrics=("position_distance", "velocity_distance"),
+    scripted_policy=car_pd,
+    scripted_policy_name="PD controller",
+)

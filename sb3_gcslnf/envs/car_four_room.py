@@ -3,27 +3,26 @@
 The dynamics of :class:`CarPointMassEnv` on ``[-1.2, 1.2]^2`` with the walls
 of :class:`FourRoomLayout`: a step whose segment crosses a wall outside a
 doorway is refused and the car stops (position kept, velocity 0). Horizon
-T = 100 (paths between rooms bend through doorways, with braking).
+T = 100 (paths between rooms bend through doorways, with braking). The
+scripted policy is the car's PD controller (it stalls at walls).
 """
 
 from __future__ import annotations
 
-import numpy as np
-
-from sb3_gcslnf.envs.canvas import Canvas
-from sb3_gcslnf.envs.car import CarPointMassEnv
-from sb3_gcslnf.envs.four_room_layout import FourRoomLayout
+from sb3_gcslnf.envs.car import CarPointMassEnv, car_pd
+from sb3_gcslnf.envs.four_room_layout import FourRoomWalls
+from sb3_gcslnf.envs.registry import EnvEntry
 
 
-class CarFourRoomEnv(CarPointMassEnv):
-    """:param layout: wall geometry; its ``bound`` is the map's half-width."""
+class CarFourRoomEnv(FourRoomWalls, CarPointMassEnv):
+    """The car in the four rooms; ``layout`` (a :class:`FourRoomLayout`) sets the walls and the map's half-width."""
 
-    def __init__(self, layout: FourRoomLayout = FourRoomLayout(), **kwargs):
-        super().__init__(bound=layout.bound, **kwargs)
-        self.layout = layout
 
-    def is_move_allowed(self, start: np.ndarray, end: np.ndarray) -> bool:
-        return self.layout.is_move_allowed(start, end)
-
-    def draw_map(self, canvas: Canvas) -> None:
-        self.layout.draw(canvas)
+CAR_FOUR_ROOM_ENTRY = EnvEntry(
+    id="sb3_gcslnf/CarFourRoom-v0",
+    entry_point="sb3_gcslnf.envs.car_four_room:CarFourRoomEnv",
+    max_episode_steps=100,
+    table_metrics=("position_distance", "velocity_distance"),
+    scripted_policy=car_pd,
+    scripted_policy_name="PD controller",
+)

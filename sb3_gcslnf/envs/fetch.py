@@ -5,7 +5,9 @@ with their default settings (state observations of 10 / 25 dims, 3-d goals,
 the tasks' own vectorised ``compute_reward``) and add ``info["distance"]``
 (= ||achieved_goal - desired_goal||, the number of the paper's table 4); Fetch
 Push also reports ``gripper_object_distance``. The step budget is the tasks'
-standard T = 50 (the registration's ``max_episode_steps``).
+standard T = 50 (the registration's ``max_episode_steps``). Scripted policies:
+:func:`fetch_reach` (proportional control) and :func:`fetch_push` (get behind
+the block, then push).
 
 gymnasium-robotics is imported only when an env is built; install it with
 ``pip install 'sb3-gcslnf[robotics]'`` (mujoco 3.3.7 to 3.11: newer mujoco
@@ -19,16 +21,19 @@ from typing import Any
 import gymnasium as gym
 import numpy as np
 
+from sb3_gcslnf.envs.registry import EnvEntry
+
 
 def _make_robotics_env(env_id: str, **kwargs) -> gym.Env:
     try:
         import gymnasium_robotics
     except ImportError as error:
         raise ImportError(
-            f"{env_id} needs gymnasium-robotics and mujoco: install the `robotics` extra, "
-            "pip install 'sb3-gcslnf[robotics]'"
+            f"{env_id} needs gymnasium-robotics and mujoco: install the `robotics` extra, pip install 'sb3-gcslnf[robotics]'"
         ) from error
     gym.register_envs(gymnasium_robotics)
+    if kwargs.get("reward_type") == "l2":  # the package's name for r = -||ag - g||, Fetch's "dense"
+        kwargs["reward_type"] = "dense"
     # The bare env: the registration of the sb3_gcslnf id adds the time limit and checkers once.
     return gym.make(env_id, **kwargs).unwrapped
 
@@ -43,7 +48,7 @@ class FetchDistanceInfo(gym.Wrapper, gym.utils.RecordConstructorArgs):
 
     def compute_reward(self, achieved_goal: np.ndarray, desired_goal: np.ndarray, info: Any) -> np.ndarray:
         """The task's own reward; vectorised over leading axes."""
-        return self.env.unwrapped.compute_reward(achieved_goal, desired_goal, info)
+        return self.env.unwrapped.compute_reward(achieved_goal, desired_goal, info)  # type: ignore[attr-defined]
 
     def _extra_distances(self, observation: dict[str, np.ndarray]) -> dict[str, float]:
         return {}
@@ -74,10 +79,54 @@ class FetchPushDistanceInfo(FetchDistanceInfo):
 
 
 def make_fetch_reach(**kwargs) -> gym.Env:
-    """``FetchReach-v4`` with distances in ``info``; kwargs go to the task (e.g. ``render_mode``)."""
+    """``FetchReach-v4`` with distances in ``info``; kwargs go to the task (e.g. ``render_mode``, ``reward_type``:
+    ``"sparse"``, or ``"dense"`` = ``"l2"`` = -||ag - g||)."""
     return FetchDistanceInfo(_make_robotics_env("FetchReach-v4", **kwargs))
 
 
 def make_fetch_push(**kwargs) -> gym.Env:
-    """``FetchPush-v4`` with distances in ``info``; kwargs go to the task (e.g. ``render_mode``)."""
+    """``FetchPush-v4`` with distances in ``info``; kwargs go to the task (as for ``make_fetch_reach``)."""
     return FetchPushDistanceInfo(_make_robotics_env("FetchPush-v4", **kwargs))
+
+
+def fetch_reach(env: gym.Env, obs: dict[str, np.ndarray]) -> np.ndarray:
+    """Scripted policy: move the gripper towards the goal, proportionally to the offset."""
+    return np.append(np.clip(10.0 * (obs["desired_goal"] - obs["observation"][:3]), -1, 1), 0.0).astype(np.float32)
+
+
+def fetch_push(env: gym.Env, obs: dict[str, np.ndarray]) -> np.ndarray:
+    """Scripted policy: rise, fly to behind the block (seen from the goal), descend, push towards the goal."""
+    gripper, block, goal = obs["observation"][:3], obs["observation"][3:6], obs["desired_goal"]
+    direction = (goal - block)[:2]
+    if np.linalg.norm(direction) < 0.015:  # close enough: hold still
+        return np.array([0.0, 0.0, 0.0, -1.0], dtype=np.float32)
+    direction /= np.linalg.norm(direction)
+    behind = block[:2] - 0.06 * direction
+    if np.linalg.norm(gripper[:2] - behind) > 0.02:
+        hover = block[2] + 0.05  # rise first, then fly over to the spot behind the block
+        target = np.append(gripper[:2] if gripper[2] < hover - 0.02 else behind, hover)
+    elif gripper[2] > block[2] + 0.01:
+        target = np.append(behind, block[2])
+    else:
+        target = np.append(goal[:2] - 0.045 * direction, block[2])
+    return np.append(np.clip(10.0 * (target - gripper), -1, 1), -1.0).astype(np.float32)
+
+
+FETCH_REACH_ENTRY = EnvEntry(
+    id="sb3_gcslnf/FetchReach-v0",
+    entry_point="sb3_gcslnf.envs.fetch:make_fetch_reach",
+    max_episode_steps=50,
+    table_metrics=("distance",),
+    scripted_policy=fetch_reach,
+    scripted_policy_name="P controller",
+    extra="robotics",
+)
+FETCH_PUSH_ENTRY = EnvEntry(
+    id="sb3_gcslnf/FetchPush-v0",
+    entry_point="sb3_gcslnf.envs.fetch:make_fetch_push",
+    max_episode_steps=50,
+    table_metrics=("distance",),
+    scripted_policy=fetch_push,
+    scripted_policy_name="behind, then push",
+    extra="robotics",
+)

@@ -1,4 +1,4 @@
-"""The four-room wall geometry, shared by the discrete and the car 4-room envs.
+"""The four-room wall geometry and the walls mixin shared by the discrete and the car 4-room envs.
 
 GCSL's four-room layout scaled by 2: the map is ``[-1.2, 1.2]^2``; two walls
 of zero thickness lie on the lines x = 0 and y = 0 and cut the map into four
@@ -53,3 +53,25 @@ class FourRoomLayout:
         for low, high in closed_stretches:
             canvas.segment((0.0, low), (0.0, high), self.wall_width, GREY)
             canvas.segment((low, 0.0), (high, 0.0), self.wall_width, GREY)
+
+
+DEFAULT_LAYOUT = FourRoomLayout()
+
+
+class FourRoomWalls:
+    """Mixin that puts a 2-D env (with ``bound``, ``is_move_allowed`` and ``draw_map``) in a four-room layout;
+    list it before the env class.
+
+    :param layout: wall geometry; its ``bound`` is the map's half-width.
+    """
+
+    def __init__(self, layout: FourRoomLayout = DEFAULT_LAYOUT, **kwargs):
+        super().__init__(bound=layout.bound, **kwargs)  # type: ignore[call-arg]  # the env class after the mixin takes it
+        self.layout = layout
+
+    def is_move_allowed(self, start: np.ndarray, end: np.ndarray) -> bool:
+        """A move is refused when it crosses a wall outside a doorway."""
+        return self.layout.is_move_allowed(start, end)
+
+    def draw_map(self, canvas: Canvas) -> None:
+        self.layout.draw(canvas)

@@ -13,6 +13,8 @@ from typing import Any
 import gymnasium as gym
 import numpy as np
 
+from sb3_gcslnf.envs.canvas import Canvas
+
 REWARD_TYPES = ("sparse", "l2", "inverse_l2")
 
 
@@ -58,7 +60,23 @@ class GoalEnv(gym.Env):
         """The horizon is enforced by the ``TimeLimit`` wrapper given at registration."""
         return False
 
-    # Subclasses provide these three.
+    def render(self) -> np.ndarray | None:
+        """The current state as an RGB array (``render_mode="rgb_array"``), else None."""
+        if self.render_mode != "rgb_array":
+            return None
+        canvas = self._canvas()
+        self.draw(canvas)
+        return canvas.image
+
+    # Subclasses provide these.
+    def _canvas(self) -> Canvas:
+        """A blank canvas spanning the map."""
+        raise NotImplementedError
+
+    def draw(self, canvas: Canvas) -> None:
+        """Draw the map, the goal and the agent on ``canvas``."""
+        raise NotImplementedError
+
     def _observation(self) -> dict[str, np.ndarray]:
         raise NotImplementedError
 

@@ -17,7 +17,8 @@ scan at a uniformly sampled free pose. ``info`` adds the physical
 ``position_distance`` (Euclidean, map units / length_scale) and
 ``orientation_distance`` (absolute heading difference wrapped to [0, pi],
 radians), the two numbers of the paper's table 3. ``is_success`` thresholds the
-scan distance (default 1.0). Horizon T = 50.
+scan distance (default 1.0). Horizon T = 50. The scripted policy
+:func:`lidar_straight_line` drives towards the goal using the true pose.
 """
 
 from __future__ import annotations
@@ -30,11 +31,14 @@ from gymnasium import spaces
 from sb3_gcslnf.envs.canvas import BLUE, GREEN, GREY, RED, Canvas
 from sb3_gcslnf.envs.goal_env import GoalEnv
 from sb3_gcslnf.envs.lidar_scan import cast_rays
+from sb3_gcslnf.envs.registry import EnvEntry
 
 FORWARD, BACKWARD, TURN_RIGHT, TURN_LEFT, STAY = range(5)
 QUARTER_TURN = np.pi / 2
 # Exact unit vectors of the four headings 0, pi/2, pi, 3 pi/2 (no cos/sin round-off in the pose).
 HEADING_VECTORS = np.array([[1.0, 0.0], [0.0, 1.0], [-1.0, 0.0], [0.0, -1.0]])
+# Quarter turns to the left still needed to face a heading -> the action that makes progress.
+TURN_ACTIONS = {0: STAY, 1: TURN_LEFT, 2: TURN_LEFT, 3: TURN_RIGHT}
 
 # (x_min, y_min, x_max, y_max) in map units.
 DEFAULT_OBSTACLES = (
@@ -127,10 +131,13 @@ class LidarNavEnv(GoalEnv):
         self.goal_scan = self.scan(self.goal_position, self.heading_of(self.goal_heading_index))
         return self._observation(), self._info()
 
+    def clearance(self, heading_index: int) -> float:
+        """Free length in map units from the agent along a heading, to the first obstacle or the border."""
+        return float(cast_rays(self.position, self.heading_of(heading_index), self.obstacles, self.bounds)[0])
+
     def _try_move(self, heading_index: int) -> None:
         """Move ``move_step`` along a heading unless an obstacle or the border is hit on the way."""
-        clearance = cast_rays(self.position, self.heading_of(heading_index), self.obstacles, self.bounds)[0]
-        if clearance > self.move_step:
+        if self.clearance(heading_index) > self.move_step:
             self.position = self.position + self.move_step * HEADING_VECTORS[heading_index % 4]
 
     def step(self, action):
@@ -151,14 +158,14 @@ class LidarNavEnv(GoalEnv):
         tip = position + 9.0 * np.array([np.cos(heading), np.sin(heading)])
         canvas.segment(position, tip, 2.5, color)
 
-    def render(self):
-        if self.render_mode != "rgb_array":
-            return None
-        canvas = Canvas(0.0, self.map_size)
+    def _canvas(self) -> Canvas:
+        return Canvas(0.0, self.map_size)
+
+    def draw(self, canvas: Canvas) -> None:
         for x0, y0, x1, y1 in self.obstacles:
             canvas.rect(x0, y0, x1, y1, GREY)
         angles = self.heading + self.beam_offsets
-        for angle, length in zip(angles, self.ranges(self.position, self.heading)):
+        for angle, length in zip(angles, self.ranges(self.position, self.heading), strict=True):
             end = self.position + length * np.array([np.cos(angle), np.sin(angle)])
             canvas.segment(self.position, end, 0.8, BLUE)
         goal_heading = self.heading_of(self.goal_heading_index)
@@ -166,4 +173,31 @@ class LidarNavEnv(GoalEnv):
         self._draw_pose(canvas, self.goal_position, goal_heading, GREEN)
         canvas.disc(self.position, 5.0, RED)
         self._draw_pose(canvas, self.position, self.heading, RED)
-        return canvas.image
+
+
+def headings_towards(env: LidarNavEnv, delta: np.ndarray) -> list[int]:
+    """Heading indices along the axes on which ``delta`` exceeds half a move, the larger offset first."""
+    axes = [axis for axis in np.argsort(-np.abs(delta)) if abs(delta[axis]) > env.move_step / 2]
+    return [(0 if delta[axis] > 0 else 2) + axis for axis in axes]
+
+
+def lidar_straight_line(env: LidarNavEnv, obs: dict[str, np.ndarray]) -> int:
+    """Scripted policy: drive along an axis towards the goal position using the true pose (the larger offset
+    first, the other when an obstacle blocks it), then turn to the goal heading."""
+    headings = headings_towards(env, env.goal_position - env.position)
+    clear = [heading for heading in headings if env.clearance(heading) > env.move_step]
+    wanted = (clear or headings or [env.goal_heading_index])[0]
+    turn = (wanted - env.heading_index) % 4
+    if headings and turn in (0, 2):
+        return FORWARD if turn == 0 else BACKWARD
+    return TURN_ACTIONS[turn]
+
+
+LIDAR_NAV_ENTRY = EnvEntry(
+    id="sb3_gcslnf/LidarNav-v0",
+    entry_point="sb3_gcslnf.envs.lidar_nav:LidarNavEnv",
+    max_episode_steps=50,
+    table_metrics=("orientation_distance", "position_distance"),
+    scripted_policy=lidar_straight_line,
+    scripted_policy_name="straight line (true pose)",
+)

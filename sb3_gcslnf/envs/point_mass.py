@@ -2,7 +2,8 @@
 
 Position in [-1, 1]^2; five actions up / down / left / right / stay; each step
 moves 0.05 plus N(0, 0.01^2) noise per coordinate; start and goal uniform;
-horizon T = 50 (set by the registration's ``max_episode_steps``).
+horizon T = 50 (set by the registration's ``max_episode_steps``). The scripted
+policy :func:`straight_line` heads straight for the goal.
 """
 
 from __future__ import annotations
@@ -14,6 +15,7 @@ from gymnasium import spaces
 
 from sb3_gcslnf.envs.canvas import GREEN, RED, Canvas
 from sb3_gcslnf.envs.goal_env import GoalEnv
+from sb3_gcslnf.envs.registry import EnvEntry
 
 # Action indices, in the paper's order.
 UP, DOWN, LEFT, RIGHT, STAY = range(5)
@@ -85,11 +87,36 @@ class PointMassEnv(GoalEnv):
     def draw_map(self, canvas: Canvas) -> None:
         """Obstacles and walls; the open map draws nothing."""
 
-    def render(self):
-        if self.render_mode != "rgb_array":
-            return None
-        canvas = Canvas(-self.bound, self.bound)
+    def _canvas(self) -> Canvas:
+        return Canvas(-self.bound, self.bound)
+
+    def draw(self, canvas: Canvas) -> None:
         self.draw_map(canvas)
         canvas.star(self.goal, 0.08 * self.bound, GREEN)
         canvas.disc(self.position, 0.04 * self.bound, RED)
-        return canvas.image
+
+
+def move_towards(delta: np.ndarray, tolerance: float) -> int:
+    """The move along the axis with the larger offset ``delta``; STAY when that offset is under ``tolerance``."""
+    axis = int(np.argmax(np.abs(delta)))
+    if abs(delta[axis]) < tolerance:
+        return STAY
+    if axis == 0:
+        return RIGHT if delta[0] > 0 else LEFT
+    return UP if delta[1] > 0 else DOWN
+
+
+def straight_line(env: PointMassEnv, obs: dict[str, np.ndarray]) -> int:
+    """Scripted policy: move straight towards the goal (blind to walls and the disc, so it stalls at them)."""
+    return move_towards(obs["desired_goal"] - obs["achieved_goal"], env.step_size / 2)
+
+
+POINT_MASS_ENTRY = EnvEntry(
+    id="sb3_gcslnf/PointMass-v0",
+    entry_point="sb3_gcslnf.envs.point_mass:PointMassEnv",
+    max_episode_steps=50,
+    table_metrics=("distance",),
+    scripted_policy=straight_line,
+    scripted_policy_name="straight line",
+    initial_bias_action=RIGHT,
+)

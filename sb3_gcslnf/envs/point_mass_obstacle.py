@@ -3,7 +3,8 @@
 The point-mass env of section 5.1.1 plus a disc of radius 0.4 at the origin.
 A move whose end point lies in the disc, or whose segment crosses it, is
 refused: the agent stays where it was. Start and goal are sampled uniformly
-outside the disc. Horizon T = 70.
+outside the disc. Horizon T = 70; the scripted policy is the point mass's
+straight line (it stalls at the disc).
 """
 
 from __future__ import annotations
@@ -11,7 +12,8 @@ from __future__ import annotations
 import numpy as np
 
 from sb3_gcslnf.envs.canvas import GREY, Canvas
-from sb3_gcslnf.envs.point_mass import PointMassEnv
+from sb3_gcslnf.envs.point_mass import PointMassEnv, straight_line
+from sb3_gcslnf.envs.registry import EnvEntry
 
 
 def segment_distance_to_point(start: np.ndarray, end: np.ndarray, point: np.ndarray) -> float:
@@ -38,3 +40,13 @@ class PointMassObstacleEnv(PointMassEnv):
 
     def draw_map(self, canvas: Canvas) -> None:
         canvas.disc(self.obstacle_center, self.obstacle_radius, GREY)
+
+
+POINT_MASS_OBSTACLE_ENTRY = EnvEntry(
+    id="sb3_gcslnf/PointMassObstacle-v0",
+    entry_point="sb3_gcslnf.envs.point_mass_obstacle:PointMassObstacleEnv",
+    max_episode_steps=70,
+    table_metrics=("distance",),
+    scripted_policy=straight_line,
+    scripted_policy_name="straight line",
+)

@@ -12,7 +12,9 @@ effector advances by the puck's actual displacement. The end effector thus
 never enters the puck, and a puck against the border does not move further.
 Starts and goals are uniform (end effector on the map, puck centre in
 ``[-0.4, 0.4]^2``) with the end effector outside the puck. ``info`` adds
-``puck_distance`` and ``ee_distance``. Horizon T = 50.
+``puck_distance`` and ``ee_distance``. Horizon T = 50. The scripted policy
+:func:`push_then_return` pushes the puck to its goal, then brings the end
+effector to its own.
 """
 
 from __future__ import annotations
@@ -24,7 +26,8 @@ from gymnasium import spaces
 
 from sb3_gcslnf.envs.canvas import BLUE, GREEN, RED, Canvas
 from sb3_gcslnf.envs.goal_env import GoalEnv
-from sb3_gcslnf.envs.point_mass import MOVES
+from sb3_gcslnf.envs.point_mass import MOVES, STAY, move_towards
+from sb3_gcslnf.envs.registry import EnvEntry
 
 PALE_GREEN = (170, 225, 180)
 
@@ -96,14 +99,62 @@ class PusherEnv(GoalEnv):
             self.ee = target
         return self._step_result()
 
-    def render(self):
-        if self.render_mode != "rgb_array":
-            return None
-        canvas = Canvas(-self.bound, self.bound)
-        half = self.puck_size / 2
-        goal_ee, goal_puck = self.goal[:2], self.goal[2:]
-        canvas.rect(*(goal_puck - half), *(goal_puck + half), PALE_GREEN)
-        canvas.rect(*(self.puck - half), *(self.puck + half), BLUE)
-        canvas.star(goal_ee, 0.04, GREEN)
+    def _canvas(self) -> Canvas:
+        return Canvas(-self.bound, self.bound)
+
+    def draw(self, canvas: Canvas) -> None:
+        self._draw_puck(canvas, self.goal[2:], PALE_GREEN)
+        self._draw_puck(canvas, self.puck, BLUE)
+        canvas.star(self.goal[:2], 0.04, GREEN)
         canvas.disc(self.ee, 0.02, RED)
-        return canvas.image
+
+    def _draw_puck(self, canvas: Canvas, center: np.ndarray, color) -> None:
+        (x0, y0), (x1, y1) = center - self.puck_size / 2, center + self.puck_size / 2
+        canvas.rect(x0, y0, x1, y1, color)
+
+
+def push_then_return(env: PusherEnv, obs: dict[str, np.ndarray]) -> int:
+    """Scripted policy: push the puck along x, then along y, from behind; then bring the end effector to its goal."""
+    ee, puck, goal = obs["observation"][:2], obs["observation"][2:], obs["desired_goal"]
+    tolerance = env.step_size / 2
+    for axis in (0, 1):
+        offset = goal[2 + axis] - puck[axis]
+        if abs(offset) > tolerance:
+            return get_behind_and_push(env, ee, puck, axis, np.sign(offset), offset)
+    action = move_towards(goal[:2] - ee, tolerance)
+    if action != STAY and env.touches_puck(ee + env.step_size * MOVES[action], puck):
+        return step_aside(env, ee, puck, other_axis=1 if MOVES[action][0] else 0)
+    return action
+
+
+def get_behind_and_push(env: PusherEnv, ee: np.ndarray, puck: np.ndarray, axis: int, direction: float, offset: float) -> int:
+    """Reach the spot behind the puck (seen along ``direction`` on ``axis``) without touching it, then push."""
+    half, tolerance, other = env.puck_size / 2, env.step_size / 2, 1 - axis
+    behind_spot = puck.copy()
+    behind_spot[axis] -= direction * (half + 0.03)
+    behind_spot = np.clip(behind_spot, -env.bound, env.bound)
+    if np.max(np.abs(ee - behind_spot)) < tolerance:
+        return move_towards(np.eye(2)[axis] * offset, 0.0)
+    if direction * (ee[axis] - behind_spot[axis]) <= tolerance:  # already on the back side
+        return move_towards(behind_spot - ee, 0.0)
+    if abs(ee[other] - puck[other]) < half + 0.03:  # in the puck's lane: leave it sideways
+        return step_aside(env, ee, puck, other)
+    return move_towards(-direction * np.eye(2)[axis], 0.0)  # go round to the back side
+
+
+def step_aside(env: PusherEnv, ee: np.ndarray, puck: np.ndarray, other_axis: int) -> int:
+    """Move along ``other_axis`` away from the puck's centre, to the side where the map leaves room to pass."""
+    side = 1.0 if ee[other_axis] >= puck[other_axis] else -1.0
+    if abs(puck[other_axis] + side * (env.puck_size / 2 + 0.05)) > env.bound:
+        side = -side
+    return move_towards(side * np.eye(2)[other_axis], 0.0)
+
+
+PUSHER_ENTRY = EnvEntry(
+    id="sb3_gcslnf/Pusher-v0",
+    entry_point="sb3_gcslnf.envs.pusher:PusherEnv",
+    max_episode_steps=50,
+    table_metrics=("puck_distance", "ee_distance"),
+    scripted_policy=push_then_return,
+    scripted_policy_name="push then return",
+)

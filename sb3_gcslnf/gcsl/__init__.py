@@ -1,4 +1,4 @@
 from sb3_gcslnf.gcsl.gcsl import GCSL
-from sb3_gcslnf.gcsl.policies import GoalActorPolicy
+from sb3_gcslnf.gcsl.policies import GCSLActorPolicy, GCSLSoftmaxPolicy, MultiInputPolicy
 
-__all__ = ["GCSL", "GoalActorPolicy"]
+__all__ = ["GCSL", "GCSLActorPolicy", "GCSLSoftmaxPolicy", "MultiInputPolicy"]

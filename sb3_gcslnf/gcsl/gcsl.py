@@ -5,15 +5,13 @@ from __future__ import annotations
 from typing import Any, ClassVar
 
 import torch as th
-from gymnasium import spaces
 from stable_baselines3.common.type_aliases import GymEnv, Schedule
 
 from sb3_gcslnf.common.episode_buffer import EpisodeReplayBuffer
-from sb3_gcslnf.common.policies import DiscreteGoalPolicy
 from sb3_gcslnf.common.goal_algorithm import GoalConditionedAlgorithm
+from sb3_gcslnf.common.torch_layers import minimise
 from sb3_gcslnf.common.warmup import random_warmup_steps
-from sb3_gcslnf.gcsl.losses import gcsl_loss_continuous, gcsl_loss_discrete
-from sb3_gcslnf.gcsl.policies import GoalActorPolicy
+from sb3_gcslnf.gcsl.policies import GCSLActorPolicy, GCSLPolicy, GCSLSoftmaxPolicy, MultiInputPolicy
 
 
 class GCSL(GoalConditionedAlgorithm):
@@ -24,19 +22,35 @@ class GCSL(GoalConditionedAlgorithm):
     The first ``random_episodes`` trajectories use random actions (SB3's ``learning_starts``); after that
     it acts greedily (argmax of the logits, or the actor's action), with no exploration noise.
 
+    :param policy: ``"MultiInputPolicy"`` or a policy class (``GCSLSoftmaxPolicy``, ``GCSLActorPolicy``).
+    :param env: a goal env (Dict observation with ``observation``, ``achieved_goal``, ``desired_goal``), its
+        id, or None (only for ``load``).
+    :param learning_rate: Adam learning rate (1e-3, appendix B), or a schedule.
+    :param buffer_size: transitions kept, FIFO over whole episodes.
     :param random_episodes: trajectories of random actions before training (200, appendix A; 0 for the
         initial-bias experiment).
     :param episode_length: T, for ``random_episodes``; None reads the env's ``spec.max_episode_steps``.
+    :param batch_size: hindsight tuples per gradient step.
+    :param gamma: unused (GCSL has no discount; kept for SB3's interface).
+    :param train_freq: collect this many steps (or ``(n, "episode")``) between updates.
     :param gradient_steps: gradient steps per update; -1: one per env step collected.
-    Other parameters as in ``GCSLNF``; ``gamma`` is unused (kept for SB3's interface).
+    :param replay_buffer_class: an ``EpisodeReplayBuffer`` (sub)class (the default).
+    :param replay_buffer_kwargs: its keyword arguments.
+    :param policy_kwargs: the policy's keyword arguments (``net_arch`` [400, 300], ``activation_fn`` SiLU, ...).
+    :param stats_window_size: episodes in the rollout/ means of the logger.
+    :param tensorboard_log: TensorBoard log folder (None: no TensorBoard).
+    :param verbose: 0 silent, 1 info, 2 debug.
+    :param seed: seed of numpy, torch, the env and the action space.
+    :param device: torch device ("auto": CUDA when available).
+    :param _init_setup_model: build the networks now (False only inside ``load``).
     """
 
-    policy_classes: ClassVar = {spaces.Discrete: DiscreteGoalPolicy, spaces.Box: GoalActorPolicy}
-    policy: DiscreteGoalPolicy | GoalActorPolicy
+    policy_aliases: ClassVar = {"MultiInputPolicy": MultiInputPolicy}
+    policy: GCSLPolicy
 
     def __init__(
         self,
-        policy: str | type[DiscreteGoalPolicy | GoalActorPolicy],
+        policy: str | type[GCSLSoftmaxPolicy | GCSLActorPolicy],
         env: GymEnv | str | None,
         learning_rate: float | Schedule = 1e-3,
         buffer_size: int = 1_000_000,
@@ -54,7 +68,6 @@ class GCSL(GoalConditionedAlgorithm):
         verbose: int = 0,
         seed: int | None = None,
         device: th.device | str = "auto",
-        torch_threads: int | None = 1,
         _init_setup_model: bool = True,
     ):
         super().__init__(
@@ -75,19 +88,14 @@ class GCSL(GoalConditionedAlgorithm):
             verbose=verbose,
             device=device,
             seed=seed,
-            torch_threads=torch_threads,
         )
         self.random_episodes = random_episodes
         self.episode_length = episode_length
-        self.learning_starts = random_warmup_steps(self.env, random_episodes, episode_length)
-        if _init_setup_model:
+        if _init_setup_model:  # load() restores the saved learning_starts instead
+            self.learning_starts = random_warmup_steps(self.env, random_episodes, episode_length)
             self._setup_model()
 
     def _gradient_step(self, batch_size: int) -> dict[str, float]:
-        observations, actions, goals = map(self._as_tensor, self.replay_buffer.sample_hindsight(batch_size))
-        if isinstance(self.action_space, spaces.Discrete):
-            loss = gcsl_loss_discrete(self.policy.action_logits(observations, goals), actions)
-        else:
-            loss = gcsl_loss_continuous(self.policy.actor(self.policy.state_goal(observations, goals)), actions)
-        self._minimise(loss, self._optimizers())
+        loss = self.policy.imitation_loss(self.replay_buffer.sample_hindsight(batch_size))
+        minimise(loss, self._optimizers())
         return {"loss": loss.item()}

@@ -9,11 +9,12 @@ import torch as th
 from gymnasium import spaces
 from stable_baselines3.common.type_aliases import GymEnv, Schedule
 
-from sb3_gcslnf.common.distance import GoalDistance, LearnedDistance
 from sb3_gcslnf.common.episode_buffer import EpisodeReplayBuffer
 from sb3_gcslnf.common.goal_algorithm import GoalConditionedAlgorithm
-from sb3_gcslnf.common.policies import ContinuousGoalPolicy, DiscreteGoalPolicy
-from sb3_gcslnf.gcslnf.losses import actor_loss, loss_original, loss_plus_continuous, loss_plus_discrete
+from sb3_gcslnf.common.torch_layers import minimise
+from sb3_gcslnf.distances import GoalDistance, LearnedDistance, distance_class_of
+from sb3_gcslnf.gcslnf.losses import feedback_loss, loss_original, loss_plus
+from sb3_gcslnf.gcslnf.policies import GCSLNFPolicy, MultiInputPolicy
 
 
 class GCSLNF(GoalConditionedAlgorithm):
@@ -22,34 +23,46 @@ class GCSLNF(GoalConditionedAlgorithm):
     It collects greedily from the first step (exploration comes from the negative feedback) and, per
     gradient step, imitates hindsight tuples (L+, eq. 2 / 10), pulls Q(a_t | s_t, g) for the original
     goal towards p(s_T, g) (L_o, eq. 4), combines them as beta_plus * L+ + beta_original * L_o (eq. 5)
-    and trains the distance function p (eq. 9). No reward is used.
+    and trains the distance function p (eq. 9); with Box actions the actor then ascends Q (eq. 11).
+    No reward is used.
 
-    :param policy: ``"MultiInputPolicy"`` or a policy class.
-    :param env: a goal env (Dict observation with ``observation``, ``achieved_goal``, ``desired_goal``).
-    :param learning_rate: Adam learning rate of every network (1e-3, appendix B).
+    :param policy: ``"MultiInputPolicy"`` or a policy class (``DiscreteGCSLNFPolicy``, ``ContinuousGCSLNFPolicy``).
+    :param env: a goal env (Dict observation with ``observation``, ``achieved_goal``, ``desired_goal``), its
+        id, or None (only for ``load``).
+    :param learning_rate: Adam learning rate of every network (1e-3, appendix B), or a schedule.
     :param buffer_size: transitions kept, FIFO over whole episodes.
     :param learning_starts: steps collected before training; 0: greedy from the start, training begins
         once the buffer holds two finished episodes.
     :param batch_size: rows per network and gradient step: the policy sees half hindsight tuples and half
-        original-goal tuples, the distance ``batch_size`` pairs (a third of each kind).
+        original-goal tuples (at least one of each), the distance ``batch_size`` pairs (a third of each kind).
     :param gamma: discount of the L_o weight gamma^(T - t) (0.98 = 1 - 1/T at T = 50).
-    :param train_freq: collect this many steps between updates.
+    :param train_freq: collect this many steps (or ``(n, "episode")``) between updates.
     :param gradient_steps: gradient steps per update; -1: one per env step collected.
     :param alpha: weight of the regularising negatives in L+ (0.2, appendix B).
     :param beta_plus: beta_1, weight of L+ in eq. 5 (0 gives the original-goals-only ablation).
     :param beta_original: beta_2, weight of L_o in eq. 5 (0 gives the relabelled-goals-only ablation).
-    :param distance_class: the distance function giving the L_o targets (``LearnedDistance`` = p_phi).
-    :param distance_kwargs: its keyword arguments (e.g. ``threshold`` n = 5).
-    :param torch_threads: torch threads for this process (1); None leaves torch's settings alone.
+    :param distance_class: the distance giving the L_o targets: a ``GoalDistance`` class or a name of
+        ``sb3_gcslnf.distances.DISTANCES`` (``"learned"`` = p_phi, ``"simclr_tt"``, ``"successor"``).
+    :param distance_kwargs: its keyword arguments (e.g. ``threshold`` n = 5, ``net_arch``).
+    :param replay_buffer_class: an ``EpisodeReplayBuffer`` (sub)class (the default).
+    :param replay_buffer_kwargs: its keyword arguments.
+    :param policy_kwargs: the policy's keyword arguments (``net_arch`` [400, 300], ``activation_fn`` SiLU, ...).
+    :param stats_window_size: episodes in the rollout/ means of the logger.
+    :param tensorboard_log: TensorBoard log folder (None: no TensorBoard).
+    :param verbose: 0 silent, 1 info, 2 debug.
+    :param seed: seed of numpy, torch, the env and the action space.
+    :param device: torch device ("auto": CUDA when available).
+    :param _init_setup_model: build the networks now (False only inside ``load``).
     """
 
-    policy_classes: ClassVar = {spaces.Discrete: DiscreteGoalPolicy, spaces.Box: ContinuousGoalPolicy}
+    policy_aliases: ClassVar = {"MultiInputPolicy": MultiInputPolicy}
     min_episodes_to_train: ClassVar[int] = 2  # D-2 pairs come from two different episodes
+    policy: GCSLNFPolicy
     distance: GoalDistance
 
     def __init__(
         self,
-        policy: str | type[DiscreteGoalPolicy | ContinuousGoalPolicy],
+        policy: str | type[GCSLNFPolicy],
         env: GymEnv | str | None,
         learning_rate: float | Schedule = 1e-3,
         buffer_size: int = 1_000_000,
@@ -61,7 +74,7 @@ class GCSLNF(GoalConditionedAlgorithm):
         alpha: float = 0.2,
         beta_plus: float = 1.0,
         beta_original: float = 1.0,
-        distance_class: type[GoalDistance] = LearnedDistance,
+        distance_class: str | type[GoalDistance] = LearnedDistance,
         distance_kwargs: dict[str, Any] | None = None,
         replay_buffer_class: type[EpisodeReplayBuffer] | None = None,
         replay_buffer_kwargs: dict[str, Any] | None = None,
@@ -71,7 +84,6 @@ class GCSLNF(GoalConditionedAlgorithm):
         verbose: int = 0,
         seed: int | None = None,
         device: th.device | str = "auto",
-        torch_threads: int | None = 1,
         _init_setup_model: bool = True,
     ):
         super().__init__(
@@ -92,12 +104,11 @@ class GCSLNF(GoalConditionedAlgorithm):
             verbose=verbose,
             device=device,
             seed=seed,
-            torch_threads=torch_threads,
         )
         self.alpha = alpha
         self.beta_plus = beta_plus
         self.beta_original = beta_original
-        self.distance_class = distance_class
+        self.distance_class = distance_class_of(distance_class)
         self.distance_kwargs = distance_kwargs or {}
         if _init_setup_model:
             self._setup_model()
@@ -109,80 +120,37 @@ class GCSLNF(GoalConditionedAlgorithm):
 
     def _get_torch_save_params(self) -> tuple[list[str], list[str]]:
         state_dicts, variables = super()._get_torch_save_params()
-        return state_dicts + ["distance", "distance.optimizer"], variables
+        return [*state_dicts, "distance", "distance.optimizer"], variables
 
     def _optimizers(self) -> list[th.optim.Optimizer]:
-        return super()._optimizers() + [self.distance.optimizer]
+        return [*super()._optimizers(), self.distance.optimizer]
 
     # ------------------------------------------------------------------ training
     def _gradient_step(self, batch_size: int) -> dict[str, float]:
-        if isinstance(self.action_space, spaces.Discrete):
-            return self._discrete_step(batch_size)
-        return self._continuous_step(batch_size)
-
-    def _sample(self, batch_size: int) -> dict[str, th.Tensor]:
-        """``batch_size`` rows for the policy: hindsight tuples first, then original-goal tuples (half each)."""
-        n_original = batch_size // 2
-        hindsight = self.replay_buffer.sample_hindsight(batch_size - n_original)
+        n_original = max(batch_size // 2, 1)
+        hindsight = self.replay_buffer.sample_hindsight(max(batch_size - n_original, 1))
         original = self.replay_buffer.sample_original(n_original)
-        arrays = {
-            "observations": np.concatenate([hindsight.observations, original.observations]),
-            "goals": np.concatenate([hindsight.goals, original.desired_goals]),
-            "actions": np.concatenate([hindsight.actions, original.actions]),
-            "final_achieved_goals": original.final_achieved_goals,
-            "steps_to_end": original.steps_to_end,
-        }
-        return {key: self._as_tensor(value) for key, value in arrays.items()}
+        distance_batch = self.distance.sample(self.replay_buffer, batch_size)
+        # eq. 9 on this batch, and the L_o targets p(s_T, g) from the distance before its update
+        distance_loss, targets = self.distance.loss_and_proximity(
+            distance_batch, original.final_achieved_goals, original.desired_goals
+        )
+        logits = self.policy.feedback_logits(hindsight, original)
+        plus = loss_plus(logits.hindsight_taken, logits.hindsight_negatives, self.alpha)
+        original_loss = loss_original(logits.original_taken, targets, original.steps_to_end, self.gamma)
+        total = feedback_loss(plus, original_loss, self.beta_plus, self.beta_original) + distance_loss
+        minimise(total, [self.policy.q_optimizer, self.distance.optimizer])
+        return {**self._logs(plus, original_loss, distance_loss), **self.policy.actor_step(hindsight, original)}
 
-    def _distance_loss_and_targets(self, batch: dict[str, th.Tensor], batch_size: int) -> tuple[th.Tensor, th.Tensor]:
-        """The distance's loss (eq. 9) on ``batch_size`` pairs and the L_o targets p(s_T, g) (eq. 4),
-        evaluated before the distance's update."""
-        pairs = self.distance.sample(self.replay_buffer, batch_size)
-        n_original = len(batch["steps_to_end"])
-        desired_goals = batch["goals"][-n_original:]
-        return self.distance.loss_and_proximity(pairs, batch["final_achieved_goals"], desired_goals)
-
-    def _logs(self, plus: th.Tensor, original: th.Tensor, distance: th.Tensor) -> dict[str, float]:
+    @staticmethod
+    def _logs(plus: th.Tensor, original: th.Tensor, distance: th.Tensor) -> dict[str, float]:
         plus_value, original_value = plus.item(), original.item()
         return {
             "loss_plus": plus_value,
             "loss_original": original_value,
             "loss_distance": distance.item(),
-            "original_fraction": original_value / max(original_value + plus_value, 1e-12),
+            "original_fraction": original_value / max(original_value + plus_value, 1e-12),  # figure 7
         }
-
-    def _discrete_step(self, batch_size: int) -> dict[str, float]:
-        batch = self._sample(batch_size)
-        distance_loss, targets = self._distance_loss_and_targets(batch, batch_size)
-        n_hindsight = batch_size - len(targets)
-        logits = self.policy.action_logits(batch["observations"], batch["goals"])
-        actions = batch["actions"].long().view(-1)
-        plus = loss_plus_discrete(logits[:n_hindsight], actions[:n_hindsight], self.alpha)
-        taken = logits[n_hindsight:].gather(1, actions[n_hindsight:, None]).squeeze(1)
-        original = loss_original(taken, targets, batch["steps_to_end"], self.gamma)
-        total = self.beta_plus * plus + self.beta_original * original + distance_loss
-        self._minimise(total, [self.policy.optimizer, self.distance.optimizer])
-        return self._logs(plus, original, distance_loss)
-
-    def _continuous_step(self, batch_size: int) -> dict[str, float]:
-        batch = self._sample(batch_size)
-        distance_loss, targets = self._distance_loss_and_targets(batch, batch_size)
-        n_hindsight = batch_size - len(targets)
-        state_goal = self.policy.state_goal(batch["observations"], batch["goals"])
-        policy_actions = self.policy.actor(state_goal)
-        critic_logits = self.policy.critic_logits(
-            th.cat([state_goal, state_goal[:n_hindsight]]),
-            th.cat([batch["actions"], policy_actions[:n_hindsight].detach()]),
-        )
-        taken_hindsight, taken_original, policy_hindsight = critic_logits.split([n_hindsight, len(targets), n_hindsight])
-        plus = loss_plus_continuous(taken_hindsight, policy_hindsight, self.alpha)
-        original = loss_original(taken_original, targets, batch["steps_to_end"], self.gamma)
-        total = self.beta_plus * plus + self.beta_original * original + distance_loss
-        self._minimise(total, [self.policy.critic_optimizer, self.distance.optimizer])
-
-        actor = actor_loss(self.policy.critic_logits(state_goal, policy_actions))
-        self._minimise(actor, [self.policy.actor_optimizer])
-        return {**self._logs(plus, original, distance_loss), "actor_loss": actor.item()}
 
     # ------------------------------------------------------------------ inspection
     def predict_proximity(self, x: np.ndarray, x_prime: np.ndarray) -> np.ndarray:
@@ -191,4 +159,4 @@ class GCSLNF(GoalConditionedAlgorithm):
         if x.shape != x_prime.shape:
             raise ValueError(f"x and x_prime must have the same shape, got {x.shape} and {x_prime.shape}")
         with th.no_grad():
-            return self.distance.proximity(self._as_tensor(x), self._as_tensor(x_prime)).cpu().numpy()
+            return self.distance.proximity(th.as_tensor(x, device=self.device), th.as_tensor(x_prime, device=self.device)).cpu().numpy()

@@ -6,23 +6,39 @@ import torch as th
 import torch.nn.functional as F
 
 
-def loss_plus_discrete(logits: th.Tensor, actions: th.Tensor, alpha: float) -> th.Tensor:
-    # eq. 2: E[H(Q(a_t | s_t, g'), 1) + alpha * sum_a H(Q(a | s_t, g'), 0)]
-    taken = logits.gather(1, actions.long().view(-1, 1)).squeeze(1)
-    return (F.softplus(-taken) + alpha * F.softplus(logits).sum(dim=1)).mean()
+def loss_plus(taken_logits: th.Tensor, negative_logits: th.Tensor, alpha: float) -> th.Tensor:
+    """Eq. 2 / eq. 10: E[H(Q(a_t | s_t, g'), 1) + alpha * sum_a H(Q(a | s_t, g'), 0)] on hindsight tuples.
 
+    Discrete actions (eq. 2): every action is a regularising negative; Box actions (eq. 10): the actor's
+    action pi(s_t, g') is the one negative.
 
-def loss_plus_continuous(taken_logits: th.Tensor, policy_logits: th.Tensor, alpha: float) -> th.Tensor:
-    # eq. 10: E[H(Q(a_t, s_t, g'), 1) + alpha * H(Q(pi(s_t, g'), s_t, g'), 0)]
-    return (F.softplus(-taken_logits) + alpha * F.softplus(policy_logits)).mean()
+    :param taken_logits: logits of Q(a_t | s_t, g'), shape (B,).
+    :param negative_logits: logits of the negatives, shape (B, K): K = n_actions (eq. 2) or 1 (eq. 10).
+    :param alpha: weight of the negatives (0.2, appendix B).
+    """
+    return (F.softplus(-taken_logits) + alpha * F.softplus(negative_logits).sum(dim=1)).mean()
 
 
 def loss_original(taken_logits: th.Tensor, target: th.Tensor, steps_to_end: th.Tensor, gamma: float) -> th.Tensor:
-    # eq. 4: E[gamma^(T - t) * H(Q(a_t | s_t, g), p(s_T, g))]
+    """Eq. 4: E[gamma^(T - t) * H(Q(a_t | s_t, g), p(s_T, g))] on original-goal tuples.
+
+    :param taken_logits: logits of Q(a_t | s_t, g) for the original desired goal g, shape (B,).
+    :param target: p(s_T, g) of each row's episode, shape (B,), in [0, 1].
+    :param steps_to_end: T - t, shape (B,).
+    :param gamma: discount of the weight (0.98).
+    """
     cross_entropy = F.binary_cross_entropy_with_logits(taken_logits, target, reduction="none")
     return (gamma ** steps_to_end.float() * cross_entropy).mean()
 
 
+def feedback_loss(plus: th.Tensor, original: th.Tensor, beta_plus: float, beta_original: float) -> th.Tensor:
+    """Eq. 5: beta_1 * L+ + beta_2 * L_o, both scalars."""
+    return beta_plus * plus + beta_original * original
+
+
 def actor_loss(policy_action_logits: th.Tensor) -> th.Tensor:
-    # eq. 11: E[-Q(pi(s, g), s, g)]
+    """Eq. 11: E[-Q(pi(s, g), s, g)].
+
+    :param policy_action_logits: logits of Q(pi(s, g), s, g), shape (B,).
+    """
     return -th.sigmoid(policy_action_logits).mean()

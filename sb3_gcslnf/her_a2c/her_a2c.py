@@ -6,14 +6,13 @@ from typing import Any, ClassVar
 
 import numpy as np
 import torch as th
-from gymnasium import spaces
 from stable_baselines3.common.type_aliases import GymEnv, Schedule
 
-from sb3_gcslnf.common.episode_buffer import EpisodeReplayBuffer
+from sb3_gcslnf.common.episode_buffer import EpisodeReplayBuffer, GoalTransitions
 from sb3_gcslnf.common.td_algorithm import GoalTDAlgorithm
-from sb3_gcslnf.her_a2c.losses import a2c_actor_loss
-from sb3_gcslnf.her_a2c.policies import HerA2CPolicy
-
+from sb3_gcslnf.common.value_policies import taken_log_probabilities
+from sb3_gcslnf.her_a2c.losses import a2c_actor_loss, policy_entropy
+from sb3_gcslnf.her_a2c.policies import HerA2CPolicy, MultiInputPolicy
 
 REWARD_TYPES = ("inverse_l2", "env")
 
@@ -24,6 +23,13 @@ class HerA2C(GoalTDAlgorithm):
     episode (a fraction ``relabel_fraction``, HER's "future" strategy) or the original desired goal.
     Collection samples actions from the softmax policy; ``predict(deterministic=True)`` takes the argmax.
 
+    :param policy: ``"MultiInputPolicy"`` or ``HerA2CPolicy``.
+    :param env: a goal env with Discrete actions, its id, or None (only for ``load``; training needs the env
+        when ``reward_type="env"``).
+    :param learning_rate: Adam learning rate of policy and value (1e-3, appendix B), or a schedule.
+    :param buffer_size: transitions kept, FIFO over whole episodes.
+    :param learning_starts: steps collected before training (0: the softmax policy explores from the start).
+    :param batch_size: transitions per gradient step.
     :param reward_type: ``"inverse_l2"`` (default, the paper's): r = 1 / (1 + ||ag(s_{t+1}) - g||_2), computed
         by the algorithm from the goals, so any goal env works as it is; ``"env"``: the env's own
         ``compute_reward`` (e.g. a ``sb3_gcslnf`` env made with ``reward_type="inverse_l2"`` gives the same).
@@ -32,11 +38,22 @@ class HerA2C(GoalTDAlgorithm):
     :param relabel_fraction: share of rows with a relabelled goal (0.8, as HER with 4 future goals per transition).
     :param tau: Polyak coefficient of the target value network per gradient step (0.05; 1: the TD
         target uses the current V, as eq. 16 is written).
-    :param learning_starts: steps collected before training (0: the softmax policy explores from the start).
-    Other parameters as in ``GCSLNF``.
+    :param ent_coef: weight of an entropy bonus subtracted from eq. 15 (0: the paper's loss; not in the paper,
+        as SB3's A2C has it).
+    :param train_freq: collect this many steps (or ``(n, "episode")``) between updates.
+    :param gradient_steps: gradient steps per update; -1: one per env step collected.
+    :param replay_buffer_class: an ``EpisodeReplayBuffer`` (sub)class (the default).
+    :param replay_buffer_kwargs: its keyword arguments.
+    :param policy_kwargs: the policy's keyword arguments (``net_arch`` [400, 300], ``activation_fn`` SiLU, ...).
+    :param stats_window_size: episodes in the rollout/ means of the logger.
+    :param tensorboard_log: TensorBoard log folder (None: no TensorBoard).
+    :param verbose: 0 silent, 1 info, 2 debug.
+    :param seed: seed of numpy, torch, the env and the action space.
+    :param device: torch device ("auto": CUDA when available).
+    :param _init_setup_model: build the networks now (False only inside ``load``).
     """
 
-    policy_classes: ClassVar = {spaces.Discrete: HerA2CPolicy}
+    policy_aliases: ClassVar = {"MultiInputPolicy": MultiInputPolicy}
     policy: HerA2CPolicy
 
     def __init__(
@@ -51,6 +68,7 @@ class HerA2C(GoalTDAlgorithm):
         reward_type: str = "inverse_l2",
         relabel_fraction: float = 0.8,
         tau: float = 0.05,
+        ent_coef: float = 0.0,
         train_freq: int | tuple[int, str] = 1,
         gradient_steps: int = -1,
         replay_buffer_class: type[EpisodeReplayBuffer] | None = None,
@@ -61,7 +79,6 @@ class HerA2C(GoalTDAlgorithm):
         verbose: int = 0,
         seed: int | None = None,
         device: th.device | str = "auto",
-        torch_threads: int | None = 1,
         _init_setup_model: bool = True,
     ):
         if reward_type not in REWARD_TYPES:
@@ -85,10 +102,10 @@ class HerA2C(GoalTDAlgorithm):
             device=device,
             seed=seed,
             tau=tau,
-            torch_threads=torch_threads,
         )
         self.reward_type = reward_type
         self.relabel_fraction = relabel_fraction
+        self.ent_coef = ent_coef
         if _init_setup_model:
             self._setup_model()
 
@@ -99,6 +116,8 @@ class HerA2C(GoalTDAlgorithm):
         return (1.0 / (1.0 + distance)).astype(np.float32)
 
     def _actor_loss(
-        self, log_probs: th.Tensor, advantages: th.Tensor, batch: dict[str, th.Tensor]
+        self, log_pi: th.Tensor, advantages: th.Tensor, batch: GoalTransitions
     ) -> tuple[th.Tensor, dict[str, float]]:
-        return a2c_actor_loss(log_probs, advantages), {}
+        entropy = policy_entropy(log_pi)
+        loss = a2c_actor_loss(taken_log_probabilities(log_pi, batch.actions), advantages) - self.ent_coef * entropy
+        return loss, {"entropy": entropy.item()}

@@ -1,4 +1,4 @@
-from sb3_gcslnf.wgcsl.policies import WGCSLPolicy
+from sb3_gcslnf.wgcsl.policies import MultiInputPolicy, WGCSLPolicy
 from sb3_gcslnf.wgcsl.wgcsl import WGCSL
 
-__all__ = ["WGCSL", "WGCSLPolicy"]
+__all__ = ["WGCSL", "MultiInputPolicy", "WGCSLPolicy"]

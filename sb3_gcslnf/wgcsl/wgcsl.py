@@ -5,14 +5,14 @@ from __future__ import annotations
 from typing import Any, ClassVar
 
 import torch as th
-from gymnasium import spaces
 from stable_baselines3.common.type_aliases import GymEnv, Schedule
 
-from sb3_gcslnf.common.episode_buffer import EpisodeReplayBuffer
-from sb3_gcslnf.common.warmup import random_warmup_steps
+from sb3_gcslnf.common.episode_buffer import EpisodeReplayBuffer, GoalTransitions
 from sb3_gcslnf.common.td_algorithm import GoalTDAlgorithm
+from sb3_gcslnf.common.value_policies import taken_log_probabilities
+from sb3_gcslnf.common.warmup import random_warmup_steps
 from sb3_gcslnf.wgcsl.losses import wgcsl_policy_loss, wgcsl_weights
-from sb3_gcslnf.wgcsl.policies import WGCSLPolicy
+from sb3_gcslnf.wgcsl.policies import MultiInputPolicy, WGCSLPolicy
 
 
 class WGCSL(GoalTDAlgorithm):
@@ -26,6 +26,13 @@ class WGCSL(GoalTDAlgorithm):
     decides; the paper's envs default to sparse), so training needs the env (also after ``load``).
     The first ``random_episodes`` trajectories use random actions, then it acts by argmax (appendix A).
 
+    :param policy: ``"MultiInputPolicy"`` or ``WGCSLPolicy``.
+    :param env: a goal env with Discrete actions, its id, or None (only for ``load``; training needs the env).
+    :param learning_rate: Adam learning rate of policy and value (1e-3, appendix B), or a schedule.
+    :param buffer_size: transitions kept, FIFO over whole episodes.
+    :param random_episodes: trajectories of random actions before training (200, appendix A).
+    :param episode_length: T, for ``random_episodes``; None reads the env's ``spec.max_episode_steps``.
+    :param batch_size: transitions per gradient step.
     :param gamma: discount of the TD target and of the weight gamma^(i-t) (0.99).
     :param clip_max: M, the upper clip of exp(A) (10).
     :param max_percentile: the final advantage percentile of the threshold (80).
@@ -33,11 +40,20 @@ class WGCSL(GoalTDAlgorithm):
     :param relabel_fraction: share of rows with a relabelled goal (1.0).
     :param tau: Polyak coefficient of the target value network per gradient step (0.05; 1: the TD
         target uses the current V, as eq. 19 is written).
-    :param random_episodes, episode_length: as in ``GCSL``.
-    Other parameters as in ``GCSLNF``.
+    :param train_freq: collect this many steps (or ``(n, "episode")``) between updates.
+    :param gradient_steps: gradient steps per update; -1: one per env step collected.
+    :param replay_buffer_class: an ``EpisodeReplayBuffer`` (sub)class (the default).
+    :param replay_buffer_kwargs: its keyword arguments.
+    :param policy_kwargs: the policy's keyword arguments (``net_arch`` [400, 300], ``activation_fn`` SiLU, ...).
+    :param stats_window_size: episodes in the rollout/ means of the logger.
+    :param tensorboard_log: TensorBoard log folder (None: no TensorBoard).
+    :param verbose: 0 silent, 1 info, 2 debug.
+    :param seed: seed of numpy, torch, the env and the action space.
+    :param device: torch device ("auto": CUDA when available).
+    :param _init_setup_model: build the networks now (False only inside ``load``).
     """
 
-    policy_classes: ClassVar = {spaces.Discrete: WGCSLPolicy}
+    policy_aliases: ClassVar = {"MultiInputPolicy": MultiInputPolicy}
     policy: WGCSLPolicy
 
     def __init__(
@@ -65,7 +81,6 @@ class WGCSL(GoalTDAlgorithm):
         verbose: int = 0,
         seed: int | None = None,
         device: th.device | str = "auto",
-        torch_threads: int | None = 1,
         _init_setup_model: bool = True,
     ):
         super().__init__(
@@ -87,7 +102,6 @@ class WGCSL(GoalTDAlgorithm):
             device=device,
             seed=seed,
             tau=tau,
-            torch_threads=torch_threads,
         )
         self.clip_max = clip_max
         self.max_percentile = max_percentile
@@ -95,8 +109,8 @@ class WGCSL(GoalTDAlgorithm):
         self.relabel_fraction = relabel_fraction
         self.random_episodes = random_episodes
         self.episode_length = episode_length
-        self.learning_starts = random_warmup_steps(self.env, random_episodes, episode_length)
-        if _init_setup_model:
+        if _init_setup_model:  # load() restores the saved learning_starts instead
+            self.learning_starts = random_warmup_steps(self.env, random_episodes, episode_length)
             self._setup_model()
 
     @property
@@ -105,10 +119,10 @@ class WGCSL(GoalTDAlgorithm):
         return self.max_percentile * (1.0 - self._current_progress_remaining)
 
     def _actor_loss(
-        self, log_probs: th.Tensor, advantages: th.Tensor, batch: dict[str, th.Tensor]
+        self, log_pi: th.Tensor, advantages: th.Tensor, batch: GoalTransitions
     ) -> tuple[th.Tensor, dict[str, float]]:
         percentile = self.advantage_percentile
-        offsets = batch["goal_offsets"]
+        offsets = batch.goal_offsets
         weights = wgcsl_weights(advantages, offsets, self.gamma, percentile, self.clip_max, self.low_weight)
         logs = {"advantage_percentile": percentile, "weight": weights.mean().item()}
-        return wgcsl_policy_loss(log_probs, weights), logs
+        return wgcsl_policy_loss(taken_log_probabilities(log_pi, batch.actions), weights), logs

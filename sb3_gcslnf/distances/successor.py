@@ -3,22 +3,36 @@
 from __future__ import annotations
 
 import copy
-from typing import Any
+from typing import Any, NamedTuple
 
-import numpy as np
 import torch as th
 import torch.nn.functional as F
 from stable_baselines3.common.type_aliases import Schedule
 from stable_baselines3.common.utils import polyak_update
 from torch import nn
 
-from sb3_gcslnf.common.distance import GoalDistance
 from sb3_gcslnf.common.episode_buffer import EpisodeReplayBuffer
-from sb3_gcslnf.common.policies import DEFAULT_NET_ARCH, mlp
+from sb3_gcslnf.common.torch_layers import concat_state_goal, mlp
+from sb3_gcslnf.distances.base import GoalDistance
+
+
+class SuccessorBatch(NamedTuple):
+    """TD rows of eq. 13: transitions (x_t, x_{t+1}) of achieved goals, a query state x' each, and 0 where the
+    env terminated at t + 1 (no bootstrap), else 1."""
+
+    states: th.Tensor
+    next_states: th.Tensor
+    queries: th.Tensor
+    bootstrap: th.Tensor
 
 
 def successor_td_target(same: th.Tensor, bootstrap: th.Tensor, next_value: th.Tensor, gamma: float) -> th.Tensor:
-    # eq. 13: M(s_t, s') <- 1[s_t = s'] + gamma * M_target(s_{t+1}, s'), no bootstrap after a true termination
+    """Eq. 13: M(s_t, s') <- 1[s_t = s'] + gamma * M_target(s_{t+1}, s'), no bootstrap after a true termination.
+
+    :param same: whether s_t equals the query s', shape (B,).
+    :param bootstrap: 1 where s_{t+1} continues the episode (no termination), shape (B,).
+    :param next_value: M_target(s_{t+1}, s'), shape (B,).
+    """
     return same.float() + gamma * bootstrap.float() * next_value
 
 
@@ -35,9 +49,14 @@ class SuccessorDistance(GoalDistance):
     as a buffer (saved with the state dict) for ``proximity`` calls between updates. Every ``loss`` call also
     moves the target network towards M by ``tau``. Negative M are clipped, so p_SR lies in [0, 1].
 
+    :param goal_dim: size of a (flattened) goal.
+    :param lr_schedule: learning rate schedule of its optimizer.
     :param gamma: discount of the successor representation (0.9: occupancy over about 10 steps).
     :param tau: Polyak coefficient of the target network per update.
     :param quantile: the normaliser's quantile (0.95, Table 2).
+    :param net_arch: hidden layers of M (the paper's [400, 300]).
+    :param activation_fn: activation after each hidden layer (SiLU).
+    :param optimizer: ``optimizer_class`` and ``optimizer_kwargs``, as in ``GoalDistance``.
     """
 
     def __init__(
@@ -55,46 +74,42 @@ class SuccessorDistance(GoalDistance):
         if not (0 <= gamma < 1 and 0 < tau <= 1 and 0 < quantile <= 1):
             raise ValueError(f"need 0 <= gamma < 1, 0 < tau <= 1 and 0 < quantile <= 1, got {gamma}, {tau}, {quantile}")
         self.gamma, self.tau, self.quantile = float(gamma), float(tau), float(quantile)
-        self.net = mlp(2 * goal_dim, 1, list(DEFAULT_NET_ARCH if net_arch is None else net_arch), activation_fn)
+        self.net = mlp(2 * goal_dim, 1, net_arch, activation_fn)
         self.target_net = copy.deepcopy(self.net).requires_grad_(False)  # no gradient: the optimizer skips it
         self.register_buffer("m_hat", th.ones(()))
         self._make_optimizer()
 
     def occupancy(self, x: th.Tensor, x_prime: th.Tensor, net: nn.Module | None = None) -> th.Tensor:
         """M(x, x') per row (``net``: the online network by default)."""
-        return (net or self.net)(th.cat([x.flatten(1).float(), x_prime.flatten(1).float()], dim=1)).squeeze(1)
+        return (net or self.net)(concat_state_goal(x, x_prime)).squeeze(1)
 
     def proximity(self, x: th.Tensor, x_prime: th.Tensor) -> th.Tensor:
         return (self.occupancy(x, x_prime) / self.m_hat).clamp(0.0, 1.0)
 
-    def sample(self, buffer: EpisodeReplayBuffer, batch_size: int) -> dict[str, th.Tensor]:
-        n = max(batch_size // 3, 1)
-        index = buffer.sample_transitions(n)
-        state, next_state = buffer.achieved_goals(index, index.step), buffer.achieved_goals(index, index.step + 1)
-        same_episode = buffer.achieved_goals(index, (np.random.rand(n) * (index.length + 1)).astype(np.int64))
-        anywhere = buffer.sample_transitions(n)
-        anywhere = buffer.achieved_goals(anywhere, (np.random.rand(n) * (anywhere.length + 1)).astype(np.int64))
-        terminated = buffer.dones[index.position, index.env] * (1 - buffer.timeouts[index.position, index.env])
-        arrays = {
-            "states": np.concatenate([state] * 3),
-            "next_states": np.concatenate([next_state] * 3),
-            "queries": np.concatenate([state, same_episode, anywhere]),
-            "bootstrap": np.tile(1.0 - terminated, 3).astype(np.float32),
-        }
-        return {key: self._to_tensor(value) for key, value in arrays.items()}
+    def sample(self, buffer: EpisodeReplayBuffer, batch_size: int) -> SuccessorBatch:
+        """``batch_size // 3`` transitions, each queried three times: at x_t itself, at a uniform state of its
+        episode and at a state drawn from the whole buffer."""
+        transitions = buffer.sample_state_transitions(max(batch_size // 3, 1))
+        anywhere = buffer.sample_states(len(transitions.states))
+        return SuccessorBatch(
+            transitions.states.repeat(3, 1),
+            transitions.next_states.repeat(3, 1),
+            th.cat([transitions.states, transitions.same_episode_states, anywhere]),
+            (~transitions.terminated).float().repeat(3),
+        )
 
-    def loss(self, batch: dict[str, th.Tensor]) -> th.Tensor:
-        states, queries = batch["states"], batch["queries"]
+    def loss(self, batch: SuccessorBatch) -> th.Tensor:
+        states, queries = batch.states, batch.queries
         with th.no_grad():
             polyak_update(self.net.parameters(), self.target_net.parameters(), self.tau)
-            next_value = self.occupancy(batch["next_states"], queries, self.target_net)
+            next_value = self.occupancy(batch.next_states, queries, self.target_net)
             same = (states.flatten(1) == queries.flatten(1)).all(dim=1)
-            target = successor_td_target(same, batch["bootstrap"], next_value, self.gamma)
+            target = successor_td_target(same, batch.bootstrap, next_value, self.gamma)
         value = self.occupancy(states, queries)
         self.m_hat.copy_(th.quantile(value.detach(), self.quantile).clamp(min=1e-6))
         return F.mse_loss(value, target)
 
-    def loss_and_proximity(self, batch: Any, x: th.Tensor, x_prime: th.Tensor) -> tuple[th.Tensor, th.Tensor]:
+    def loss_and_proximity(self, batch: SuccessorBatch, x: th.Tensor, x_prime: th.Tensor) -> tuple[th.Tensor, th.Tensor]:
         """The loss first, so that p(x, x') is normalised by this batch's quantile (Table 2)."""
         loss = self.loss(batch)
         with th.no_grad():

@@ -9,14 +9,19 @@ import torch.nn.functional as F
 from stable_baselines3.common.type_aliases import Schedule
 from torch import nn
 
-from sb3_gcslnf.common.distance import GoalDistance
-from sb3_gcslnf.common.episode_buffer import EpisodeReplayBuffer
-from sb3_gcslnf.common.policies import DEFAULT_NET_ARCH, mlp
+from sb3_gcslnf.common.episode_buffer import DistancePairs, EpisodeReplayBuffer
+from sb3_gcslnf.common.torch_layers import mlp
+from sb3_gcslnf.distances.base import GoalDistance
 
 
 def nt_xent_loss(anchors: th.Tensor, positives: th.Tensor, temperature: float) -> th.Tensor:
-    """NT-Xent (eq. 12) over 2B views: row k's positive is its partner (anchor i <-> positive i), its negatives are
-    the other 2B - 2 views; the denominator sums over all 2B - 1 views but k itself, as in SimCLR."""
+    """Eq. 12 (NT-Xent) over 2B views: row k's positive is its partner (anchor i <-> positive i), its negatives
+    are the other 2B - 2 views; the denominator sums over all 2B - 1 views but k itself, as in SimCLR.
+
+    :param anchors: representations z(x_i), shape (B, d).
+    :param positives: representations z(x'_i) of their temporal neighbours, shape (B, d).
+    :param temperature: tau, dividing the cosine similarities.
+    """
     views = F.normalize(th.cat([anchors, positives]), dim=1)
     similarity = views @ views.T / temperature
     n = len(anchors)
@@ -31,9 +36,14 @@ class SimCLRTTDistance(GoalDistance):
     Positive pairs are the p_phi D+ pairs (eq. 6: a state and its triangle-kernel neighbour, which may be the
     state itself); negatives are the batch's other states.
 
+    :param goal_dim: size of a (flattened) goal.
+    :param lr_schedule: learning rate schedule of its optimizer.
     :param threshold: n, half-width of the triangle kernel that draws the temporal neighbour (5, as for p_phi).
     :param temperature: NT-Xent temperature; 1.0 is eq. 12 as written (plain cosine similarities).
     :param representation_dim: size of z(x) (64).
+    :param net_arch: hidden layers of the encoder (the paper's [400, 300]).
+    :param activation_fn: activation after each hidden layer (SiLU).
+    :param optimizer: ``optimizer_class`` and ``optimizer_kwargs``, as in ``GoalDistance``.
     """
 
     def __init__(
@@ -52,7 +62,6 @@ class SimCLRTTDistance(GoalDistance):
             raise ValueError(f"need threshold >= 1 step and temperature > 0, got {threshold!r} and {temperature!r}")
         self.threshold = int(threshold)
         self.temperature = float(temperature)
-        net_arch = list(DEFAULT_NET_ARCH if net_arch is None else net_arch)
         self.encoder = mlp(goal_dim, representation_dim, net_arch, activation_fn)
         self._make_optimizer()
 
@@ -62,10 +71,10 @@ class SimCLRTTDistance(GoalDistance):
     def proximity(self, x: th.Tensor, x_prime: th.Tensor) -> th.Tensor:
         return (1 + F.cosine_similarity(self.embed(x), self.embed(x_prime), dim=1)) / 2
 
-    def sample(self, buffer: EpisodeReplayBuffer, batch_size: int) -> dict[str, th.Tensor]:
-        """``batch_size // 2`` (anchor, temporal neighbour) pairs, i.e. ``batch_size`` states through the encoder."""
-        pairs = buffer.sample_distance_pairs(max(batch_size // 2, 2), self.threshold)
-        return {"anchors": self._to_tensor(pairs.anchors), "near": self._to_tensor(pairs.near)}
+    def sample(self, buffer: EpisodeReplayBuffer, batch_size: int) -> DistancePairs:
+        """``batch_size // 2`` (anchor, temporal neighbour) pairs, i.e. ``batch_size`` states through the encoder;
+        only the D+ pairs (``anchors``, ``near``) are used."""
+        return buffer.sample_distance_pairs(max(batch_size // 2, 2), self.threshold)
 
-    def loss(self, batch: dict[str, th.Tensor]) -> th.Tensor:
-        return nt_xent_loss(self.embed(batch["anchors"]), self.embed(batch["near"]), self.temperature)
+    def loss(self, batch: DistancePairs) -> th.Tensor:
+        return nt_xent_loss(self.embed(batch.anchors), self.embed(batch.near), self.temperature)

@@ -1,0 +1,69 @@
+"""The registry of algorithms: every algorithm of the paper's tables, declared once.
+
+``ALGORITHMS[name].make(env, **kwargs)`` builds a model (the package's classes with their
+``"MultiInputPolicy"``, or SB3's DQN / DDPG + HER with the paper's settings); benchmarks, the
+rl-zoo3 launcher and the experiment grid take their lists from here. A new algorithm is one
+folder plus one entry.
+"""
+
+from __future__ import annotations
+
+import functools
+from collections.abc import Callable
+from dataclasses import dataclass, field
+from typing import Any
+
+from gymnasium import spaces
+from stable_baselines3 import DDPG, DQN
+from stable_baselines3.common.base_class import BaseAlgorithm
+
+from sb3_gcslnf.crl import ContrastiveRL
+from sb3_gcslnf.gcsl import GCSL
+from sb3_gcslnf.gcslnf import GCSLNF
+from sb3_gcslnf.her import make_her_ddpg, make_her_dqn
+from sb3_gcslnf.her_a2c import HerA2C
+from sb3_gcslnf.wgcsl import WGCSL
+
+
+@dataclass(frozen=True)
+class AlgorithmEntry:
+    """How to build one algorithm and what it needs.
+
+    :param name: the registry key (also the rl-zoo3 ``--algo`` name).
+    :param paper_name: its column in the paper's Tables 3-4.
+    :param model_class: the class whose ``load`` restores a saved model.
+    :param make: ``make(env, **kwargs)`` builds a model on a goal env (or env id).
+    :param action_spaces: the action space types it supports.
+    :param env_kwargs: keyword arguments the env must be made with (the HER baselines need the paper's
+        reward -||s - g||: ``reward_type="l2"``).
+    """
+
+    name: str
+    paper_name: str
+    model_class: type[BaseAlgorithm]
+    make: Callable[..., BaseAlgorithm]
+    action_spaces: tuple[type[spaces.Space], ...]
+    env_kwargs: dict[str, Any] = field(default_factory=dict)
+
+    def supports(self, action_space: spaces.Space) -> bool:
+        return isinstance(action_space, self.action_spaces)
+
+
+def _package_algorithm(name: str, paper_name: str, model_class: Any) -> AlgorithmEntry:
+    return AlgorithmEntry(
+        name, paper_name, model_class, functools.partial(model_class, "MultiInputPolicy"), model_class.supported_action_spaces()
+    )
+
+
+ALGORITHMS: dict[str, AlgorithmEntry] = {
+    entry.name: entry
+    for entry in (
+        _package_algorithm("gcslnf", "GCSL-NF", GCSLNF),
+        _package_algorithm("gcsl", "GCSL", GCSL),
+        _package_algorithm("wgcsl", "W-GCSL", WGCSL),
+        _package_algorithm("her_a2c", "HER A2C", HerA2C),
+        _package_algorithm("crl", "CGCRL", ContrastiveRL),
+        AlgorithmEntry("her_dqn", "HER DQN", DQN, make_her_dqn, (spaces.Discrete,), {"reward_type": "l2"}),
+        AlgorithmEntry("her_ddpg", "HER DDPG", DDPG, make_her_ddpg, (spaces.Box,), {"reward_type": "l2"}),
+    )
+}

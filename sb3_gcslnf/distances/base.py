@@ -1,0 +1,61 @@
+"""The interface of a distance over the goal space; GCSL-NF's L_o targets p(s_T, g) come from one of them.
+
+``proximity(x, x')`` is in [0, 1] (1 = close: an inverse distance, as in the paper's Table 2);
+``sample(buffer, batch_size)`` draws the distance's own training batch through the episode
+buffer's public samplers and ``loss(batch)`` trains it with its own optimizer.
+"""
+
+from __future__ import annotations
+
+from typing import Any
+
+import torch as th
+from stable_baselines3.common.type_aliases import Schedule
+from torch import nn
+
+from sb3_gcslnf.common.episode_buffer import EpisodeReplayBuffer
+from sb3_gcslnf.common.torch_layers import default_optimizer_kwargs
+
+
+class GoalDistance(nn.Module):
+    """An (inverse) distance between goals, trained from the episode buffer with its own optimizer.
+
+    :param goal_dim: size of a (flattened) goal.
+    :param lr_schedule: learning rate schedule (its value at progress 1 builds the optimizer).
+    :param optimizer_class: the optimizer (Adam).
+    :param optimizer_kwargs: its keyword arguments (None: Adam runs fused).
+    """
+
+    def __init__(
+        self,
+        goal_dim: int,
+        lr_schedule: Schedule,
+        optimizer_class: type[th.optim.Optimizer] = th.optim.Adam,
+        optimizer_kwargs: dict[str, Any] | None = None,
+    ):
+        super().__init__()
+        self.goal_dim = goal_dim
+        self.optimizer_class = optimizer_class
+        self.optimizer_kwargs = default_optimizer_kwargs(optimizer_class, optimizer_kwargs)
+        self._lr_schedule = lr_schedule
+
+    def _make_optimizer(self) -> None:
+        """Subclasses call this once their networks exist."""
+        self.optimizer = self.optimizer_class(self.parameters(), lr=self._lr_schedule(1), **self.optimizer_kwargs)
+
+    def proximity(self, x: th.Tensor, x_prime: th.Tensor) -> th.Tensor:
+        """p(x, x') in [0, 1] for each row of two (batch, goal_dim) tensors, shape (batch,)."""
+        raise NotImplementedError
+
+    def sample(self, buffer: EpisodeReplayBuffer, batch_size: int) -> Any:
+        """This distance's training batch (tensors), about ``batch_size`` goal pairs."""
+        raise NotImplementedError
+
+    def loss(self, batch: Any) -> th.Tensor:
+        raise NotImplementedError
+
+    def loss_and_proximity(self, batch: Any, x: th.Tensor, x_prime: th.Tensor) -> tuple[th.Tensor, th.Tensor]:
+        """The training loss and, without gradient, p(x, x') before this update; subclasses may reorder the two."""
+        with th.no_grad():
+            proximity = self.proximity(x, x_prime)
+        return self.loss(batch), proximity

@@ -1,0 +1,71 @@
+"""The paper's learned distance p_phi (section 3.3, eq. 6-9)."""
+
+from __future__ import annotations
+
+from typing import Any
+
+import torch as th
+import torch.nn.functional as F
+from stable_baselines3.common.type_aliases import Schedule
+from torch import nn
+
+from sb3_gcslnf.common.episode_buffer import DistancePairs, EpisodeReplayBuffer
+from sb3_gcslnf.common.torch_layers import concat_state_goal, mlp
+from sb3_gcslnf.distances.base import GoalDistance
+
+
+def contrastive_distance_loss(near: th.Tensor, far: th.Tensor, other: th.Tensor, far_mask: th.Tensor) -> th.Tensor:
+    """Eq. 9: -[E_D+ log p + E_D-1 log(1 - p) + E_D-2 log(1 - p)], on logits of p.
+
+    :param near: logits of the D+ pairs (eq. 6), shape (B,).
+    :param far: logits of the D-1 pairs (eq. 7), shape (B,); rows with ``far_mask`` 0 do not count.
+    :param other: logits of the D-2 pairs (eq. 8), shape (B,).
+    :param far_mask: 1 where the anchor has a D-1 partner, else 0, shape (B,).
+    """
+    in_episode = (F.softplus(far) * far_mask).sum() / far_mask.sum().clamp(min=1.0)
+    return F.softplus(-near).mean() + in_episode + F.softplus(other).mean()
+
+
+class LearnedDistance(GoalDistance):
+    """The paper's p_phi: a logistic MLP on concat(x, x') trained by NCE on temporal neighbourhoods.
+
+    :param goal_dim: size of a (flattened) goal.
+    :param lr_schedule: learning rate schedule of its optimizer.
+    :param threshold: n, the temporal neighbourhood (half-width of the triangle kernel of D+ and the
+        minimum step distance of D-1 negatives); 5 in the paper.
+    :param net_arch: hidden layers (the paper's [400, 300]).
+    :param activation_fn: activation after each hidden layer (SiLU).
+    :param optimizer: ``optimizer_class`` and ``optimizer_kwargs``, as in ``GoalDistance``.
+    """
+
+    def __init__(
+        self,
+        goal_dim: int,
+        lr_schedule: Schedule,
+        threshold: int = 5,
+        net_arch: list[int] | None = None,
+        activation_fn: type[nn.Module] = nn.SiLU,
+        **optimizer: Any,
+    ):
+        super().__init__(goal_dim, lr_schedule, **optimizer)
+        if int(threshold) < 1:
+            raise ValueError(f"threshold n must be a positive number of steps, got {threshold!r}")
+        self.threshold = int(threshold)
+        self.net = mlp(2 * goal_dim, 1, net_arch, activation_fn)
+        self._make_optimizer()
+
+    def logits(self, x: th.Tensor, x_prime: th.Tensor) -> th.Tensor:
+        """Logit of p(x, x'), shape (batch,)."""
+        return self.net(concat_state_goal(x, x_prime)).squeeze(1)
+
+    def proximity(self, x: th.Tensor, x_prime: th.Tensor) -> th.Tensor:
+        return th.sigmoid(self.logits(x, x_prime))
+
+    def sample(self, buffer: EpisodeReplayBuffer, batch_size: int) -> DistancePairs:
+        """``batch_size`` pairs: a third each from D+, D-1 and D-2 around shared anchors."""
+        return buffer.sample_distance_pairs(max(batch_size // 3, 1), self.threshold)
+
+    def loss(self, batch: DistancePairs) -> th.Tensor:
+        partners = th.cat([batch.near, batch.far, batch.other_episode])
+        near, far, other = self.logits(batch.anchors.repeat(3, 1), partners).split(len(batch.anchors))
+        return contrastive_distance_loss(near, far, other, batch.has_far_partner.float())

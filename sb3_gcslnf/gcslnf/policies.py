@@ -1,0 +1,127 @@
+"""GCSL-NF's networks: logistic Q heads for Discrete actions, a logistic critic and a deterministic actor for Box."""
+
+from __future__ import annotations
+
+from typing import ClassVar, NamedTuple
+
+import torch as th
+from gymnasium import spaces
+from stable_baselines3.common.type_aliases import PyTorchObs, Schedule
+
+from sb3_gcslnf.common.episode_buffer import HindsightSamples, OriginalGoalSamples
+from sb3_gcslnf.common.policies import ActionSpaceSelector, GoalConditionedPolicy
+from sb3_gcslnf.common.torch_layers import minimise
+from sb3_gcslnf.gcslnf.losses import actor_loss
+
+
+class FeedbackLogits(NamedTuple):
+    """What eq. 2 / 10 and eq. 4 need from Q: logits of the taken and the negative actions of the hindsight
+    rows, shapes (B_h,) and (B_h, K), and of the taken actions of the original-goal rows, shape (B_o,)."""
+
+    hindsight_taken: th.Tensor
+    hindsight_negatives: th.Tensor
+    original_taken: th.Tensor
+
+
+def _rows(hindsight: HindsightSamples, original: OriginalGoalSamples) -> tuple[th.Tensor, th.Tensor, th.Tensor]:
+    """Observations, goals and actions of the hindsight rows followed by the original-goal rows."""
+    return (
+        th.cat([hindsight.observations, original.observations]),
+        th.cat([hindsight.goals, original.desired_goals]),
+        th.cat([hindsight.actions, original.actions]),
+    )
+
+
+class GCSLNFPolicy(GoalConditionedPolicy):
+    """Q_theta of GCSL-NF (``q_net``, trained by eq. 5 with ``q_optimizer``); Box policies add an actor."""
+
+    optimizer_names: ClassVar[tuple[str, ...]] = ("q_optimizer",)
+
+    def feedback_logits(self, hindsight: HindsightSamples, original: OriginalGoalSamples) -> FeedbackLogits:
+        """Q's logits for L+ and L_o, from one forward pass over both kinds of rows."""
+        raise NotImplementedError
+
+    def actor_step(self, hindsight: HindsightSamples, original: OriginalGoalSamples) -> dict[str, float]:
+        """After Q's update: one update of the actor, if the policy has one (Box); returns the values to log."""
+        return {}
+
+
+class DiscreteGCSLNFPolicy(GCSLNFPolicy):
+    """One logistic output per action, Q(a | s, g) = sigmoid(logit_a); acts greedily (argmax).
+
+    :param observation_space, action_space, lr_schedule: as in ``GoalConditionedPolicy``.
+    :param kwargs: ``net_arch``, ``activation_fn``, ``optimizer_class``, ``optimizer_kwargs``.
+    """
+
+    def __init__(self, observation_space: spaces.Dict, action_space: spaces.Discrete, lr_schedule: Schedule, **kwargs):
+        super().__init__(observation_space, action_space, lr_schedule, **kwargs)
+        self.q_net = self._mlp(self.observation_dim + self.goal_dim, int(action_space.n))
+        self.q_optimizer = self._make_optimizer(self.q_net, lr_schedule)
+
+    def action_logits(self, observation: th.Tensor, goal: th.Tensor) -> th.Tensor:
+        """Logits of Q(a | s, g) for every action, shape (batch, n_actions)."""
+        return self.q_net(self.state_goal(observation, goal))
+
+    def action_scores(self, observation: PyTorchObs) -> th.Tensor:
+        """Per-action logits for the desired goal; the greedy action is their argmax."""
+        assert isinstance(observation, dict)
+        return self.action_logits(observation["observation"], observation["desired_goal"])
+
+    def feedback_logits(self, hindsight: HindsightSamples, original: OriginalGoalSamples) -> FeedbackLogits:
+        observations, goals, actions = _rows(hindsight, original)
+        logits = self.action_logits(observations, goals)
+        taken = logits.gather(1, actions.long().view(-1, 1)).squeeze(1)
+        hindsight_taken, original_taken = taken.split([len(hindsight.observations), len(original.observations)])
+        return FeedbackLogits(hindsight_taken, logits[: len(hindsight.observations)], original_taken)
+
+    def _predict(self, observation: PyTorchObs, deterministic: bool = True) -> th.Tensor:
+        return self.action_scores(observation).argmax(dim=1)
+
+
+class ContinuousGCSLNFPolicy(GCSLNFPolicy):
+    """Logistic critic Q(a, s, g) (``q_net``) and deterministic actor pi(s, g) in [-1, 1] (tanh), section 5.4.1.
+
+    :param observation_space, action_space, lr_schedule: as in ``GoalConditionedPolicy``.
+    :param kwargs: ``net_arch``, ``activation_fn``, ``optimizer_class``, ``optimizer_kwargs``.
+    """
+
+    optimizer_names: ClassVar[tuple[str, ...]] = ("q_optimizer", "actor_optimizer")
+
+    def __init__(self, observation_space: spaces.Dict, action_space: spaces.Box, lr_schedule: Schedule, **kwargs):
+        super().__init__(observation_space, action_space, lr_schedule, squash_output=True, **kwargs)
+        action_dim = spaces.flatdim(action_space)
+        inputs = self.observation_dim + self.goal_dim
+        self.actor = self._mlp(inputs, action_dim, squash=True)
+        self.q_net = self._mlp(inputs + action_dim, 1)
+        self.q_optimizer = self._make_optimizer(self.q_net, lr_schedule)
+        self.actor_optimizer = self._make_optimizer(self.actor, lr_schedule)
+
+    def q_logits(self, state_goal: th.Tensor, action: th.Tensor) -> th.Tensor:
+        """Logit of Q(a, s, g) from concat(s, g) and a, shape (batch,)."""
+        return self.q_net(th.cat([state_goal, action.flatten(1).float()], dim=1)).squeeze(1)
+
+    def feedback_logits(self, hindsight: HindsightSamples, original: OriginalGoalSamples) -> FeedbackLogits:
+        observations, goals, actions = _rows(hindsight, original)
+        state_goal = self.state_goal(observations, goals)
+        n_hindsight, n_original = len(hindsight.observations), len(original.observations)
+        with th.no_grad():
+            policy_actions = self.actor(state_goal[:n_hindsight])  # eq. 10's negative, no gradient to the actor
+        logits = self.q_logits(th.cat([state_goal, state_goal[:n_hindsight]]), th.cat([actions, policy_actions]))
+        hindsight_taken, original_taken, policy = logits.split([n_hindsight, n_original, n_hindsight])
+        return FeedbackLogits(hindsight_taken, policy[:, None], original_taken)
+
+    def actor_step(self, hindsight: HindsightSamples, original: OriginalGoalSamples) -> dict[str, float]:
+        observations, goals, _ = _rows(hindsight, original)
+        state_goal = self.state_goal(observations, goals)
+        loss = actor_loss(self.q_logits(state_goal, self.actor(state_goal)))
+        minimise(loss, [self.actor_optimizer])
+        return {"actor_loss": loss.item()}
+
+    def _predict(self, observation: PyTorchObs, deterministic: bool = True) -> th.Tensor:
+        return self.actor(self._state_desired_goal(observation))
+
+
+class MultiInputPolicy(ActionSpaceSelector):
+    """GCSL-NF's ``"MultiInputPolicy"``: the Discrete or the Box policy, by the env's action space."""
+
+    policies: ClassVar = {spaces.Discrete: DiscreteGCSLNFPolicy, spaces.Box: ContinuousGCSLNFPolicy}
