@@ -46,8 +46,11 @@ def main() -> None:
         model.learn(args.every, reset_num_timesteps=False)
         distance = evaluate_final_distance(model, gym.make(ENV_ID), n_episodes=50)["distance"].mean()
         rows.append({"steps": model.num_timesteps, "entropy": replayed_entropy(model), "final_distance": float(distance)})
-        print(f"{rows[-1]['steps']:>6} steps: policy entropy {rows[-1]['entropy']:.3f} "
-              f"(uniform: {th.log(th.tensor(5.0)).item():.3f}), final distance {distance:.3f}", flush=True)
+        print(
+            f"{rows[-1]['steps']:>6} steps: policy entropy {rows[-1]['entropy']:.3f} "
+            f"(uniform: {th.log(th.tensor(5.0)).item():.3f}), final distance {distance:.3f}",
+            flush=True,
+        )
     output = RESULTS / f"her_a2c_entropy_coef{args.entropy_coef:g}_seed{args.seed}.json"
     output.write_text(json.dumps({"args": vars(args), "rows": rows}, indent=2))
 

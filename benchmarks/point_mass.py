@@ -72,13 +72,14 @@ def report(runs: list[dict], args: argparse.Namespace) -> str:
         f"{args.steps} env steps, 1 gradient step per env step, seeds {args.seeds}, 100 greedy eval episodes, "
         f"{args.workers} runs in parallel; {versions()}",
         "",
-        "| algorithm | final distance (mean +- std over seeds) | paper Table 3 (mean +- std, 5 seeds) | success rate | env steps/s |",
+        "| algorithm | final distance (mean +- std over seeds) | paper Table 3 (5 seeds) | success rate | env steps/s |",
         "|---|---|---|---|---|",
     ]
     for algorithm in args.algorithms:
         mine = [r for r in runs if r["algorithm"] == algorithm]
-        distance, speed, success = (np.array([r[key] for r in mine]) for key in
-                                    ("final_distance", "steps_per_second", "success_rate"))
+        distance, speed, success = (
+            np.array([r[key] for r in mine]) for key in ("final_distance", "steps_per_second", "success_rate")
+        )
         paper = ROW.paper["distance"][algorithm]
         lines.append(
             f"| {ALGORITHMS[algorithm].paper_name} | {distance.mean():.3f} +- {distance.std():.3f} | "
@@ -101,8 +102,11 @@ def main() -> None:
     with get_context("spawn").Pool(args.workers) as pool:
         for result in pool.imap_unordered(run, jobs):
             runs.append(result)
-            print(f"[{len(runs)}/{len(jobs)}] {result['algorithm']} seed {result['seed']}: final distance "
-                  f"{result['final_distance']:.3f}, {result['steps_per_second']:.0f} steps/s", flush=True)
+            print(
+                f"[{len(runs)}/{len(jobs)}] {result['algorithm']} seed {result['seed']}: final distance "
+                f"{result['final_distance']:.3f}, {result['steps_per_second']:.0f} steps/s",
+                flush=True,
+            )
     runs.sort(key=lambda r: (args.algorithms.index(r["algorithm"]), r["seed"]))
     text = report(runs, args)
     print(text)

@@ -50,9 +50,9 @@ class AlgorithmEntry:
 
 
 def _package_algorithm(name: str, paper_name: str, model_class: Any) -> AlgorithmEntry:
-    return AlgorithmEntry(
-        name, paper_name, model_class, functools.partial(model_class, "MultiInputPolicy"), model_class.supported_action_spaces()
-    )
+    """An entry for one of this package's classes: ``make(env, **kwargs)`` = ``cls("MultiInputPolicy", env, **kwargs)``."""
+    make = functools.partial(model_class, "MultiInputPolicy")
+    return AlgorithmEntry(name, paper_name, model_class, make, model_class.supported_action_spaces())
 
 
 ALGORITHMS: dict[str, AlgorithmEntry] = {

@@ -108,8 +108,9 @@ def test_set_env_and_continue_training(name, kind):
 @cases
 def test_subprocess_vec_env_trains_every_column(name, kind):
     if kind == "discrete":  # "module:id" makes worker processes import the package that registers the env
-        env = make_vec_env(f"sb3_gcslnf:{POINT_MASS}", n_envs=2, seed=0, vec_env_cls=SubprocVecEnv,
-                           env_kwargs=ALGORITHMS[name].env_kwargs)
+        env = make_vec_env(
+            f"sb3_gcslnf:{POINT_MASS}", n_envs=2, seed=0, vec_env_cls=SubprocVecEnv, env_kwargs=ALGORITHMS[name].env_kwargs
+        )
     else:
         env = make_vec_env(lambda: make_env(name, kind), n_envs=2, seed=0, vec_env_cls=SubprocVecEnv)
     try:

@@ -52,7 +52,7 @@ def trained(request) -> GCSLNF:
 
 
 def cosine(u: list[float], v: list[float]) -> float:
-    return sum(a * b for a, b in zip(u, v)) / math.sqrt(sum(a * a for a in u) * sum(b * b for b in v))
+    return sum(a * b for a, b in zip(u, v, strict=True)) / math.sqrt(sum(a * a for a in u) * sum(b * b for b in v))
 
 
 def test_nt_xent_on_two_pairs_by_hand():
@@ -74,7 +74,7 @@ def test_simclr_proximity_is_half_one_plus_cosine():
         z, z_prime = distance.embed(x).tolist(), distance.embed(x_prime).tolist()
         proximity = distance.proximity(x, x_prime).tolist()
         assert distance.proximity(x, x).numpy() == pytest.approx(1.0)
-    assert proximity == pytest.approx([(1 + cosine(a, b)) / 2 for a, b in zip(z, z_prime)], rel=1e-5)
+    assert proximity == pytest.approx([(1 + cosine(a, b)) / 2 for a, b in zip(z, z_prime, strict=True)], rel=1e-5)
 
 
 def test_successor_td_target_by_hand():
@@ -104,7 +104,10 @@ def test_successor_batch_queries_the_state_itself_its_episode_and_the_buffer():
     trained = trained_model(SuccessorDistance)
     batch = trained.distance.sample(trained.replay_buffer, 30)
     assert {key: tuple(value.shape) for key, value in batch._asdict().items()} == {
-        "states": (30, 2), "next_states": (30, 2), "queries": (30, 2), "bootstrap": (30,)
+        "states": (30, 2),
+        "next_states": (30, 2),
+        "queries": (30, 2),
+        "bootstrap": (30,),
     }
     th.testing.assert_close(batch.queries[:10], batch.states[:10])
     assert th.all(batch.bootstrap == 1)  # point-mass episodes end by time limit only
@@ -123,7 +126,7 @@ def test_gcslnf_save_load_round_trip(trained, tmp_path, with_env):
     trained.save(tmp_path / "model")
     loaded = GCSLNF.load(tmp_path / "model", env=gym.make(POINT_MASS) if with_env else None)
     assert type(loaded.distance) is type(trained.distance)
-    for a, b in zip(parameters(trained), parameters(loaded)):
+    for a, b in zip(parameters(trained), parameters(loaded), strict=True):
         np.testing.assert_array_equal(a, b)
     x, x_prime = goals()
     np.testing.assert_array_equal(trained.predict_proximity(x, x_prime), loaded.predict_proximity(x, x_prime))
@@ -139,7 +142,7 @@ def test_gcslnf_save_load_round_trip(trained, tmp_path, with_env):
 @pytest.mark.parametrize("distance_class", DISTANCES, ids=lambda cls: cls.__name__)
 def test_same_seed_gives_identical_parameters(distance_class):
     first, second = small_model(distance_class, seed=3).learn(130), small_model(distance_class, seed=3).learn(130)
-    for a, b in zip(parameters(first), parameters(second)):
+    for a, b in zip(parameters(first), parameters(second), strict=True):
         np.testing.assert_array_equal(a, b)
 
 

@@ -11,8 +11,9 @@ from tests.algorithm_checks import POINT_MASS, SMALL, last_logged_row
 
 
 def q_parameters(beta_plus: float, beta_original: float, **kwargs) -> list[np.ndarray]:
-    model = GCSLNF("MultiInputPolicy", POINT_MASS, seed=0, beta_plus=beta_plus, beta_original=beta_original,
-                   **SMALL, **kwargs).learn(150)
+    model = GCSLNF(
+        "MultiInputPolicy", POINT_MASS, seed=0, beta_plus=beta_plus, beta_original=beta_original, **SMALL, **kwargs
+    ).learn(150)
     return [p.detach().numpy().copy() for p in model.policy.q_net.parameters()]
 
 

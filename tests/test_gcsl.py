@@ -32,7 +32,7 @@ def test_discrete_loss_is_the_softmax_cross_entropy():
     logits = [[1.0, 2.0, 0.0], [0.5, -1.0, 0.0]]
     actions = [1, 0]
     expected = 0.0
-    for row, action in zip(logits, actions):
+    for row, action in zip(logits, actions, strict=True):
         expected -= row[action] - math.log(sum(math.exp(x) for x in row))
     loss = gcsl_loss_discrete(th.tensor(logits), th.tensor([[a] for a in actions], dtype=th.float32))
     assert loss.item() == pytest.approx(expected / 2, rel=1e-6)
@@ -40,7 +40,9 @@ def test_discrete_loss_is_the_softmax_cross_entropy():
 
 def test_continuous_loss_is_the_mean_squared_error():
     policy_actions, actions = [[0.5, -0.2], [0.0, 1.0]], [[1.0, 0.0], [-0.5, 1.0]]
-    expected = sum((p - a) ** 2 for rp, ra in zip(policy_actions, actions) for p, a in zip(rp, ra)) / 4
+    expected = (
+        sum((p - a) ** 2 for rp, ra in zip(policy_actions, actions, strict=True) for p, a in zip(rp, ra, strict=True)) / 4
+    )
     assert gcsl_loss_continuous(th.tensor(policy_actions), th.tensor(actions)).item() == pytest.approx(expected)
 
 

@@ -24,7 +24,7 @@ LOGITS = [[0.5, -1.0, 2.0], [-0.3, 0.8, 0.1]]
 def test_loss_plus_discrete_eq2():
     alpha, actions = 0.2, [2, 0]
     expected = sum(
-        bce(sigmoid(row[a]), 1) + alpha * sum(bce(sigmoid(x), 0) for x in row) for row, a in zip(LOGITS, actions)
+        bce(sigmoid(row[a]), 1) + alpha * sum(bce(sigmoid(x), 0) for x in row) for row, a in zip(LOGITS, actions, strict=True)
     ) / len(LOGITS)
     logits = th.tensor(LOGITS)
     taken = logits.gather(1, th.tensor(actions)[:, None]).squeeze(1)
@@ -33,14 +33,14 @@ def test_loss_plus_discrete_eq2():
 
 def test_loss_plus_continuous_eq10():
     alpha, taken, policy = 0.2, [0.4, -1.2], [1.5, -0.2]
-    expected = sum(bce(sigmoid(t), 1) + alpha * bce(sigmoid(p), 0) for t, p in zip(taken, policy)) / 2
+    expected = sum(bce(sigmoid(t), 1) + alpha * bce(sigmoid(p), 0) for t, p in zip(taken, policy, strict=True)) / 2
     got = loss_plus(th.tensor(taken), th.tensor(policy)[:, None], alpha)  # the actor's action, the one negative
     assert got.item() == pytest.approx(expected, rel=1e-6)
 
 
 def test_loss_original_eq4():
     gamma, taken, targets, remaining = 0.98, [0.3, -0.7, 2.0], [0.9, 0.1, 0.5], [1, 10, 50]
-    expected = sum(gamma**r * bce(sigmoid(x), p) for x, p, r in zip(taken, targets, remaining)) / 3
+    expected = sum(gamma**r * bce(sigmoid(x), p) for x, p, r in zip(taken, targets, remaining, strict=True)) / 3
     got = loss_original(th.tensor(taken), th.tensor(targets), th.tensor(remaining), gamma)
     assert got.item() == pytest.approx(expected, rel=1e-6)
 

@@ -35,19 +35,20 @@ def test_weights_follow_eq_18_by_hand():
     # the median of the four advantages, linearly interpolated: (0.0 + 0.5) / 2
     threshold = 0.25
     expected = [
-        gamma**h * min(math.exp(a), clip_max) * (1.0 if a >= threshold else low) for a, h in zip(advantages, offsets)
+        gamma**h * min(math.exp(a), clip_max) * (1.0 if a >= threshold else low)
+        for a, h in zip(advantages, offsets, strict=True)
     ]
     weights = wgcsl_weights(th.tensor(advantages), th.tensor(offsets), gamma, 50.0, clip_max, low)
     np.testing.assert_allclose(weights.numpy(), expected, rtol=1e-6)
     # percentile 0: every advantage passes the threshold
     everyone = wgcsl_weights(th.tensor(advantages), th.tensor(offsets), gamma, 0.0, clip_max, low)
-    unfiltered = [gamma**h * min(math.exp(a), clip_max) for a, h in zip(advantages, offsets)]
+    unfiltered = [gamma**h * min(math.exp(a), clip_max) for a, h in zip(advantages, offsets, strict=True)]
     np.testing.assert_allclose(everyone.numpy(), unfiltered, rtol=1e-6)
 
 
 def test_policy_loss_is_the_weighted_negative_log_likelihood():
     log_probs, weights = [-0.5, -2.0, -0.1], [1.0, 0.05, 10.0]
-    expected = -sum(w * lp for w, lp in zip(weights, log_probs)) / 3
+    expected = -sum(w * lp for w, lp in zip(weights, log_probs, strict=True)) / 3
     assert wgcsl_policy_loss(th.tensor(log_probs), th.tensor(weights)).item() == pytest.approx(expected)
 
 
@@ -55,10 +56,10 @@ def test_td_targets_and_loss_by_hand():
     rewards, next_values, terminated = [-1.0, 0.0, -1.0], [-5.0, -2.0, -3.0], [False, False, True]
     values = [-4.0, -1.0, 0.5]
     gamma = 0.99
-    expected_targets = [r + gamma * (0.0 if d else 1.0) * v for r, v, d in zip(rewards, next_values, terminated)]
+    expected_targets = [r + gamma * (0.0 if d else 1.0) * v for r, v, d in zip(rewards, next_values, terminated, strict=True)]
     targets = td_targets(th.tensor(rewards), th.tensor(next_values), th.tensor(terminated), gamma)
     np.testing.assert_allclose(targets.numpy(), expected_targets, rtol=1e-6)
-    expected_loss = sum((t - v) ** 2 for t, v in zip(expected_targets, values)) / 3
+    expected_loss = sum((t - v) ** 2 for t, v in zip(expected_targets, values, strict=True)) / 3
     assert td_value_loss(th.tensor(values), targets).item() == pytest.approx(expected_loss, rel=1e-6)
 
 
@@ -84,7 +85,7 @@ def test_target_network_trails_the_value_network(trained):
     policy = trained.policy
     assert isinstance(policy, WGCSLPolicy)
     assert not any(p.requires_grad for p in policy.value_target.parameters())
-    pairs = zip(policy.value_net.parameters(), policy.value_target.parameters())
+    pairs = zip(policy.value_net.parameters(), policy.value_target.parameters(), strict=True)
     assert max((a - b).abs().max().item() for a, b in pairs) > 0
 
 

@@ -14,8 +14,7 @@ from sb3_gcslnf.common.episode_buffer import GOAL_KEYS
 def check_observation_space(observation_space: spaces.Space) -> None:
     if not isinstance(observation_space, spaces.Dict):
         raise ValueError(
-            "a goal env needs a Dict observation space with keys "
-            f"{', '.join(map(repr, GOAL_KEYS))}; got {observation_space}"
+            f"a goal env needs a Dict observation space with keys {', '.join(map(repr, GOAL_KEYS))}; got {observation_space}"
         )
     missing = [key for key in GOAL_KEYS if key not in observation_space.spaces]
     if missing:

@@ -17,7 +17,5 @@ def random_warmup_steps(env: VecEnv | None, random_episodes: int, episode_length
         spec = env.get_attr("spec", indices=[0])[0]
         episode_length = getattr(spec, "max_episode_steps", None)
     if episode_length is None:
-        raise ValueError(
-            "random_episodes > 0 needs the episode length: pass episode_length or an env with a TimeLimit spec"
-        )
+        raise ValueError("random_episodes > 0 needs the episode length: pass episode_length or an env with a TimeLimit spec")
     return random_episodes * episode_length

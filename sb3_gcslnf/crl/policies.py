@@ -11,7 +11,7 @@ from torch import nn
 
 from sb3_gcslnf.common.episode_buffer import HindsightSamples
 from sb3_gcslnf.common.policies import ActionSpaceSelector, GoalConditionedPolicy
-from sb3_gcslnf.common.torch_layers import mlp, minimise
+from sb3_gcslnf.common.torch_layers import minimise, mlp
 from sb3_gcslnf.crl.losses import actor_loss
 
 
@@ -22,8 +22,13 @@ class ContrastiveCritic(nn.Module):
     concat(s, a)."""
 
     def __init__(
-        self, state_action_dim: int, goal_dim: int, representation_dim: int, n_heads: int,
-        net_arch: list[int], activation_fn: type[nn.Module],
+        self,
+        state_action_dim: int,
+        goal_dim: int,
+        representation_dim: int,
+        n_heads: int,
+        net_arch: list[int],
+        activation_fn: type[nn.Module],
     ):
         super().__init__()
         self.representation_dim = representation_dim
@@ -65,8 +70,12 @@ class ContrastivePolicy(GoalConditionedPolicy):
         super().__init__(observation_space, action_space, lr_schedule, **kwargs)
         self.representation_dim = representation_dim
         self.critic = ContrastiveCritic(
-            state_action_dim or self.observation_dim, self.goal_dim, representation_dim, n_heads,
-            self.net_arch, self.activation_fn,
+            state_action_dim or self.observation_dim,
+            self.goal_dim,
+            representation_dim,
+            n_heads,
+            self.net_arch,
+            self.activation_fn,
         )
         self.critic_optimizer = self._make_optimizer(self.critic, lr_schedule)
 
@@ -87,7 +96,11 @@ class ContrastivePolicy(GoalConditionedPolicy):
 
 
 class DiscreteContrastivePolicy(ContrastivePolicy):
-    """phi(s) has one head per action; acts greedily, argmax_a f(s, a, g)."""
+    """phi(s) has one head per action; acts greedily, argmax_a f(s, a, g).
+
+    :param observation_space, action_space, lr_schedule: as in ``GoalConditionedPolicy``.
+    :param kwargs: ``representation_dim`` and those of ``GoalConditionedPolicy``.
+    """
 
     def __init__(self, observation_space: spaces.Dict, action_space: spaces.Discrete, lr_schedule: Schedule, **kwargs):
         super().__init__(observation_space, action_space, lr_schedule, n_heads=int(action_space.n), **kwargs)
@@ -107,7 +120,11 @@ class DiscreteContrastivePolicy(ContrastivePolicy):
 
 
 class ContinuousContrastivePolicy(ContrastivePolicy):
-    """phi on concat(s, a) and a deterministic actor pi(s, g) in [-1, 1] (tanh) that maximises f (eq. 21)."""
+    """phi on concat(s, a) and a deterministic actor pi(s, g) in [-1, 1] (tanh) that maximises f (eq. 21).
+
+    :param observation_space, action_space, lr_schedule: as in ``GoalConditionedPolicy``.
+    :param kwargs: ``representation_dim`` and those of ``GoalConditionedPolicy``.
+    """
 
     optimizer_names: ClassVar[tuple[str, ...]] = ("critic_optimizer", "actor_optimizer")
 

@@ -54,9 +54,9 @@ def _row(name: str, env_id: str, steps: int, columns: tuple[str, ...], figures: 
     paper = {}
     for metric, cells in figures.items():
         numbers = [float(x) for x in cells.split()]
-        paper[metric] = {a: PaperFigure(*numbers[2 * i : 2 * i + 2]) for i, a in enumerate(columns)}
         if len(numbers) != 2 * len(columns):
             raise ValueError(f"row {name}, {metric}: {len(numbers)} numbers for {len(columns)} columns")
+        paper[metric] = {a: PaperFigure(*numbers[2 * i : 2 * i + 2]) for i, a in enumerate(columns)}
     return TableRow(name, env_id, steps, paper, **kwargs)
 
 
@@ -64,33 +64,88 @@ def _row(name: str, env_id: str, steps: int, columns: tuple[str, ...], figures: 
 ROWS: dict[str, TableRow] = {
     row.name: row
     for row in (
-        _row("point_mass", "sb3_gcslnf/PointMass-v0", 30_000, TABLE_3,
-             {"distance": "0.085 0.037 0.187 0.080 0.066 0.019 0.158 0.029 0.127 0.084 0.065 0.014"}),
-        _row("initial_bias", "sb3_gcslnf/PointMass-v0", 30_000, TABLE_3,
-             {"distance": "0.108 0.106 1.184 0.022 1.187 0.044 0.748 0.347 0.756 0.030 0.113 0.091"}, initial_bias=True),
-        _row("obstacle", "sb3_gcslnf/PointMassObstacle-v0", 30_000, TABLE_3,
-             {"distance": "0.152 0.015 0.341 0.050 0.299 0.031 0.481 0.105 0.364 0.034 0.213 0.038"}),
-        _row("four_room", "sb3_gcslnf/FourRoom-v0", 30_000, TABLE_3,
-             {"distance": "0.495 0.089 0.781 0.066 0.658 0.075 1.153 0.312 0.775 0.052 0.668 0.070"}),
-        _row("lidar", "sb3_gcslnf/LidarNav-v0", 50_000, TABLE_3, {
-            "orientation_distance": "0.555 0.070 0.749 0.087 1.597 0.086 1.520 0.099 0.654 0.147 1.227 0.096",
-            "position_distance": "0.344 0.060 0.435 0.040 0.734 0.030 0.879 0.058 0.379 0.043 0.659 0.033",
-        }),
-        _row("pusher", "sb3_gcslnf/Pusher-v0", 50_000, TABLE_3, {
-            "puck_distance": "0.078 0.009 0.306 0.035 0.463 0.005 0.458 0.008 0.334 0.031 0.465 0.019",
-            "ee_distance": "0.205 0.0158 0.384 0.019 0.321 0.037 0.345 0.112 0.445 0.016 0.440 0.022",
-        }),
-        _row("car_point_mass", "sb3_gcslnf/CarPointMass-v0", 50_000, TABLE_4, {
-            "position_distance": "0.043 0.019 0.037 0.010 0.133 0.222 0.173 0.007",
-            "velocity_distance": "0.013 0.008 0.016 0.004 0.054 0.023 0.256 0.008",
-        }),
-        _row("car_four_room", "sb3_gcslnf/CarFourRoom-v0", 50_000, TABLE_4, {
-            "position_distance": "0.387 0.077 1.267 0.045 0.457 0.021 0.296 0.055",
-            "velocity_distance": "0.095 0.011 0.233 0.030 0.076 0.004 0.246 0.009",
-        }),
-        _row("fetch_reach", "sb3_gcslnf/FetchReach-v0", 50_000, TABLE_4,
-             {"distance": "0.036 0.003 0.013 0.013 0.079 0.021 0.035 0.002"}),
-        _row("fetch_push", "sb3_gcslnf/FetchPush-v0", 50_000, TABLE_4,
-             {"distance": "0.049 0.014 0.165 0.009 0.171 0.003 0.060 0.007"}),
+        _row(
+            "point_mass",
+            "sb3_gcslnf/PointMass-v0",
+            30_000,
+            TABLE_3,
+            {"distance": "0.085 0.037 0.187 0.080 0.066 0.019 0.158 0.029 0.127 0.084 0.065 0.014"},
+        ),
+        _row(
+            "initial_bias",
+            "sb3_gcslnf/PointMass-v0",
+            30_000,
+            TABLE_3,
+            {"distance": "0.108 0.106 1.184 0.022 1.187 0.044 0.748 0.347 0.756 0.030 0.113 0.091"},
+            initial_bias=True,
+        ),
+        _row(
+            "obstacle",
+            "sb3_gcslnf/PointMassObstacle-v0",
+            30_000,
+            TABLE_3,
+            {"distance": "0.152 0.015 0.341 0.050 0.299 0.031 0.481 0.105 0.364 0.034 0.213 0.038"},
+        ),
+        _row(
+            "four_room",
+            "sb3_gcslnf/FourRoom-v0",
+            30_000,
+            TABLE_3,
+            {"distance": "0.495 0.089 0.781 0.066 0.658 0.075 1.153 0.312 0.775 0.052 0.668 0.070"},
+        ),
+        _row(
+            "lidar",
+            "sb3_gcslnf/LidarNav-v0",
+            50_000,
+            TABLE_3,
+            {
+                "orientation_distance": "0.555 0.070 0.749 0.087 1.597 0.086 1.520 0.099 0.654 0.147 1.227 0.096",
+                "position_distance": "0.344 0.060 0.435 0.040 0.734 0.030 0.879 0.058 0.379 0.043 0.659 0.033",
+            },
+        ),
+        _row(
+            "pusher",
+            "sb3_gcslnf/Pusher-v0",
+            50_000,
+            TABLE_3,
+            {
+                "puck_distance": "0.078 0.009 0.306 0.035 0.463 0.005 0.458 0.008 0.334 0.031 0.465 0.019",
+                "ee_distance": "0.205 0.0158 0.384 0.019 0.321 0.037 0.345 0.112 0.445 0.016 0.440 0.022",
+            },
+        ),
+        _row(
+            "car_point_mass",
+            "sb3_gcslnf/CarPointMass-v0",
+            50_000,
+            TABLE_4,
+            {
+                "position_distance": "0.043 0.019 0.037 0.010 0.133 0.222 0.173 0.007",
+                "velocity_distance": "0.013 0.008 0.016 0.004 0.054 0.023 0.256 0.008",
+            },
+        ),
+        _row(
+            "car_four_room",
+            "sb3_gcslnf/CarFourRoom-v0",
+            50_000,
+            TABLE_4,
+            {
+                "position_distance": "0.387 0.077 1.267 0.045 0.457 0.021 0.296 0.055",
+                "velocity_distance": "0.095 0.011 0.233 0.030 0.076 0.004 0.246 0.009",
+            },
+        ),
+        _row(
+            "fetch_reach",
+            "sb3_gcslnf/FetchReach-v0",
+            50_000,
+            TABLE_4,
+            {"distance": "0.036 0.003 0.013 0.013 0.079 0.021 0.035 0.002"},
+        ),
+        _row(
+            "fetch_push",
+            "sb3_gcslnf/FetchPush-v0",
+            50_000,
+            TABLE_4,
+            {"distance": "0.049 0.014 0.165 0.009 0.171 0.003 0.060 0.007"},
+        ),
     )
 }

@@ -158,5 +158,6 @@ class GCSLNF(GoalConditionedAlgorithm):
         x, x_prime = np.atleast_2d(x), np.atleast_2d(x_prime)
         if x.shape != x_prime.shape:
             raise ValueError(f"x and x_prime must have the same shape, got {x.shape} and {x_prime.shape}")
+        x_tensor, x_prime_tensor = (th.as_tensor(goals, device=self.device) for goals in (x, x_prime))
         with th.no_grad():
-            return self.distance.proximity(th.as_tensor(x, device=self.device), th.as_tensor(x_prime, device=self.device)).cpu().numpy()
+            return self.distance.proximity(x_tensor, x_prime_tensor).cpu().numpy()

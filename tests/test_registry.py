@@ -1,0 +1,55 @@
+"""The algorithm registry and the paper's table rows agree with each other and with the env registry."""
+
+from __future__ import annotations
+
+import gymnasium as gym
+import pytest
+from stable_baselines3 import DDPG, DQN
+
+from sb3_gcslnf import ALGORITHMS, ENVIRONMENTS, GCSL, GCSLNF, WGCSL, ContrastiveRL, HerA2C
+from sb3_gcslnf.experiments.tables import ROWS, TABLE_3, TABLE_4
+
+
+def test_every_algorithm_of_the_paper_is_registered_once():
+    classes = {name: entry.model_class for name, entry in ALGORITHMS.items()}
+    assert classes == {
+        "gcslnf": GCSLNF, "gcsl": GCSL, "wgcsl": WGCSL, "her_a2c": HerA2C, "crl": ContrastiveRL,
+        "her_dqn": DQN, "her_ddpg": DDPG,
+    }  # fmt: skip
+    assert all(name == entry.name for name, entry in ALGORITHMS.items())
+
+
+@pytest.mark.parametrize("name", ALGORITHMS)
+def test_make_builds_the_registered_class_on_each_env_it_supports(name):
+    entry = ALGORITHMS[name]
+    for env_id in ("sb3_gcslnf/PointMass-v0", "sb3_gcslnf/CarPointMass-v0"):
+        env = gym.make(env_id, **entry.env_kwargs)
+        if not entry.supports(env.action_space):
+            continue
+        model = entry.make(env, seed=0, policy_kwargs=dict(net_arch=[8]))
+        assert type(model) is entry.model_class and model.seed == 0
+
+
+@pytest.mark.parametrize("row", ROWS.values(), ids=lambda row: row.name)
+def test_each_row_reports_its_envs_metrics_for_algorithms_that_support_it(row):
+    env_entry = ENVIRONMENTS[row.env_id]
+    assert row.metrics == env_entry.table_metrics
+    assert row.algorithms in (TABLE_3, TABLE_4)
+    discrete = row.algorithms == TABLE_3
+    for algorithm in row.algorithms:
+        supported = ALGORITHMS[algorithm].action_spaces
+        assert (gym.spaces.Discrete in supported) if discrete else (gym.spaces.Box in supported), algorithm
+    assert row.steps in (30_000, 50_000)
+    assert row.initial_bias == (row.name == "initial_bias")
+    if row.initial_bias:
+        assert env_entry.initial_bias_action is not None
+
+
+def test_the_papers_figures_are_read_cell_by_cell():
+    assert ROWS["four_room"].paper["distance"]["gcslnf"] == (0.495, 0.089)
+    assert ROWS["lidar"].paper["position_distance"]["wgcsl"] == (0.379, 0.043)
+    assert ROWS["fetch_push"].paper["distance"]["her_ddpg"] == (0.171, 0.003)
+    assert list(ROWS) == [
+        "point_mass", "initial_bias", "obstacle", "four_room", "lidar", "pusher",
+        "car_point_mass", "car_four_room", "fetch_reach", "fetch_push",
+    ]  # fmt: skip
