@@ -16,7 +16,6 @@ from __future__ import annotations
 
 import argparse
 import json
-import platform
 import time
 from multiprocessing import get_context
 from pathlib import Path
@@ -25,6 +24,7 @@ import gymnasium as gym
 import numpy as np
 
 from sb3_gcslnf import ALGORITHMS, configure_torch_for_small_networks, evaluate_final_distance
+from sb3_gcslnf.common.versions import versions, versions_line
 from sb3_gcslnf.experiments.tables import ROWS
 
 RESULTS = Path(__file__).parent / "results"
@@ -52,25 +52,12 @@ def run(job: tuple[str, int, int]) -> dict:
     }
 
 
-def versions() -> str:
-    import stable_baselines3
-    import torch
-
-    import sb3_gcslnf
-
-    return (
-        f"sb3_gcslnf {sb3_gcslnf.__version__}, torch {torch.__version__}, stable-baselines3 "
-        f"{stable_baselines3.__version__}, gymnasium {gym.__version__}, python {platform.python_version()}, "
-        f"{platform.machine()}"
-    )
-
-
 def report(runs: list[dict], args: argparse.Namespace) -> str:
     lines = [
         f"# Point mass, all discrete algorithms ({Path(__file__).name})",
         "",
         f"{args.steps} env steps, 1 gradient step per env step, seeds {args.seeds}, 100 greedy eval episodes, "
-        f"{args.workers} runs in parallel; {versions()}",
+        f"{args.workers} runs in parallel; {versions_line()}",
         "",
         "| algorithm | final distance (mean +- std over seeds) | paper Table 3 (5 seeds) | success rate | env steps/s |",
         "|---|---|---|---|---|",

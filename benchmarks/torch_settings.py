@@ -6,7 +6,7 @@ one after the other, on the same seed: torch's defaults, one thread only, denorm
 and both (what ``configure_torch_for_small_networks(1)`` sets). Steps/s is reported per window
 of ``--window`` env steps, because denormals appear only once the logistic outputs saturate.
 
-    python benchmarks/torch_settings.py [--steps 10000] [--window 2500] [--seed 0]
+    python benchmarks/torch_settings.py [--steps 30000] [--window 5000] [--seed 0]
 
 Prints a markdown table and writes it, with the raw numbers, to benchmarks/results/torch_settings.{md,json}.
 """
@@ -16,10 +16,11 @@ from __future__ import annotations
 import argparse
 import json
 import os
-import platform
 import time
 from multiprocessing import get_context
 from pathlib import Path
+
+from sb3_gcslnf.common.versions import versions_line
 
 RESULTS = Path(__file__).parent / "results" / "torch_settings"
 SETTINGS = {
@@ -50,22 +51,10 @@ def run(job: tuple[str, int, int, int]) -> dict:
     return {"setting": name, "threads": th.get_num_threads(), "steps_per_second": windows}
 
 
-def versions() -> str:
-    import stable_baselines3
-    import torch
-
-    import sb3_gcslnf
-
-    return (
-        f"sb3_gcslnf {sb3_gcslnf.__version__}, torch {torch.__version__}, stable-baselines3 {stable_baselines3.__version__}, "
-        f"python {platform.python_version()}, {platform.machine()}"
-    )
-
-
 def main() -> None:
     parser = argparse.ArgumentParser(description=__doc__.splitlines()[0])
-    parser.add_argument("--steps", type=int, default=10_000)
-    parser.add_argument("--window", type=int, default=2_500)
+    parser.add_argument("--steps", type=int, default=30_000)
+    parser.add_argument("--window", type=int, default=5_000)
     parser.add_argument("--seed", type=int, default=0)
     args = parser.parse_args()
 
@@ -74,12 +63,12 @@ def main() -> None:
         with get_context("spawn").Pool(1) as pool:
             runs.append(pool.apply(run, ((name, args.steps, args.window, args.seed),)))
         print(f"{name}: {[round(s) for s in runs[-1]['steps_per_second']]} steps/s", flush=True)
-    windows = [f"{(i + 1) * args.window // 1000}k" for i in range(len(runs[0]["steps_per_second"]))]
+    windows = [f"{(i + 1) * args.window / 1000:g}k" for i in range(len(runs[0]["steps_per_second"]))]
     lines = [
         f"# GCSL-NF env steps/s by torch setting ({Path(__file__).name})",
         "",
         f"Point mass, seed {args.seed}, defaults of GCSLNF (batch 256, one update per env step), steps/s over each "
-        f"window of {args.window} env steps; {versions()}, {os.cpu_count()} cores.",
+        f"window of {args.window} env steps; {versions_line()}, {os.cpu_count()} cores.",
         "",
         "| setting | torch threads | " + " | ".join(f"steps/s to {w}" for w in windows) + " |",
         "|---|---|" + "---|" * len(windows),
