@@ -85,3 +85,66 @@ class NaNAfterStepsEnv(ContinuousPointEnv):
         if self.steps >= 5:
             obs["observation"] = np.full(2, np.nan, dtype=np.float32)
         return obs, reward, terminated, truncated, info
+
+
+class MatrixGoalEnv(GoalEnv):
+    """Point mass whose observation and goals are (2, 2) matrices: the position in row 0, its negation in row 1;
+    five discrete moves of 0.1; horizon 20 (no TimeLimit spec: truncation by the env)."""
+
+    MOVES = np.array([[0.0, 0.1], [0.0, -0.1], [-0.1, 0.0], [0.1, 0.0], [0.0, 0.0]])
+
+    def __init__(self, horizon: int = 20):
+        super().__init__(distance_threshold=0.1)
+        box = spaces.Box(-1, 1, shape=(2, 2), dtype=np.float32)
+        self.observation_space = spaces.Dict({"observation": box, "achieved_goal": box, "desired_goal": box})
+        self.action_space = spaces.Discrete(5)
+        self.horizon = horizon
+
+    @staticmethod
+    def goal_distance(achieved_goal, desired_goal):
+        return np.linalg.norm(np.asarray(achieved_goal) - np.asarray(desired_goal), axis=(-2, -1))
+
+    def _observation(self):
+        matrix = np.stack([self.position, -self.position]).astype(np.float32)
+        goal = np.stack([self.goal, -self.goal]).astype(np.float32)
+        return {"observation": matrix, "achieved_goal": matrix.copy(), "desired_goal": goal}
+
+    def reset(self, *, seed=None, options=None):
+        super().reset(seed=seed)
+        self.position, self.goal = self.np_random.uniform(-1, 1, size=(2, 2))
+        self.steps = 0
+        return self._observation(), self._info()
+
+    def step(self, action):
+        self.position = np.clip(self.position + self.MOVES[self._checked_action(action)], -1, 1)
+        self.steps += 1
+        obs, reward, terminated, _, info = self._step_result()
+        return obs, reward, terminated, self.steps >= self.horizon, info
+
+
+class ImageGoalEnv(MatrixGoalEnv):
+    """Observations and goals are (8, 8, 3) uint8 images."""
+
+    def __init__(self):
+        super().__init__()
+        image = spaces.Box(0, 255, shape=(8, 8, 3), dtype=np.uint8)
+        self.observation_space = spaces.Dict({"observation": image, "achieved_goal": image, "desired_goal": image})
+
+
+class ShiftedPointEnv(ContinuousPointEnv):
+    """The continuous point with every observation and goal shifted by +50, with 5 discrete moves: raw values
+    lie far from the normalised scale, so a mix-up of the two shows."""
+
+    SHIFT = 50.0
+
+    def __init__(self):
+        super().__init__()
+        box = spaces.Box(49, 51, shape=(2,), dtype=np.float32)
+        self.observation_space = spaces.Dict({"observation": box, "achieved_goal": box, "desired_goal": box})
+        self.action_space = spaces.Discrete(5)
+
+    def _observation(self):
+        return {key: value + np.float32(self.SHIFT) for key, value in super()._observation().items()}
+
+    def step(self, action):
+        return super().step(MatrixGoalEnv.MOVES[self._checked_action(action)] * 10)

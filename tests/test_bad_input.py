@@ -75,3 +75,46 @@ def test_replay_buffer_class_must_know_episodes():
 def test_distance_threshold_must_be_positive():
     with pytest.raises(ValueError, match="threshold n must be a positive"):
         GCSLNF("MultiInputPolicy", POINT_MASS, distance_kwargs=dict(threshold=0))
+
+
+def test_a_buffer_too_small_for_two_episodes_is_refused_at_construction():
+    with pytest.raises(ValueError, match=r"buffer_size 75 .* at least 150 per column \(buffer_size >= 150\)"):
+        GCSLNF("MultiInputPolicy", POINT_MASS, buffer_size=75)
+    GCSLNF("MultiInputPolicy", POINT_MASS, buffer_size=150, policy_kwargs=dict(net_arch=[8]))
+
+
+def test_a_buffer_too_small_for_an_env_without_spec_warns_once_that_nothing_trains():
+    from tests.goal_envs import ContinuousPointEnv
+
+    model = GCSLNF("MultiInputPolicy", ContinuousPointEnv(horizon=20), buffer_size=30, batch_size=8,
+                   policy_kwargs=dict(net_arch=[8]), distance_kwargs=dict(net_arch=[8]))  # fmt: skip
+    with pytest.warns(UserWarning, match=r"GCSLNF cannot train: \d+ episodes have finished but the buffer keeps 1 of the 2"):
+        model.learn(200)
+    assert model._n_updates == 0
+
+
+@pytest.mark.parametrize(
+    "x, message",
+    [
+        (np.zeros(3), r"x must be a goal of shape \(2,\) or a batch of them, got shape \(3,\)"),
+        (np.float32(0.5), r"x must be a goal of shape \(2,\) or a batch of them, got shape \(\)"),
+        (np.zeros((4, 3)), r"got shape \(4, 3\)"),
+        (np.array([[np.nan, 0.0]]), "x contains NaN or inf"),
+    ],
+)
+def test_predict_proximity_names_what_is_wrong_with_its_input(x, message):
+    model = GCSLNF("MultiInputPolicy", POINT_MASS, policy_kwargs=dict(net_arch=[8]), distance_kwargs=dict(net_arch=[8]))
+    with pytest.raises(ValueError, match=message):
+        model.predict_proximity(x, np.zeros(2))
+
+
+def test_predict_proximity_takes_single_goals_and_any_strides():
+    model = GCSLNF("MultiInputPolicy", POINT_MASS, policy_kwargs=dict(net_arch=[8]), distance_kwargs=dict(net_arch=[8]))
+    goals = np.arange(12, dtype=np.float64).reshape(6, 2) / 12
+    reversed_goals = goals[::-1]  # a negative stride
+    np.testing.assert_allclose(
+        model.predict_proximity(reversed_goals, goals), model.predict_proximity(goals[::-1].copy(), goals)
+    )
+    assert model.predict_proximity([0.1, 0.2], [0.1, 0.2]).shape == (1,)
+    with pytest.raises(ValueError, match="as many goals"):
+        model.predict_proximity(goals, goals[:2])

@@ -207,6 +207,28 @@ def test_discarded_unfinished_episode_is_never_sampled():
     assert set(episode) == {0, 2}
 
 
+def test_other_episode_pairs_never_fail_while_two_episodes_exist():
+    fill = TaggedFill(EpisodeReplayBuffer(4000, OBSERVATION_SPACE, ACTION_SPACE, device="cpu"), [[3000, 1]])
+    fill.add(3001)  # one episode of 3000 transitions, one of 1
+    np.random.seed(0)
+    for _ in range(20):
+        pairs = as_numpy(fill.buffer.sample_distance_pairs(256, threshold=5))
+        episode, _ = _ids_and_steps(pairs.anchors)
+        other_episode, _ = _ids_and_steps(pairs.other_episode)
+        np.testing.assert_array_equal(other_episode, 1 - episode)
+
+
+def test_other_episodes_are_drawn_uniformly_by_episode():
+    fill = TaggedFill(EpisodeReplayBuffer(400, OBSERVATION_SPACE, ACTION_SPACE, device="cpu"), [[100, 10, 10]])
+    fill.add(120)
+    np.random.seed(1)
+    pairs = as_numpy(fill.buffer.sample_distance_pairs(20_000, threshold=2))
+    episode, _ = _ids_and_steps(pairs.anchors)
+    other_episode, _ = _ids_and_steps(pairs.other_episode)
+    from_long = other_episode[episode == 0]  # the two short episodes, equally often despite their size
+    assert np.mean(from_long == 1) == pytest.approx(0.5, abs=0.03)
+
+
 def test_samplers_return_typed_tensor_batches_on_the_buffer_device():
     fill = TaggedFill(EpisodeReplayBuffer(100, OBSERVATION_SPACE, ACTION_SPACE, device="cpu"), [[6]])
     fill.add(30)

@@ -19,6 +19,7 @@ import numpy as np
 import torch as th
 from gymnasium import spaces
 from stable_baselines3.common.buffers import DictReplayBuffer
+from stable_baselines3.common.vec_env import VecNormalize
 
 GOAL_KEYS = ("observation", "achieved_goal", "desired_goal")
 Samples = TypeVar("Samples", bound=tuple)
@@ -102,7 +103,18 @@ RewardFunction = Callable[[np.ndarray, np.ndarray], np.ndarray]
 class EpisodeReplayBuffer(DictReplayBuffer):
     """Dict replay buffer with episode bookkeeping per env column and vectorised samplers.
 
+    Only finished episodes are sampled. Each sampler takes the env: given a ``VecNormalize``, it returns
+    observations normalised as the policy sees them (the stored ones stay raw, as in SB3's buffers), and
+    every goal (desired, relabelled achieved, final achieved) normalised with the ``desired_goal`` statistics,
+    the scale of the policy's goal input; rewards are computed on raw goals, then normalised.
+
     :param buffer_size: total number of transitions kept (over all env columns), FIFO.
+    :param observation_space: the goal env's Dict observation space.
+    :param action_space: its action space.
+    :param device: where the sampled tensors go.
+    :param n_envs: number of env columns.
+    :param optimize_memory_usage: not supported (next observations are stored explicitly).
+    :param handle_timeout_termination: keep time-limit truncations apart from terminations (True).
     """
 
     def __init__(
@@ -123,8 +135,9 @@ class EpisodeReplayBuffer(DictReplayBuffer):
         self._current_start = np.zeros(self.n_envs, dtype=np.int64)
         self._current_length = np.zeros(self.n_envs, dtype=np.int64)
         self._n_episodes = 0
-        self._version = 0
-        self._finished_cache: tuple[int, np.ndarray] | None = None
+        self.n_closed_episodes = 0  # finished episodes ever stored, overwritten ones included
+        self._version = 0  # changes whenever the set of finished episodes does
+        self._finished_cache: tuple[int, np.ndarray, np.ndarray] | None = None
 
     # ------------------------------------------------------------------ storage
     def add(
@@ -150,7 +163,6 @@ class EpisodeReplayBuffer(DictReplayBuffer):
         self._current_length += 1
         for env in np.flatnonzero(done):
             self._close_episode(env)
-        self._version += 1
 
     def _forget_episodes_at(self, position: int) -> None:
         """Before overwriting ``position``, make the whole finished episode there unsampleable."""
@@ -158,6 +170,7 @@ class EpisodeReplayBuffer(DictReplayBuffer):
             start, length = self.episode_start[position, env], self.episode_length[position, env]
             self.episode_length[(start + np.arange(length)) % self.buffer_size, env] = 0
             self._n_episodes -= 1
+            self._version += 1
 
     def _close_episode(self, env: int) -> None:
         start, length = self._current_start[env], self._current_length[env]
@@ -167,11 +180,26 @@ class EpisodeReplayBuffer(DictReplayBuffer):
         self._current_start[env] = self.pos
         self._current_length[env] = 0
         self._n_episodes += 1
+        self.n_closed_episodes += 1
+        self._version += 1
 
-    def discard_unfinished_episodes(self) -> None:
-        """Drop the running episodes (their env is about to be reset): they stay unsampleable."""
+    @property
+    def n_unfinished_episodes(self) -> int:
+        """Episodes still running (not sampleable until they finish), at most one per env column."""
+        return int(np.count_nonzero(self._current_length))
+
+    @property
+    def n_unfinished_transitions(self) -> int:
+        """Transitions of the episodes still running."""
+        return int(self._current_length.sum())
+
+    def discard_unfinished_episodes(self) -> int:
+        """Drop the running episodes (their env is about to be reset, or their end was never stored): they stay
+        unsampleable and their slots are reused first. Returns how many transitions were dropped."""
+        dropped = self.n_unfinished_transitions
         self._current_start[:] = self.pos
         self._current_length[:] = 0
+        return dropped
 
     def reset(self) -> None:
         super().reset()
@@ -182,12 +210,18 @@ class EpisodeReplayBuffer(DictReplayBuffer):
             self._version += 1
 
     # ------------------------------------------------------------------ episodes
-    def _finished_flat_indices(self) -> np.ndarray:
-        """Flat (position * n_envs + env) indices of all transitions of finished episodes."""
+    def _finished(self) -> tuple[np.ndarray, np.ndarray]:
+        """Flat (position * n_envs + env) indices of all transitions of finished episodes, and of their first
+        transitions (one per episode, ascending); recomputed only when an episode finishes or is forgotten."""
         if self._finished_cache is None or self._finished_cache[0] != self._version:
-            filled = self.buffer_size if self.full else self.pos
-            self._finished_cache = (self._version, np.flatnonzero(self.episode_length[:filled].ravel() > 0))
-        return self._finished_cache[1]
+            flat = np.flatnonzero(self.episode_length.ravel() > 0)
+            position, env = np.divmod(flat, self.n_envs)
+            first = flat[self.episode_start[position, env] == position]
+            self._finished_cache = (self._version, flat, first)
+        return self._finished_cache[1], self._finished_cache[2]
+
+    def _finished_flat_indices(self) -> np.ndarray:
+        return self._finished()[0]
 
     @property
     def n_finished_transitions(self) -> int:
@@ -215,17 +249,15 @@ class EpisodeReplayBuffer(DictReplayBuffer):
         return (index.start + step) % self.buffer_size
 
     def achieved_goals(self, index: EpisodeIndex, state: np.ndarray) -> np.ndarray:
-        """Achieved goal of state ``state`` (0 <= state <= T) of each sampled episode."""
+        """Achieved goal of state ``state`` (0 <= state <= T) of each sampled episode, raw; goals of any shape."""
         state = np.asarray(state)
         after = self.next_observations["achieved_goal"][self._at_step(index, np.maximum(state - 1, 0)), index.env]
         before = self.observations["achieved_goal"][index.start % self.buffer_size, index.env]
-        return np.where((state == 0)[:, None], before, after)
+        return np.where(_rows_mask(state == 0, after.ndim), before, after)
 
-    def _observation_and_action(self, index: EpisodeIndex) -> tuple[np.ndarray, np.ndarray]:
-        return (
-            self.observations["observation"][index.position, index.env],
-            self.actions[index.position, index.env],
-        )
+    def _observation_and_action(self, index: EpisodeIndex, env: VecNormalize | None) -> tuple[np.ndarray, np.ndarray]:
+        observations = self.observations["observation"][index.position, index.env]
+        return _normalised(observations, "observation", env), self.actions[index.position, index.env]
 
     def _uniform_states(self, index: EpisodeIndex) -> np.ndarray:
         """A state uniform over {0..T} of each sampled episode."""
@@ -239,110 +271,121 @@ class EpisodeReplayBuffer(DictReplayBuffer):
         """Whether the env terminated after each sampled transition (a time limit is no termination)."""
         return (self.dones[index.position, index.env] * (1 - self.timeouts[index.position, index.env])).astype(bool)
 
+    def _goals(self, goals: np.ndarray, env: VecNormalize | None) -> np.ndarray:
+        """Goals as the networks see them: normalised like the desired goal when ``env`` normalises it."""
+        return _normalised(goals, "desired_goal", env)
+
     def _to_samples(self, samples_class: type[Samples], *arrays: np.ndarray) -> Samples:
         """The typed batch, each numpy array converted to a tensor once (as SB3's ``to_torch``)."""
         return samples_class(*(self.to_torch(array, copy=False) for array in arrays))
 
     # ------------------------------------------------------------------ samplers
-    def sample_hindsight(self, batch_size: int) -> HindsightSamples:
+    def sample_hindsight(self, batch_size: int, env: VecNormalize | None = None) -> HindsightSamples:
         """Hindsight tuples of eq. 1: the goal is a strictly later achieved goal, i ~ U{1..T-t}."""
         index = self.sample_transitions(batch_size)
         future_state = self._future_states(index)
-        observations, actions = self._observation_and_action(index)
-        return self._to_samples(HindsightSamples, observations, actions, self.achieved_goals(index, future_state))
+        observations, actions = self._observation_and_action(index, env)
+        goals = self._goals(self.achieved_goals(index, future_state), env)
+        return self._to_samples(HindsightSamples, observations, actions, goals)
 
-    def sample_original(self, batch_size: int) -> OriginalGoalSamples:
+    def sample_original(self, batch_size: int, env: VecNormalize | None = None) -> OriginalGoalSamples:
         """Original-goal tuples of eq. 3 with the episode's final achieved goal and T - t."""
         index = self.sample_transitions(batch_size)
-        observations, actions = self._observation_and_action(index)
+        observations, actions = self._observation_and_action(index, env)
         return self._to_samples(
             OriginalGoalSamples,
             observations,
             actions,
-            self.observations["desired_goal"][index.position, index.env],
-            self.achieved_goals(index, index.length),
+            self._goals(self.observations["desired_goal"][index.position, index.env], env),
+            self._goals(self.achieved_goals(index, index.length), env),
             index.length - index.step,
         )
 
-    def sample_distance_pairs(self, batch_size: int, threshold: int) -> DistancePairs:
+    def sample_distance_pairs(self, batch_size: int, threshold: int, env: VecNormalize | None = None) -> DistancePairs:
         """Pairs for eq. 6-8 around anchors drawn uniformly over states of finished episodes.
 
         D+: j = round(j'), j' ~ triangle(i - n, i, i + n), clipped to [0, T];
-        D-1: j uniform over {0..T} with |i - j| > n; D-2: a state of another episode.
+        D-1: j uniform over {0..T} with |i - j| > n; D-2: a uniform state of a uniformly drawn other episode.
         """
         index = self.sample_transitions(batch_size)
         anchor = self._uniform_states(index)
         near = np.clip(np.rint(np.random.triangular(-threshold, 0.0, threshold, batch_size) + anchor), 0, index.length)
         far, has_far = _far_states(anchor, index.length + 1, threshold)
-        other = self._sample_other_episode_states(index)
+        other = self._other_episodes(index)
         return self._to_samples(
             DistancePairs,
-            self.achieved_goals(index, anchor),
-            self.achieved_goals(index, near.astype(np.int64)),
-            self.achieved_goals(index, far),
-            other,
+            self._goals(self.achieved_goals(index, anchor), env),
+            self._goals(self.achieved_goals(index, near.astype(np.int64)), env),
+            self._goals(self.achieved_goals(index, far), env),
+            self._goals(self.achieved_goals(other, self._uniform_states(other)), env),
             has_far,
         )
 
-    def _sample_other_episode_states(self, index: EpisodeIndex) -> np.ndarray:
-        """Achieved goal of a uniform state of another finished episode than each row's (rejection sampling)."""
-        flat = self._finished_flat_indices()
-        picks = flat[np.random.randint(len(flat), size=len(index.position))]
-        for attempt in range(1, 10_000):
-            position, env = np.divmod(picks, self.n_envs)
-            same = (env == index.env) & (self.episode_start[position, env] == index.start)
-            if not same.any():
-                break
-            if attempt == 64 and self.n_finished_episodes < 2:
-                raise RuntimeError("pairs from different episodes need at least two finished episodes")
-            picks[same] = flat[np.random.randint(len(flat), size=int(same.sum()))]
-        else:
-            raise RuntimeError("could not draw states of other episodes: one episode fills nearly all of the buffer")
-        other = self._index_of(picks)
-        return self.achieved_goals(other, self._uniform_states(other))
+    def _other_episodes(self, index: EpisodeIndex) -> EpisodeIndex:
+        """For each row, the first transition of a finished episode other than the row's, uniform over episodes."""
+        firsts = self._finished()[1]
+        if len(firsts) < 2:
+            raise RuntimeError("pairs from different episodes need at least two finished episodes")
+        own = np.searchsorted(firsts, index.start * self.n_envs + index.env)
+        pick = np.random.randint(len(firsts) - 1, size=len(own))
+        return self._index_of(firsts[pick + (pick >= own)])
 
     def sample_goal_transitions(
-        self, batch_size: int, relabel_fraction: float, reward_function: RewardFunction
+        self, batch_size: int, relabel_fraction: float, reward_function: RewardFunction, env: VecNormalize | None = None
     ) -> GoalTransitions:
         """Transitions of finished episodes; each row is relabelled with probability ``relabel_fraction``
         with a future achieved goal, state i ~ U{t+1..T} (HER's "future" strategy), else keeps its desired goal.
-        ``reward_function(next achieved goals, goals)`` gives the rewards, one batched call on numpy arrays."""
+        ``reward_function(next achieved goals, goals)`` gives the rewards, one batched call on raw numpy goals."""
         index = self.sample_transitions(batch_size)
         relabelled = np.random.rand(batch_size) < relabel_fraction
         future_state = self._future_states(index)
-        observations, actions = self._observation_and_action(index)
+        observations, actions = self._observation_and_action(index, env)
         desired = self.observations["desired_goal"][index.position, index.env]
-        goals = np.where(relabelled[:, None], self.achieved_goals(index, future_state), desired)
+        goals = np.where(_rows_mask(relabelled, desired.ndim), self.achieved_goals(index, future_state), desired)
         next_achieved_goals = self.next_observations["achieved_goal"][index.position, index.env]
+        rewards = np.asarray(reward_function(next_achieved_goals, goals), dtype=np.float32)
+        next_observations = self.next_observations["observation"][index.position, index.env]
         return self._to_samples(
             GoalTransitions,
             observations,
             actions,
-            self.next_observations["observation"][index.position, index.env],
-            goals,
-            next_achieved_goals,
-            np.asarray(reward_function(next_achieved_goals, goals), dtype=np.float32),
+            _normalised(next_observations, "observation", env),
+            self._goals(goals, env),
+            self._goals(next_achieved_goals, env),
+            rewards if env is None else env.normalize_reward(rewards).astype(np.float32),
             np.where(relabelled, future_state - index.step, 0),
             relabelled,
             self._terminated(index),
         )
 
-    def sample_state_transitions(self, batch_size: int) -> StateTransitions:
+    def sample_state_transitions(self, batch_size: int, env: VecNormalize | None = None) -> StateTransitions:
         """Achieved goals of (s_t, s_{t+1}) of uniform transitions, of a uniform state of the same episode,
         and whether the env terminated at t + 1."""
         index = self.sample_transitions(batch_size)
         return self._to_samples(
             StateTransitions,
-            self.achieved_goals(index, index.step),
-            self.achieved_goals(index, index.step + 1),
-            self.achieved_goals(index, self._uniform_states(index)),
+            self._goals(self.achieved_goals(index, index.step), env),
+            self._goals(self.achieved_goals(index, index.step + 1), env),
+            self._goals(self.achieved_goals(index, self._uniform_states(index)), env),
             self._terminated(index),
         )
 
-    def sample_states(self, batch_size: int) -> th.Tensor:
+    def sample_states(self, batch_size: int, env: VecNormalize | None = None) -> th.Tensor:
         """Achieved goals of states drawn as a uniform transition's episode, then a uniform state {0..T} of it."""
         index = self.sample_transitions(batch_size)
-        return self.to_torch(self.achieved_goals(index, self._uniform_states(index)), copy=False)
+        return self.to_torch(self._goals(self.achieved_goals(index, self._uniform_states(index)), env), copy=False)
+
+
+def _rows_mask(mask: np.ndarray, ndim: int) -> np.ndarray:
+    """A per-row boolean mask shaped to broadcast over arrays of ``ndim`` dimensions."""
+    return mask.reshape(-1, *([1] * (ndim - 1)))
+
+
+def _normalised(array: np.ndarray, key: str, env: VecNormalize | None) -> np.ndarray:
+    """``array`` normalised with the statistics of observation key ``key`` when ``env`` normalises that key."""
+    if env is None or not env.norm_obs or key not in (env.norm_obs_keys or ()):
+        return array
+    return env._normalize_obs(array, env.obs_rms[key]).astype(np.float32)  # type: ignore[arg-type, index]
 
 
 def _far_states(anchor: np.ndarray, n_states: np.ndarray, threshold: int) -> tuple[np.ndarray, np.ndarray]:

@@ -2,6 +2,9 @@
 
 from __future__ import annotations
 
+import io
+import pathlib
+import warnings
 from collections import defaultdict
 from typing import Any, ClassVar, TypeVar
 
@@ -83,8 +86,25 @@ class GoalConditionedAlgorithm(OffPolicyAlgorithm):
             seed=seed,
             sde_support=False,
         )
+        self._warned_no_update = False
         if self.env is not None:
             check_goal_env(self.env, self.supported_action_spaces(), type(self).__name__)
+            self._check_buffer_holds_enough_episodes()
+
+    def _check_buffer_holds_enough_episodes(self) -> None:
+        """Refuse a buffer that cannot hold the finished episodes training needs while the next one is written."""
+        assert self.env is not None
+        spec = self.env.get_attr("spec", indices=[0])[0]
+        horizon = getattr(spec, "max_episode_steps", None)
+        per_column = self.buffer_size // self.env.num_envs
+        needed = (self.min_episodes_to_train + 1) * horizon if horizon else 0
+        if per_column < needed:
+            raise ValueError(
+                f"buffer_size {self.buffer_size} ({per_column} transitions per env column) cannot train "
+                f"{type(self).__name__}: it needs {self.min_episodes_to_train} finished episode(s) of up to {horizon} "
+                f"steps while the next one is written, so at least {needed} per column "
+                f"(buffer_size >= {needed * self.env.num_envs})"
+            )
 
     @classmethod
     def supported_action_spaces(cls) -> tuple[type[spaces.Space], ...]:
@@ -109,8 +129,29 @@ class GoalConditionedAlgorithm(OffPolicyAlgorithm):
     def _setup_learn(self, total_timesteps, callback=None, reset_num_timesteps=True, tb_log_name="run", progress_bar=False):
         if self.replay_buffer is not None and (reset_num_timesteps or self._last_obs is None):
             # The env is about to be reset: the episodes it was running will never finish.
-            self.replay_buffer.discard_unfinished_episodes()
+            self._discard_unfinished_episodes("learn() resets the env")
         return super()._setup_learn(total_timesteps, callback, reset_num_timesteps, tb_log_name, progress_bar)
+
+    def load_replay_buffer(self, path: str | pathlib.Path | io.BufferedIOBase, truncate_last_traj: bool = True) -> None:
+        """SB3's ``load_replay_buffer``. The episodes that were running when the buffer was saved are dropped
+        (with a warning): their ends were never stored, and the env has moved on. The episode the env runs now
+        is stored from its next step on, as an episode of its own."""
+        super().load_replay_buffer(path, truncate_last_traj)
+        if not isinstance(self.replay_buffer, EpisodeReplayBuffer):
+            raise ValueError(
+                f"{type(self).__name__} needs an EpisodeReplayBuffer, the file holds a {type(self.replay_buffer)}"
+            )
+        self._discard_unfinished_episodes("the loaded buffer's running episodes never finished")
+
+    def _discard_unfinished_episodes(self, reason: str) -> None:
+        running = self.replay_buffer.n_unfinished_episodes
+        dropped = self.replay_buffer.discard_unfinished_episodes()
+        if dropped:
+            warnings.warn(
+                f"{reason}: dropped {running} unfinished episode(s), {dropped} transition(s); "
+                "only finished episodes are sampled",
+                stacklevel=3,
+            )
 
     def learn(
         self: SelfGoalAlgorithm,
@@ -137,6 +178,7 @@ class GoalConditionedAlgorithm(OffPolicyAlgorithm):
 
     def train(self, gradient_steps: int, batch_size: int = 256) -> None:
         if not self._ready_to_train():
+            self._warn_if_buffer_too_small()
             return
         self.policy.set_training_mode(True)
         self._update_learning_rate(self._optimizers())
@@ -146,6 +188,19 @@ class GoalConditionedAlgorithm(OffPolicyAlgorithm):
                 logs[key].append(value)
         self._n_updates += gradient_steps
         self._record_means(logs)
+
+    def _warn_if_buffer_too_small(self) -> None:
+        """Warn once when enough episodes have finished but too few stay in the buffer to train on."""
+        buffer = self.replay_buffer
+        if self._warned_no_update or buffer.n_closed_episodes < self.min_episodes_to_train:
+            return
+        self._warned_no_update = True
+        warnings.warn(
+            f"{type(self).__name__} cannot train: {buffer.n_closed_episodes} episodes have finished but the buffer "
+            f"keeps {buffer.n_finished_episodes} of the {self.min_episodes_to_train} needed; buffer_size "
+            f"{self.buffer_size} is too small for these episodes: raise it",
+            stacklevel=2,
+        )
 
     def _gradient_step(self, batch_size: int) -> dict[str, float]:
         """One update of every network from ``batch_size`` sampled rows; returns the values to log."""

@@ -6,7 +6,8 @@ from collections.abc import Iterable
 
 import numpy as np
 from gymnasium import spaces
-from stable_baselines3.common.vec_env import VecEnv
+from stable_baselines3.common.preprocessing import is_image_space
+from stable_baselines3.common.vec_env import VecEnv, VecFrameStack, unwrap_vec_wrapper
 
 from sb3_gcslnf.common.episode_buffer import GOAL_KEYS
 
@@ -25,6 +26,11 @@ def check_observation_space(observation_space: spaces.Space) -> None:
     for key in GOAL_KEYS:
         if not isinstance(observation_space[key], spaces.Box):
             raise ValueError(f"observation key {key!r} must be a Box space, got {observation_space[key]}")
+        if is_image_space(observation_space[key], check_channels=False):
+            raise ValueError(
+                f"observation key {key!r} is an image ({observation_space[key]}): the networks here are MLPs on "
+                "flat vectors (SB3 would transpose and rescale images silently); encode images to vectors first"
+            )
     if observation_space["achieved_goal"].shape != observation_space["desired_goal"].shape:
         raise ValueError(
             "achieved_goal and desired_goal must have the same shape, got "
@@ -64,8 +70,18 @@ def check_compute_reward(env: VecEnv, batch_size: int = 3) -> None:
         )
 
 
+def check_no_frame_stack(env: VecEnv) -> None:
+    """Stacked frames stack the goals too: ``compute_reward`` and relabelling would see several goals at once."""
+    if unwrap_vec_wrapper(env, VecFrameStack) is not None:
+        raise ValueError(
+            "frame stacking (VecFrameStack, rl-zoo3's frame_stack) is not supported on goal envs: it stacks "
+            "achieved and desired goals too, so compute_reward and hindsight relabelling no longer see one goal"
+        )
+
+
 def check_goal_env(env: VecEnv, supported_action_spaces: Iterable[type[spaces.Space]], algorithm: str) -> None:
     """Every check above, on a vectorised env."""
+    check_no_frame_stack(env)
     check_observation_space(env.observation_space)
     check_action_space(env.action_space, supported_action_spaces, algorithm)
     check_compute_reward(env)

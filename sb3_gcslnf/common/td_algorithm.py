@@ -44,7 +44,9 @@ class GoalTDAlgorithm(GoalConditionedAlgorithm):
         return np.asarray(rewards, dtype=np.float32)
 
     def _gradient_step(self, batch_size: int) -> dict[str, float]:
-        batch = self.replay_buffer.sample_goal_transitions(batch_size, self.relabel_fraction, self._rewards)
+        batch = self.replay_buffer.sample_goal_transitions(
+            batch_size, self.relabel_fraction, self._rewards, self._vec_normalize_env
+        )
         values = self.policy.value(batch.observations, batch.goals)
         with th.no_grad():
             next_values = self.policy.value(batch.next_observations, batch.goals, target=True)

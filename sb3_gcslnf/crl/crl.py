@@ -101,7 +101,7 @@ class ContrastiveRL(GoalConditionedAlgorithm):
             self._setup_model()
 
     def _gradient_step(self, batch_size: int) -> dict[str, float]:
-        hindsight = self.replay_buffer.sample_hindsight(batch_size)
+        hindsight = self.replay_buffer.sample_hindsight(batch_size, self._vec_normalize_env)
         logits = self.policy.critic_logits(hindsight.observations, hindsight.actions, hindsight.goals)
         critic_loss = binary_nce_loss(logits)
         minimise(critic_loss, [self.policy.critic_optimizer])

@@ -1,7 +1,7 @@
 """The interface of a distance over the goal space; GCSL-NF's L_o targets p(s_T, g) come from one of them.
 
 ``proximity(x, x')`` is in [0, 1] (1 = close: an inverse distance, as in the paper's Table 2);
-``sample(buffer, batch_size)`` draws the distance's own training batch through the episode
+``sample(buffer, batch_size, env)`` draws the distance's own training batch through the episode
 buffer's public samplers and ``loss(batch)`` trains it with its own optimizer.
 """
 
@@ -11,6 +11,7 @@ from typing import Any
 
 import torch as th
 from stable_baselines3.common.type_aliases import Schedule
+from stable_baselines3.common.vec_env import VecNormalize
 from torch import nn
 
 from sb3_gcslnf.common.episode_buffer import EpisodeReplayBuffer
@@ -47,8 +48,9 @@ class GoalDistance(nn.Module):
         """p(x, x') in [0, 1] for each row of two (batch, goal_dim) tensors, shape (batch,)."""
         raise NotImplementedError
 
-    def sample(self, buffer: EpisodeReplayBuffer, batch_size: int) -> Any:
-        """This distance's training batch (tensors), about ``batch_size`` goal pairs."""
+    def sample(self, buffer: EpisodeReplayBuffer, batch_size: int, env: VecNormalize | None = None) -> Any:
+        """This distance's training batch (tensors), about ``batch_size`` goal pairs, drawn through the buffer's
+        public samplers (goals normalised as the policy sees them when ``env`` is a ``VecNormalize``)."""
         raise NotImplementedError
 
     def loss(self, batch: Any) -> th.Tensor:

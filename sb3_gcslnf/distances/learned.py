@@ -7,6 +7,7 @@ from typing import Any
 import torch as th
 import torch.nn.functional as F
 from stable_baselines3.common.type_aliases import Schedule
+from stable_baselines3.common.vec_env import VecNormalize
 from torch import nn
 
 from sb3_gcslnf.common.episode_buffer import DistancePairs, EpisodeReplayBuffer
@@ -61,9 +62,9 @@ class LearnedDistance(GoalDistance):
     def proximity(self, x: th.Tensor, x_prime: th.Tensor) -> th.Tensor:
         return th.sigmoid(self.logits(x, x_prime))
 
-    def sample(self, buffer: EpisodeReplayBuffer, batch_size: int) -> DistancePairs:
+    def sample(self, buffer: EpisodeReplayBuffer, batch_size: int, env: VecNormalize | None = None) -> DistancePairs:
         """``batch_size`` pairs: a third each from D+, D-1 and D-2 around shared anchors."""
-        return buffer.sample_distance_pairs(max(batch_size // 3, 1), self.threshold)
+        return buffer.sample_distance_pairs(max(batch_size // 3, 1), self.threshold, env)
 
     def loss(self, batch: DistancePairs) -> th.Tensor:
         partners = th.cat([batch.near, batch.far, batch.other_episode])

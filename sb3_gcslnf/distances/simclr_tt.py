@@ -7,6 +7,7 @@ from typing import Any
 import torch as th
 import torch.nn.functional as F
 from stable_baselines3.common.type_aliases import Schedule
+from stable_baselines3.common.vec_env import VecNormalize
 from torch import nn
 
 from sb3_gcslnf.common.episode_buffer import DistancePairs, EpisodeReplayBuffer
@@ -71,10 +72,10 @@ class SimCLRTTDistance(GoalDistance):
     def proximity(self, x: th.Tensor, x_prime: th.Tensor) -> th.Tensor:
         return (1 + F.cosine_similarity(self.embed(x), self.embed(x_prime), dim=1)) / 2
 
-    def sample(self, buffer: EpisodeReplayBuffer, batch_size: int) -> DistancePairs:
+    def sample(self, buffer: EpisodeReplayBuffer, batch_size: int, env: VecNormalize | None = None) -> DistancePairs:
         """``batch_size // 2`` (anchor, temporal neighbour) pairs, i.e. ``batch_size`` states through the encoder;
         only the D+ pairs (``anchors``, ``near``) are used."""
-        return buffer.sample_distance_pairs(max(batch_size // 2, 2), self.threshold)
+        return buffer.sample_distance_pairs(max(batch_size // 2, 2), self.threshold, env)
 
     def loss(self, batch: DistancePairs) -> th.Tensor:
         return nt_xent_loss(self.embed(batch.anchors), self.embed(batch.near), self.temperature)

@@ -9,6 +9,7 @@ import torch as th
 import torch.nn.functional as F
 from stable_baselines3.common.type_aliases import Schedule
 from stable_baselines3.common.utils import polyak_update
+from stable_baselines3.common.vec_env import VecNormalize
 from torch import nn
 
 from sb3_gcslnf.common.episode_buffer import EpisodeReplayBuffer
@@ -86,11 +87,11 @@ class SuccessorDistance(GoalDistance):
     def proximity(self, x: th.Tensor, x_prime: th.Tensor) -> th.Tensor:
         return (self.occupancy(x, x_prime) / self.m_hat).clamp(0.0, 1.0)
 
-    def sample(self, buffer: EpisodeReplayBuffer, batch_size: int) -> SuccessorBatch:
+    def sample(self, buffer: EpisodeReplayBuffer, batch_size: int, env: VecNormalize | None = None) -> SuccessorBatch:
         """``batch_size // 3`` transitions, each queried three times: at x_t itself, at a uniform state of its
         episode and at a state drawn from the whole buffer."""
-        transitions = buffer.sample_state_transitions(max(batch_size // 3, 1))
-        anywhere = buffer.sample_states(len(transitions.states))
+        transitions = buffer.sample_state_transitions(max(batch_size // 3, 1), env)
+        anywhere = buffer.sample_states(len(transitions.states), env)
         return SuccessorBatch(
             transitions.states.repeat(3, 1),
             transitions.next_states.repeat(3, 1),

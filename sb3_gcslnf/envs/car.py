@@ -81,7 +81,9 @@ class CarPointMassEnv(GoalEnv):
         return self._observation(), self._info()
 
     def step(self, action):
-        velocity = np.clip(self.velocity + self.acceleration(action) * self.dt, -self.max_speed, self.max_speed)
+        velocity = np.clip(
+            self.velocity + self.acceleration(self._checked_action(action)) * self.dt, -self.max_speed, self.max_speed
+        )
         unclipped = self.position + velocity * self.dt
         target = np.clip(unclipped, -self.bound, self.bound)
         velocity[target != unclipped] = 0.0

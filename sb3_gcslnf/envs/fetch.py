@@ -21,6 +21,7 @@ from typing import Any
 import gymnasium as gym
 import numpy as np
 
+from sb3_gcslnf.envs.actions import checked_action
 from sb3_gcslnf.envs.registry import EnvEntry
 
 
@@ -64,6 +65,7 @@ class FetchDistanceInfo(gym.Wrapper, gym.utils.RecordConstructorArgs):
         return observation, self._with_distances(observation, info)
 
     def step(self, action):
+        action = checked_action(self.action_space, action, type(self.env.unwrapped).__name__)
         observation, reward, terminated, truncated, info = self.env.step(action)
         # Fetch returns its reward as a 0-d array; SB3's checker (and loggers) want a float.
         return observation, float(reward), terminated, truncated, self._with_distances(observation, info)

@@ -13,6 +13,7 @@ from typing import Any
 import gymnasium as gym
 import numpy as np
 
+from sb3_gcslnf.envs.actions import checked_action
 from sb3_gcslnf.envs.canvas import Canvas
 
 REWARD_TYPES = ("sparse", "l2", "inverse_l2")
@@ -59,6 +60,10 @@ class GoalEnv(gym.Env):
     def compute_truncated(self, achieved_goal: np.ndarray, desired_goal: np.ndarray, info: Any = None) -> bool:
         """The horizon is enforced by the ``TimeLimit`` wrapper given at registration."""
         return False
+
+    def _checked_action(self, action: Any) -> Any:
+        """``action`` as ``step`` uses it; a ValueError when it lies outside the action space."""
+        return checked_action(self.action_space, action, type(self).__name__)
 
     def render(self) -> np.ndarray | None:
         """The current state as an RGB array (``render_mode="rgb_array"``), else None."""

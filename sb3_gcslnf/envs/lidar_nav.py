@@ -141,9 +141,7 @@ class LidarNavEnv(GoalEnv):
             self.position = self.position + self.move_step * HEADING_VECTORS[heading_index % 4]
 
     def step(self, action):
-        if not self.action_space.contains(int(action)):
-            raise ValueError(f"action must be an integer in [0, 5), got {action!r}")
-        action = int(action)
+        action = self._checked_action(action)
         if action == FORWARD:
             self._try_move(self.heading_index)
         elif action == BACKWARD:

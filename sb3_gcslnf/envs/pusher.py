@@ -87,9 +87,7 @@ class PusherEnv(GoalEnv):
         return self._observation(), self._info()
 
     def step(self, action):
-        if not self.action_space.contains(int(action)):
-            raise ValueError(f"action must be an integer in [0, {self.action_space.n}), got {action!r}")
-        move = MOVES[int(action)] * self.step_size + self.np_random.normal(0.0, self.noise_std, size=2)
+        move = MOVES[self._checked_action(action)] * self.step_size + self.np_random.normal(0.0, self.noise_std, size=2)
         target = np.clip(self.ee + move, -self.bound, self.bound)
         if self.touches_puck(target):
             new_puck = np.clip(self.puck + move, -self.puck_limit, self.puck_limit)

@@ -96,6 +96,6 @@ class GCSL(GoalConditionedAlgorithm):
             self._setup_model()
 
     def _gradient_step(self, batch_size: int) -> dict[str, float]:
-        loss = self.policy.imitation_loss(self.replay_buffer.sample_hindsight(batch_size))
+        loss = self.policy.imitation_loss(self.replay_buffer.sample_hindsight(batch_size, self._vec_normalize_env))
         minimise(loss, self._optimizers())
         return {"loss": loss.item()}

@@ -128,9 +128,9 @@ class GCSLNF(GoalConditionedAlgorithm):
     # ------------------------------------------------------------------ training
     def _gradient_step(self, batch_size: int) -> dict[str, float]:
         n_original = max(batch_size // 2, 1)
-        hindsight = self.replay_buffer.sample_hindsight(max(batch_size - n_original, 1))
-        original = self.replay_buffer.sample_original(n_original)
-        distance_batch = self.distance.sample(self.replay_buffer, batch_size)
+        hindsight = self.replay_buffer.sample_hindsight(max(batch_size - n_original, 1), self._vec_normalize_env)
+        original = self.replay_buffer.sample_original(n_original, self._vec_normalize_env)
+        distance_batch = self.distance.sample(self.replay_buffer, batch_size, self._vec_normalize_env)
         # eq. 9 on this batch, and the L_o targets p(s_T, g) from the distance before its update
         distance_loss, targets = self.distance.loss_and_proximity(
             distance_batch, original.final_achieved_goals, original.desired_goals
@@ -154,10 +154,25 @@ class GCSLNF(GoalConditionedAlgorithm):
 
     # ------------------------------------------------------------------ inspection
     def predict_proximity(self, x: np.ndarray, x_prime: np.ndarray) -> np.ndarray:
-        """The distance function p(x, x') in [0, 1] (1 = close) on batches of goals, shape (batch, goal_dim)."""
-        x, x_prime = np.atleast_2d(x), np.atleast_2d(x_prime)
-        if x.shape != x_prime.shape:
-            raise ValueError(f"x and x_prime must have the same shape, got {x.shape} and {x_prime.shape}")
-        x_tensor, x_prime_tensor = (th.as_tensor(goals, device=self.device) for goals in (x, x_prime))
+        """The distance function p(x, x') in [0, 1] (1 = close), one value per pair.
+
+        :param x, x_prime: goals as the networks see them (normalised when training used a ``VecNormalize``),
+            each of the goal space's shape or a batch of them, shape (batch, *goal_shape); finite.
+        """
+        x_batch, x_prime_batch = (self._goal_batch(goals, name) for goals, name in ((x, "x"), (x_prime, "x_prime")))
+        if len(x_batch) != len(x_prime_batch):
+            raise ValueError(f"x and x_prime must hold as many goals, got {len(x_batch)} and {len(x_prime_batch)}")
         with th.no_grad():
-            return self.distance.proximity(x_tensor, x_prime_tensor).cpu().numpy()
+            return self.distance.proximity(x_batch, x_prime_batch).cpu().numpy()
+
+    def _goal_batch(self, goals: np.ndarray, name: str) -> th.Tensor:
+        """A (batch, *goal_shape) float tensor of ``goals``, or a ValueError naming what is wrong with them."""
+        shape = self.observation_space["desired_goal"].shape
+        array = np.array(goals, dtype=np.float32)  # a copy: any strides, any sequence of numbers
+        if array.shape == shape:
+            array = array[None]
+        if array.shape[1:] != shape:
+            raise ValueError(f"{name} must be a goal of shape {shape} or a batch of them, got shape {array.shape}")
+        if not np.all(np.isfinite(array)):
+            raise ValueError(f"{name} contains NaN or inf")
+        return th.as_tensor(array, device=self.device)

@@ -112,7 +112,7 @@ class HerA2C(GoalTDAlgorithm):
     def _rewards(self, next_achieved_goals: np.ndarray, goals: np.ndarray) -> np.ndarray:
         if self.reward_type == "env":
             return super()._rewards(next_achieved_goals, goals)
-        distance = np.linalg.norm(next_achieved_goals - goals, axis=-1)
+        distance = np.linalg.norm((next_achieved_goals - goals).reshape(len(goals), -1), axis=1)  # goals of any shape
         return (1.0 / (1.0 + distance)).astype(np.float32)
 
     def _actor_loss(
