@@ -81,7 +81,7 @@ def test_predict_proximity_is_a_probability_per_pair(trained):
     obs = observations(10)
     proximity = trained.predict_proximity(obs["achieved_goal"], obs["desired_goal"])
     assert proximity.shape == (10,) and np.all((proximity > 0) & (proximity < 1))
-    with pytest.raises(ValueError, match="same shape"):
+    with pytest.raises(ValueError, match="as many goals"):
         trained.predict_proximity(obs["achieved_goal"], obs["desired_goal"][:3])
 
 

@@ -2,7 +2,6 @@
 
 from __future__ import annotations
 
-import contextlib
 import os
 import signal
 import subprocess
@@ -50,7 +49,8 @@ def test_resuming_from_a_checkpoint_reports_the_unfinished_episode(tmp_path):
     checkpoints = CheckpointCallback(save_freq=130, save_path=str(tmp_path), save_replay_buffer=True)
     small_model("gcslnf").learn(150, callback=checkpoints)
     resumed = GCSLNF.load(tmp_path / "rl_model_130_steps", env=gym.make(POINT_MASS))
-    with pytest.warns(UserWarning, match=r"dropped 1 unfinished episode\(s\), 30 transition\(s\)"):
+    # SB3 saves a checkpoint after step 130 and before storing it: the buffer holds 129 transitions
+    with pytest.warns(UserWarning, match=r"dropped 1 unfinished episode\(s\), 29 transition\(s\)"):
         resumed.load_replay_buffer(tmp_path / "rl_model_replay_buffer_130_steps")
     assert resumed.replay_buffer.n_finished_episodes == 2
     resumed.learn(120, reset_num_timesteps=False)
@@ -105,11 +105,11 @@ def test_a_killed_run_resumes_from_its_last_checkpoint(tmp_path):
     assert trainer.returncode == -signal.SIGKILL
     steps, resumed, buffer_file = last_whole_checkpoint(tmp_path)
     assert steps >= 390
-    unfinished = steps % 50  # the checkpoint's running episode: lost, and reported
-    report = rf"dropped 1 unfinished episode\(s\), {unfinished} transition\(s\)"
-    with pytest.warns(UserWarning, match=report) if unfinished else contextlib.nullcontext():
+    stored = steps - 1  # SB3 saves a checkpoint after a step and before storing it
+    report = rf"dropped 1 unfinished episode\(s\), {stored % 50} transition\(s\)"  # lost, and reported
+    with pytest.warns(UserWarning, match=report):
         resumed.load_replay_buffer(buffer_file)
-    assert resumed.num_timesteps == steps and resumed.replay_buffer.n_finished_episodes == steps // 50
+    assert resumed.num_timesteps == steps and resumed.replay_buffer.n_finished_episodes == stored // 50
     optimizer_steps = int(resumed.policy.q_optimizer.state_dict()["state"][0]["step"])
     assert optimizer_steps == resumed._n_updates > 0  # the optimizer state continues where it stopped
     resumed.learn(100, reset_num_timesteps=False)

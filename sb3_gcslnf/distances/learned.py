@@ -68,5 +68,5 @@ class LearnedDistance(GoalDistance):
 
     def loss(self, batch: DistancePairs) -> th.Tensor:
         partners = th.cat([batch.near, batch.far, batch.other_episode])
-        near, far, other = self.logits(batch.anchors.repeat(3, 1), partners).split(len(batch.anchors))
+        near, far, other = self.logits(th.cat([batch.anchors] * 3), partners).split(len(batch.anchors))
         return contrastive_distance_loss(near, far, other, batch.has_far_partner.float())

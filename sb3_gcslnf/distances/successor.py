@@ -93,8 +93,8 @@ class SuccessorDistance(GoalDistance):
         transitions = buffer.sample_state_transitions(max(batch_size // 3, 1), env)
         anywhere = buffer.sample_states(len(transitions.states), env)
         return SuccessorBatch(
-            transitions.states.repeat(3, 1),
-            transitions.next_states.repeat(3, 1),
+            th.cat([transitions.states] * 3),
+            th.cat([transitions.next_states] * 3),
             th.cat([transitions.states, transitions.same_episode_states, anywhere]),
             (~transitions.terminated).float().repeat(3),
         )

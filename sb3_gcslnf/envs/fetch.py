@@ -55,8 +55,11 @@ class FetchDistanceInfo(gym.Wrapper, gym.utils.RecordConstructorArgs):
         return {}
 
     def _with_distances(self, observation: dict[str, np.ndarray], info: dict[str, Any]) -> dict[str, Any]:
+        """``info`` with the distances and, as after every step, ``is_success`` (Fetch's reset info lacks it)."""
         info = dict(info)
-        info["distance"] = float(np.linalg.norm(observation["achieved_goal"] - observation["desired_goal"]))
+        achieved, desired = observation["achieved_goal"], observation["desired_goal"]
+        info["distance"] = float(np.linalg.norm(achieved - desired))
+        info.setdefault("is_success", float(self.env.unwrapped._is_success(achieved, desired)))  # type: ignore[attr-defined]
         info.update(self._extra_distances(observation))
         return info
 
