@@ -16,6 +16,7 @@ import pytest
 from stable_baselines3.common.callbacks import CheckpointCallback
 
 from sb3_gcslnf import GCSLNF, EpisodeReplayBuffer
+from sb3_gcslnf.common.checkpoints import checkpoint_steps, load_latest_checkpoint
 from tests.algorithm_checks import POINT_MASS, small_model
 
 
@@ -76,26 +77,13 @@ TRAINER = textwrap.dedent(
 )
 
 
-def last_whole_checkpoint(folder: Path) -> tuple[int, GCSLNF, Path]:
-    """The newest checkpoint whose model loads and whose buffer file exists (a kill may cut the newest short)."""
-    for steps in sorted((int(path.stem.split("_")[2]) for path in folder.glob("rl_model_*_steps.zip")), reverse=True):
-        buffer_file = folder / f"rl_model_replay_buffer_{steps}_steps.pkl"
-        try:
-            model = GCSLNF.load(folder / f"rl_model_{steps}_steps", env=gym.make(POINT_MASS))
-        except Exception:
-            continue
-        if buffer_file.exists():
-            return steps, model, buffer_file
-    raise AssertionError(f"no whole checkpoint in {folder}")
-
-
 def test_a_killed_run_resumes_from_its_last_checkpoint(tmp_path):
     root = Path(__file__).parents[1]
     environment = {**os.environ, "PYTHONPATH": str(root)}
     trainer = subprocess.Popen([sys.executable, "-c", TRAINER, str(tmp_path)], cwd=root, env=environment)
     try:
         deadline = time.monotonic() + 120
-        while not (tmp_path / "rl_model_replay_buffer_390_steps.pkl").exists():
+        while not (tmp_path / "rl_model_520_steps.zip").exists():  # so the 390 checkpoint is whole
             assert trainer.poll() is None and time.monotonic() < deadline, "the trainer stopped or never checkpointed"
             time.sleep(0.1)
         time.sleep(0.3)  # mid-run: between checkpoints, or while writing the next one
@@ -103,12 +91,11 @@ def test_a_killed_run_resumes_from_its_last_checkpoint(tmp_path):
         trainer.send_signal(signal.SIGKILL)
         trainer.wait()
     assert trainer.returncode == -signal.SIGKILL
-    steps, resumed, buffer_file = last_whole_checkpoint(tmp_path)
+    with pytest.warns(UserWarning, match=r"dropped 1 unfinished episode\(s\)") as reports:
+        steps, resumed = load_latest_checkpoint(GCSLNF, tmp_path, gym.make(POINT_MASS))  # skips files cut short
     assert steps >= 390
     stored = steps - 1  # SB3 saves a checkpoint after a step and before storing it
-    report = rf"dropped 1 unfinished episode\(s\), {stored % 50} transition\(s\)"  # lost, and reported
-    with pytest.warns(UserWarning, match=report):
-        resumed.load_replay_buffer(buffer_file)
+    assert f"{stored % 50} transition(s)" in str(reports[-1].message)  # the running episode: lost, and reported
     assert resumed.num_timesteps == steps and resumed.replay_buffer.n_finished_episodes == stored // 50
     optimizer_steps = int(resumed.policy.q_optimizer.state_dict()["state"][0]["step"])
     assert optimizer_steps == resumed._n_updates > 0  # the optimizer state continues where it stopped
@@ -116,3 +103,15 @@ def test_a_killed_run_resumes_from_its_last_checkpoint(tmp_path):
     assert resumed.num_timesteps == steps + 100
     assert int(resumed.policy.q_optimizer.state_dict()["state"][0]["step"]) > optimizer_steps
     assert_episodes_are_seamless(resumed.replay_buffer)
+
+
+def test_the_newest_checkpoint_cut_short_by_a_kill_is_skipped(tmp_path):
+    checkpoints = CheckpointCallback(save_freq=60, save_path=str(tmp_path), save_replay_buffer=True)
+    small_model("gcslnf").learn(180, callback=checkpoints)
+    assert checkpoint_steps(tmp_path) == [180, 120, 60]
+    newest = tmp_path / "rl_model_replay_buffer_180_steps.pkl"
+    newest.write_bytes(newest.read_bytes()[: newest.stat().st_size // 2])  # as a kill mid-write leaves it
+    with pytest.warns(UserWarning, match="dropped 1 unfinished episode"):
+        steps, model = load_latest_checkpoint(GCSLNF, tmp_path, gym.make(POINT_MASS))
+    assert steps == model.num_timesteps == 120
+    assert load_latest_checkpoint(GCSLNF, tmp_path / "empty", gym.make(POINT_MASS)) is None

@@ -385,7 +385,7 @@ def _normalised(array: np.ndarray, key: str, env: VecNormalize | None) -> np.nda
     """``array`` normalised with the statistics of observation key ``key`` when ``env`` normalises that key."""
     if env is None or not env.norm_obs or key not in (env.norm_obs_keys or ()):
         return array
-    return env._normalize_obs(array, env.obs_rms[key]).astype(np.float32)  # type: ignore[arg-type, index]
+    return env._normalize_obs(array, env.obs_rms[key]).astype(np.float32)
 
 
 def _far_states(anchor: np.ndarray, n_states: np.ndarray, threshold: int) -> tuple[np.ndarray, np.ndarray]:

@@ -108,7 +108,7 @@ class ActionSpaceSelector(BasePolicy):
 
     policies: ClassVar[dict[type[spaces.Space], type[GoalConditionedPolicy]]] = {}
 
-    def __new__(cls, observation_space: spaces.Space, action_space: spaces.Space, *args, **kwargs):  # type: ignore[misc]
+    def __new__(cls, observation_space: spaces.Dict, action_space: spaces.Space, *args, **kwargs):
         return cls.policy_class_for(action_space)(observation_space, action_space, *args, **kwargs)
 
     @classmethod
