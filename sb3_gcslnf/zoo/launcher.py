@@ -1,0 +1,81 @@
+"""Registers the package with rl-zoo3 and runs rl-zoo3's train, enjoy, record_video or hyperparameter search."""
+
+from __future__ import annotations
+
+import runpy
+import sys
+from collections.abc import Sequence
+from pathlib import Path
+
+import sb3_gcslnf  # registers the envs, in this process and in subprocess workers that import this module
+from sb3_gcslnf.algorithms import ALGORITHMS
+from sb3_gcslnf.common.torch_settings import configure_torch_for_small_networks
+
+COMMANDS = ("train", "enjoy", "record_video", "optimize")
+HYPERPARAMS = Path(sb3_gcslnf.__file__).parents[1] / "hyperparams"  # the repository's rl-zoo3 files
+USAGE = f"usage: python -m sb3_gcslnf.zoo {{{','.join(COMMANDS)}}} [rl-zoo3 arguments, e.g. --algo gcslnf --env ID]"
+
+
+def register_with_zoo() -> None:
+    """Add every registered algorithm, its Optuna sampler and converter, and the final-distance objective to
+    rl-zoo3 (its modules share one ``ALGOS`` dict, so adding to it reaches them all)."""
+    import rl_zoo3.exp_manager
+    import rl_zoo3.hyperparams_opt
+    import rl_zoo3.utils
+
+    from sb3_gcslnf.zoo.objective import FinalDistanceTrialEvalCallback
+    from sb3_gcslnf.zoo.samplers import CONVERTERS, SAMPLERS
+
+    for name, entry in ALGORITHMS.items():
+        rl_zoo3.utils.ALGOS[name] = entry.model_class
+    rl_zoo3.hyperparams_opt.HYPERPARAMS_SAMPLER.update(SAMPLERS)
+    rl_zoo3.hyperparams_opt.HYPERPARAMS_CONVERTER.update(CONVERTERS)
+    rl_zoo3.exp_manager.TrialEvalCallback = FinalDistanceTrialEvalCallback  # type: ignore[misc]
+
+
+def _option(arguments: Sequence[str], *names: str) -> str | None:
+    """The value of the first of ``names`` given in ``arguments`` (``--name value`` or ``--name=value``)."""
+    for index, argument in enumerate(arguments):
+        for name in names:
+            if argument == name and index + 1 < len(arguments):
+                return arguments[index + 1]
+            if argument.startswith(f"{name}="):
+                return argument.split("=", 1)[1]
+    return None
+
+
+def zoo_arguments(command: str, arguments: Sequence[str]) -> list[str]:
+    """rl-zoo3's arguments for ``command``: ``optimize`` is ``train -optimize``, and training reads
+    ``hyperparams/<algo>.yml`` of this repository unless ``-conf`` names another file."""
+    arguments = list(arguments)
+    if command in ("train", "optimize"):
+        algo = _option(arguments, "--algo")
+        if _option(arguments, "-conf", "--conf-file") is None and algo is not None:
+            config = HYPERPARAMS / f"{algo}.yml"
+            if not config.exists():
+                raise SystemExit(f"no rl-zoo3 file for --algo {algo} at {config}: pass -conf <file.yml>")
+            arguments += ["-conf", str(config)]
+    if command == "optimize" and "-optimize" not in arguments and "--optimize-hyperparameters" not in arguments:
+        arguments.append("-optimize")
+    return arguments
+
+
+def main(argv: Sequence[str] | None = None) -> None:
+    """Run rl-zoo3's ``command`` with the package registered: ``main(["train", "--algo", "gcslnf", ...])``."""
+    argv = list(sys.argv[1:] if argv is None else argv)
+    if not argv or argv[0] not in COMMANDS:
+        raise SystemExit(USAGE)
+    command = argv[0]
+    configure_torch_for_small_networks(1)  # one thread per run; rl-zoo3's --num-threads overrides it
+    register_with_zoo()
+    sys.argv = [f"sb3_gcslnf.zoo {command}", *zoo_arguments(command, argv[1:])]
+    if command in ("train", "optimize"):
+        from rl_zoo3.train import train
+
+        train()
+    elif command == "enjoy":
+        from rl_zoo3.enjoy import enjoy
+
+        enjoy()
+    else:  # rl-zoo3's record_video is a script without a main(); the envs are registered above
+        runpy.run_module("rl_zoo3.record_video", run_name="__main__", alter_sys=True)

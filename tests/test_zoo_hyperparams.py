@@ -1,0 +1,99 @@
+"""The rl-zoo3 files: current with the registries, and every entry builds the model it describes through
+rl-zoo3's own ExperimentManager; the Optuna samplers, converters and objective."""
+
+from __future__ import annotations
+
+import argparse
+
+import numpy as np
+import optuna
+import pytest
+import yaml
+from rl_zoo3.exp_manager import ExperimentManager
+from stable_baselines3.common.env_util import make_vec_env
+
+from sb3_gcslnf import ALGORITHMS, ENVIRONMENTS
+from sb3_gcslnf.her import her_ddpg_kwargs, her_dqn_kwargs
+from sb3_gcslnf.zoo import register_with_zoo
+from sb3_gcslnf.zoo.hyperparams import file_text
+from sb3_gcslnf.zoo.launcher import HYPERPARAMS
+from sb3_gcslnf.zoo.objective import FinalDistanceTrialEvalCallback
+from sb3_gcslnf.zoo.samplers import CONVERTERS, SAMPLERS
+from tests.algorithm_checks import POINT_MASS, small_model
+
+ENTRIES = [(name, env_id) for name in ALGORITHMS for env_id in yaml.safe_load((HYPERPARAMS / f"{name}.yml").read_text())]
+
+
+@pytest.fixture(scope="module", autouse=True)
+def zoo():
+    register_with_zoo()
+
+
+@pytest.mark.parametrize("name", ALGORITHMS)
+def test_each_file_is_what_the_registries_generate(name):
+    assert (HYPERPARAMS / f"{name}.yml").read_text() == file_text(name), "run python -m sb3_gcslnf.zoo.hyperparams"
+
+
+@pytest.mark.parametrize("name", ALGORITHMS)
+def test_each_file_covers_every_env_of_its_action_type(name):
+    settings = yaml.safe_load((HYPERPARAMS / f"{name}.yml").read_text())
+    discrete_only = name in ("wgcsl", "her_a2c", "her_dqn")
+    expected = [env_id for env_id in ENVIRONMENTS if ("Car" in env_id or "Fetch" in env_id) != discrete_only]
+    if name in ("gcslnf", "gcsl", "crl"):
+        expected = list(ENVIRONMENTS)
+    assert list(settings) == expected
+    for entry in settings.values():
+        assert entry["monitor_kwargs"] == "dict(info_keywords=('is_success', 'distance'))"
+
+
+@pytest.mark.parametrize("name, env_id", ENTRIES, ids=[f"{n}-{e.split('/')[1]}" for n, e in ENTRIES])
+def test_every_entry_builds_its_model_in_rl_zoo3(name, env_id, tmp_path):
+    if ENVIRONMENTS[env_id].extra:
+        pytest.importorskip("gymnasium_robotics")
+    config = str(HYPERPARAMS / f"{name}.yml")
+    manager = ExperimentManager(argparse.Namespace(), name, env_id, str(tmp_path), n_timesteps=1, verbose=0, config=config)
+    model, _ = manager.setup_experiment()
+    assert type(model) is ALGORITHMS[name].model_class
+    settings = yaml.safe_load((HYPERPARAMS / f"{name}.yml").read_text())[env_id]
+    described = ("batch_size", "gamma", "learning_starts", "alpha", "random_episodes", "tau", "relabel_fraction", "ent_coef")
+    for key in (key for key in described if key in settings):
+        assert getattr(model, key) == settings[key], key
+    assert model.policy_kwargs["net_arch"] == [400, 300]
+    model.env.close()
+
+
+@pytest.mark.parametrize("name", ["her_dqn", "her_ddpg"])
+def test_the_her_entries_hold_the_helpers_settings(name):
+    for env_id, entry in yaml.safe_load((HYPERPARAMS / f"{name}.yml").read_text()).items():
+        horizon = ENVIRONMENTS[env_id].max_episode_steps
+        expected = her_dqn_kwargs(horizon) if name == "her_dqn" else her_ddpg_kwargs(4, horizon)
+        expected.pop("action_noise", None)
+        for key in ("learning_rate", "batch_size", "gamma", "learning_starts", "train_freq", "gradient_steps"):
+            assert entry[key] == expected[key], (env_id, key)
+        assert entry["env_kwargs"] == {"reward_type": "l2"}
+
+
+@pytest.mark.parametrize("name", ALGORITHMS)
+def test_the_converter_rebuilds_what_the_sampler_gave_a_trial(name):
+    study = optuna.create_study(sampler=optuna.samplers.RandomSampler(seed=0))
+    trial = study.ask()
+    sampled = SAMPLERS[name](trial, 4, 1, {"using_her_replay_buffer": True, "her_kwargs": {}})
+    if "action_noise" in sampled:  # rl-zoo3 rebuilds the noise object from these two when it loads a trial
+        del sampled["action_noise"]
+        sampled.update(noise_type=trial.params["noise_type"], noise_std=trial.params["noise_std"])
+    assert CONVERTERS[name](trial.params) == sampled
+    assert sampled  # a search space, not an empty one
+
+
+def test_the_objective_is_minus_the_greedy_final_distance():
+    model = small_model("gcslnf").learn(150)
+    eval_env = make_vec_env(POINT_MASS, n_envs=1, seed=5)
+    study = optuna.create_study(direction="maximize")
+    callback = FinalDistanceTrialEvalCallback(eval_env, study.ask(), n_eval_episodes=4, eval_freq=1)
+    callback.init_callback(model)
+    assert callback.on_step()
+    from sb3_gcslnf import evaluate_final_distance
+
+    expected = evaluate_final_distance(model, make_vec_env(POINT_MASS, n_envs=1, seed=5), n_episodes=4)["distance"]
+    assert callback.last_mean_reward == pytest.approx(-float(np.mean(expected)))
+    assert callback.eval_idx == 1 and not callback.is_pruned
