@@ -1,6 +1,10 @@
+import os
+
 import pytest
 
 from sb3_gcslnf import configure_torch_for_small_networks
+
+os.environ.setdefault("SDL_VIDEODRIVER", "dummy")  # human-mode envs draw into an invisible window
 
 configure_torch_for_small_networks(1)  # as the examples and benchmarks do; models never set it themselves
 

@@ -78,7 +78,7 @@ class CarPointMassEnv(GoalEnv):
         self.position = self.np_random.uniform(-self.bound, self.bound, size=2)
         self.velocity = np.zeros(2)
         self.goal = self.np_random.uniform(-self.bound, self.bound, size=2)
-        return self._observation(), self._info()
+        return self._reset_result()
 
     def step(self, action):
         velocity = np.clip(

@@ -12,10 +12,23 @@ the block, then push).
 gymnasium-robotics is imported only when an env is built; install it with
 ``pip install 'sb3-gcslnf[robotics]'`` (mujoco 3.3.7 to 3.11: newer mujoco
 breaks Fetch's reset in gymnasium-robotics 1.4).
+
+Rendering. ``render_mode="rgb_array"`` works on a machine without a display: on Linux, when
+neither ``DISPLAY`` nor ``WAYLAND_DISPLAY`` is set and ``MUJOCO_GL`` is unset, building the env
+sets ``MUJOCO_GL=egl`` (MuJoCo's headless OpenGL; it needs libEGL, e.g. ``apt install libegl1``;
+set ``MUJOCO_GL=osmesa`` yourself for software rendering). A ``MUJOCO_GL`` you set is kept.
+``render_mode="human"`` opens a GLFW window and needs a display: a desktop session, ``ssh -X``,
+or a virtual one (``xvfb-run -a python -m rl_zoo3.enjoy ...``), with ``MUJOCO_GL`` unset or
+``glfw``. Without a display GLFW fails with "X11: The DISPLAY environment variable is missing"
+and then aborts the process (``glfwGetVideoMode: Assertion `monitor != NULL' failed``), so
+building a human-mode Fetch env without ``DISPLAY`` / ``WAYLAND_DISPLAY`` on Linux raises a
+RuntimeError that says so instead. rl-zoo3's ``enjoy --no-render`` needs no display at all.
 """
 
 from __future__ import annotations
 
+import os
+import sys
 from typing import Any
 
 import gymnasium as gym
@@ -25,7 +38,27 @@ from sb3_gcslnf.envs.actions import checked_action
 from sb3_gcslnf.envs.registry import EnvEntry
 
 
+def _has_display() -> bool:
+    """Whether a window can open: always off Linux, on Linux when an X11 or Wayland display is set."""
+    return not sys.platform.startswith("linux") or bool(os.environ.get("DISPLAY") or os.environ.get("WAYLAND_DISPLAY"))
+
+
+def _configure_opengl(env_id: str, render_mode: str | None) -> None:
+    """Headless rgb_array rendering through EGL unless ``MUJOCO_GL`` is set; a clear error for human mode
+    without a display (GLFW would abort the process)."""
+    if _has_display():
+        return
+    if render_mode == "rgb_array":
+        os.environ.setdefault("MUJOCO_GL", "egl")
+    elif render_mode == "human":
+        raise RuntimeError(
+            f"{env_id} with render_mode='human' needs a display (DISPLAY or WAYLAND_DISPLAY is unset): run under a desktop"
+            " session or `xvfb-run -a`, or use render_mode='rgb_array' (headless through MUJOCO_GL=egl)"
+        )
+
+
 def _make_robotics_env(env_id: str, **kwargs) -> gym.Env:
+    _configure_opengl(env_id, kwargs.get("render_mode"))
     try:
         import gymnasium_robotics
     except ImportError as error:

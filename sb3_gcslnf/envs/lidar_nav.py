@@ -129,7 +129,7 @@ class LidarNavEnv(GoalEnv):
         self.position, self.heading_index = self._sample_free_pose()
         self.goal_position, self.goal_heading_index = self._sample_free_pose()
         self.goal_scan = self.scan(self.goal_position, self.heading_of(self.goal_heading_index))
-        return self._observation(), self._info()
+        return self._reset_result()
 
     def clearance(self, heading_index: int) -> float:
         """Free length in map units from the agent along a heading, to the first obstacle or the border."""

@@ -73,7 +73,7 @@ class PointMassEnv(GoalEnv):
         super().reset(seed=seed)
         self.position = self._sample_free_position()
         self.goal = self._sample_free_position()
-        return self._observation(), self._info()
+        return self._reset_result()
 
     def step(self, action):
         move = MOVES[self._checked_action(action)] * self.step_size + self.np_random.normal(0.0, self.noise_std, size=2)

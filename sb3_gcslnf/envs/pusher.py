@@ -84,7 +84,7 @@ class PusherEnv(GoalEnv):
         state = self._sample_state()
         self.ee, self.puck = state[:2], state[2:]
         self.goal = self._sample_state()
-        return self._observation(), self._info()
+        return self._reset_result()
 
     def step(self, action):
         move = MOVES[self._checked_action(action)] * self.step_size + self.np_random.normal(0.0, self.noise_std, size=2)
