@@ -12,21 +12,23 @@ random row only.
 
     python benchmarks/envs_bounds.py [--episodes 100] [--seed 0]
 
-Prints a markdown table and writes it to benchmarks/results/envs_bounds.md.
+Prints a markdown table and writes it to benchmarks/results/envs_bounds.md, and the means to
+envs_bounds.json (the floors and ceilings by which the experiment report normalises each row).
 """
 
 from __future__ import annotations
 
 import argparse
+import json
 import time
-from collections.abc import Iterable, Iterator
+from collections.abc import Iterable
 from pathlib import Path
 
 import gymnasium as gym
 import numpy as np
 
 from sb3_gcslnf import configure_torch_for_small_networks  # importing sb3_gcslnf registers the envs
-from sb3_gcslnf.common.versions import versions_line
+from sb3_gcslnf.common.versions import versions, versions_line
 from sb3_gcslnf.envs import ENVIRONMENTS, EnvEntry
 from sb3_gcslnf.envs.registry import ScriptedPolicy
 
@@ -62,28 +64,58 @@ def format_row(entry: EnvEntry, policy_name: str, finals: dict[str, np.ndarray])
     return f"| {entry.name} | {entry.max_episode_steps} | {policy_name} | {cell('distance')} | {others} |"
 
 
-def env_rows(entry: EnvEntry, episodes: int, seed: int) -> Iterator[str]:
-    """The random row and, where the entry has a scripted policy, its row; one skip row if the env's extra is missing."""
-    policies: list[tuple[str, ScriptedPolicy | None]] = [("random", None)]
-    if entry.scripted_policy is not None:
-        policies.append((entry.scripted_policy_name, entry.scripted_policy))
-    for policy_name, policy in policies:
-        try:
-            finals = run_episodes(entry.id, policy, episodes, seed)
-        except ImportError as error:
-            yield f"| {entry.name} | {entry.max_episode_steps} | {policy_name} | skipped: {error} | |"
-            return
-        yield format_row(entry, policy_name, finals)
+Measured = dict[str, dict[str, tuple[str, dict[str, np.ndarray]] | str]]  # env id -> "random"/"scripted" -> result
 
 
-def table(entries: Iterable[EnvEntry], episodes: int, seed: int) -> str:
-    """The markdown table of every entry's rows, printing each row as it is measured."""
+def measure(entries: Iterable[EnvEntry], episodes: int, seed: int) -> Measured:
+    """Final distances of the random and (where the entry has one) the scripted policy of every entry, printing each
+    table row as it is measured; an entry whose extra is missing gets the error's text instead."""
+    measured: Measured = {}
+    for entry in entries:
+        policies: list[tuple[str, str, ScriptedPolicy | None]] = [("random", "random", None)]
+        if entry.scripted_policy is not None:
+            policies.append(("scripted", entry.scripted_policy_name, entry.scripted_policy))
+        results: dict[str, tuple[str, dict[str, np.ndarray]] | str] = {}
+        for kind, policy_name, policy in policies:
+            try:
+                results[kind] = (policy_name, run_episodes(entry.id, policy, episodes, seed))
+            except ImportError as error:
+                results[kind] = f"skipped: {error}"
+                break
+        measured[entry.id] = results
+        for row in rows_of(entry, results):
+            print(row, flush=True)
+    return measured
+
+
+def rows_of(entry: EnvEntry, results: dict[str, tuple[str, dict[str, np.ndarray]] | str]) -> list[str]:
+    rows = []
+    for kind, result in results.items():
+        if isinstance(result, str):
+            rows.append(f"| {entry.name} | {entry.max_episode_steps} | {kind} | {result} | |")
+        else:
+            rows.append(format_row(entry, *result))
+    return rows
+
+
+def table(entries: Iterable[EnvEntry], episodes: int, seed: int, measured: Measured | None = None) -> str:
+    """The markdown table of every entry's rows (measured now unless ``measured`` is given)."""
+    entries = list(entries)
+    measured = measure(entries, episodes, seed) if measured is None else measured
     rows = ["| env | T | policy | distance | other distances |", "|---|---|---|---|---|"]
     for entry in entries:
-        for row in env_rows(entry, episodes, seed):
-            rows.append(row)
-            print(row, flush=True)
+        rows += rows_of(entry, measured[entry.id])
     return "\n".join(rows)
+
+
+def bounds(measured: Measured) -> dict[str, dict[str, dict[str, float]]]:
+    """env id -> "random" / "scripted" -> info key -> mean final value: the floors and ceilings the experiment
+    report normalises by."""
+    return {
+        env_id: {kind: {key: float(values.mean()) for key, values in result[1].items()}
+                 for kind, result in results.items() if not isinstance(result, str)}
+        for env_id, results in measured.items()
+    }  # fmt: skip
 
 
 def header(episodes: int, seed: int, seconds: float) -> str:
@@ -109,10 +141,13 @@ def main() -> None:
     configure_torch_for_small_networks(1)  # benchmarks run on one torch thread
 
     started = time.time()
-    rows = table(ENVIRONMENTS.values(), args.episodes, args.seed)
+    measured = measure(ENVIRONMENTS.values(), args.episodes, args.seed)
+    rows = table(ENVIRONMENTS.values(), args.episodes, args.seed, measured)
     args.out.parent.mkdir(parents=True, exist_ok=True)
     args.out.write_text(header(args.episodes, args.seed, time.time() - started) + rows + "\n")
-    print(f"\nwrote {args.out}")
+    protocol = {"episodes": args.episodes, "seed": args.seed, "versions": versions()}
+    args.out.with_suffix(".json").write_text(json.dumps({**protocol, "bounds": bounds(measured)}, indent=2))
+    print(f"\nwrote {args.out} and {args.out.with_suffix('.json')}")
 
 
 if __name__ == "__main__":
