@@ -8,8 +8,8 @@ algorithm of a row.
 
 from __future__ import annotations
 
-from dataclasses import dataclass
-from typing import NamedTuple
+from dataclasses import dataclass, field
+from typing import Any, NamedTuple
 
 TABLE_3 = ("gcslnf", "gcsl", "her_dqn", "her_a2c", "wgcsl", "crl")  # discrete envs, the paper's column order
 TABLE_4 = ("gcslnf", "gcsl", "her_ddpg", "crl")  # continuous envs
@@ -31,6 +31,7 @@ class TableRow:
     :param steps: env steps of every run of the row.
     :param paper: metric (``info`` key) -> algorithm name -> the paper's figure.
     :param initial_bias: whether each model first gets the initial-bias protocol (section 5.1.2).
+    :param algorithm_kwargs: algorithm name -> constructor arguments this row changes (the paper's exceptions).
     """
 
     name: str
@@ -38,6 +39,7 @@ class TableRow:
     steps: int
     paper: dict[str, dict[str, PaperFigure]]
     initial_bias: bool = False
+    algorithm_kwargs: dict[str, dict[str, Any]] = field(default_factory=dict)
 
     @property
     def algorithms(self) -> tuple[str, ...]:
@@ -78,6 +80,8 @@ ROWS: dict[str, TableRow] = {
             TABLE_3,
             {"distance": "0.108 0.106 1.184 0.022 1.187 0.044 0.748 0.347 0.756 0.030 0.113 0.091"},
             initial_bias=True,
+            # appendix A: GCSL starts with 200 random trajectories "in all of the environments except" this one
+            algorithm_kwargs={"gcsl": {"random_episodes": 0}},
         ),
         _row(
             "obstacle",

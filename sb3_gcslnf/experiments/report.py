@@ -1,0 +1,195 @@
+"""The report of the grid: Tables 3 and 4 beside the paper's, an aggregate over rows (rliable's interquartile
+mean with 95% stratified bootstrap intervals, each row normalised by its random and scripted bounds), and
+one learning-curve figure per row."""
+
+from __future__ import annotations
+
+import json
+from collections import defaultdict
+from pathlib import Path
+from typing import Any
+
+import numpy as np
+
+from sb3_gcslnf.algorithms import ALGORITHMS
+from sb3_gcslnf.experiments.tables import ROWS, TABLE_3, TABLE_4, TableRow
+
+Results = dict[tuple[str, str], list[dict[str, Any]]]  # (row, algo) -> the result of each seed
+METRIC_NAMES = {"distance": "final distance", "orientation_distance": "orientation", "position_distance": "position",
+                "puck_distance": "puck", "ee_distance": "end-effector", "velocity_distance": "velocity"}  # fmt: skip
+
+
+def load_results(results: Path) -> Results:
+    """Every result file under ``results`` (checkpoints aside), grouped by row and algorithm, sorted by seed."""
+    grouped: Results = defaultdict(list)
+    for path in sorted(results.glob("*/*.json")):
+        result = json.loads(path.read_text())
+        configuration = result["configuration"]
+        grouped[configuration["row"], configuration["algo"]].append(result)
+    for runs in grouped.values():
+        runs.sort(key=lambda result: result["configuration"]["seed"])
+    return dict(grouped)
+
+
+def finals(results: Results, row: str, algo: str, metric: str) -> np.ndarray:
+    """The final value of ``metric`` of each seed of (row, algo)."""
+    return np.array([result["final"][metric] for result in results.get((row, algo), [])])
+
+
+def _cell(mean: float, std: float, bold: bool, seeds: int | None = None) -> str:
+    text = f"{mean:.3f} ± {std:.3f}"
+    text = f"**{text}**" if bold else text
+    return text if seeds is None else f"{text} ({seeds})"
+
+
+def _setting(results: Results, key: str, rows: list[str] | None = None) -> str:
+    """The value of configuration ``key`` shared by the runs (of ``rows``), or the values found."""
+    values = sorted({run["configuration"][key] for (row, _), runs in results.items() if rows is None or row in rows
+                     for run in runs})  # fmt: skip
+    return " / ".join(map(str, values)) or "none"
+
+
+def _budget(row: TableRow, results: Results) -> str:
+    """The env steps of the row's runs (its budget when it has none yet)."""
+    steps = _setting(results, "steps", [row.name])
+    return f"{row.steps} steps, no runs" if steps == "none" else f"{steps} steps"
+
+
+def row_lines(row: TableRow, results: Results) -> list[str]:
+    """Two lines per metric of ``row``: ours (mean ± std over seeds, the number of seeds) and the paper's;
+    the lowest mean of each line in bold, a cell without runs marked missing."""
+    lines = []
+    for metric in row.metrics:
+        ours = {algo: finals(results, row.name, algo, metric) for algo in row.algorithms}
+        present = {algo: values.mean() for algo, values in ours.items() if len(values)}
+        best_ours = min(present.values()) if present else None
+        best_paper = min(figure.mean for figure in row.paper[metric].values())
+        cells = [_cell(v.mean(), v.std(), v.mean() == best_ours, len(v)) if len(v) else "missing" for v in ours.values()]
+        paper = [_cell(f.mean, f.std, f.mean == best_paper) for f in row.paper[metric].values()]
+        label = f"{row.name} ({_budget(row, results)})"
+        lines.append(f"| {label} | {METRIC_NAMES[metric]} | ours | " + " | ".join(cells) + " |")
+        lines.append("| | | paper | " + " | ".join(paper) + " |")
+    return lines
+
+
+def table(columns: tuple[str, ...], results: Results, title: str) -> str:
+    names = [ALGORITHMS[algo].paper_name for algo in columns]
+    lines = [f"### {title}", "", "| row | metric | | " + " | ".join(names) + " |", "|---|---|---|" + "---|" * len(names)]
+    for row in ROWS.values():
+        if row.algorithms == columns:
+            lines += row_lines(row, results)
+    return "\n".join(lines)
+
+
+def normalised_scores(
+    columns: tuple[str, ...], results: Results, bounds: dict[str, dict[str, dict[str, float]]]
+) -> tuple[dict[str, np.ndarray], list[str]]:
+    """algo -> (seeds, tasks) scores (random - x) / (random - scripted), 1 = the scripted policy, 0 = random,
+    over the (row, metric) tasks where every algorithm of the table has runs, on the seeds all of them share."""
+    rows = [row for row in ROWS.values() if row.algorithms == columns]
+    tasks = [(row, metric) for row in rows for metric in row.metrics
+             if all(len(finals(results, row.name, algo, metric)) for algo in columns)]  # fmt: skip
+    if not tasks:
+        return {}, []
+    seeds = min(len(finals(results, row.name, algo, metric)) for row, metric in tasks for algo in columns)
+    scores = {}
+    for algo in columns:
+        columns_of_tasks = []
+        for row, metric in tasks:
+            floor, ceiling = (bounds[row.env_id][kind][metric] for kind in ("random", "scripted"))
+            columns_of_tasks.append((floor - finals(results, row.name, algo, metric)[:seeds]) / (floor - ceiling))
+        scores[algo] = np.stack(columns_of_tasks, axis=1)
+    return scores, [f"{row.name}/{METRIC_NAMES[metric]}" for row, metric in tasks]
+
+
+def aggregate(columns: tuple[str, ...], results: Results, bounds: dict, title: str, reps: int = 2000) -> str:
+    """The interquartile mean of the normalised scores with 95% stratified bootstrap intervals (rliable)."""
+    from rliable import library as rly
+    from rliable import metrics
+
+    scores, tasks = normalised_scores(columns, results, bounds)
+    if not tasks:
+        return f"### {title}\n\nNo aggregate yet: no row has runs of every algorithm of the table."
+    means, intervals = rly.get_interval_estimates(scores, lambda x: np.array([metrics.aggregate_iqm(x)]), reps=reps)
+    seeds = len(next(iter(scores.values())))
+    lines = [f"### {title}", "", f"IQM of the normalised score over {len(tasks)} tasks ({', '.join(tasks)}), {seeds} "
+             "seeds each; 1 = the scripted policy, 0 = random (`benchmarks/results/envs_bounds.json`).", "",
+             "| algorithm | IQM | 95% CI |", "|---|---|---|"]  # fmt: skip
+    for algo in columns:
+        low, high = intervals[algo][:, 0]
+        lines.append(f"| {ALGORITHMS[algo].paper_name} | {means[algo][0]:.3f} | [{low:.3f}, {high:.3f}] |")
+    return "\n".join(lines)
+
+
+def curve_figure(row: TableRow, results: Results, path: Path) -> bool:
+    """The row's learning curves, one panel per metric, mean with a shaded std band over seeds; False without runs."""
+    import matplotlib
+
+    matplotlib.use("Agg")
+    from matplotlib import pyplot as plt
+
+    runs = {algo: results.get((row.name, algo), []) for algo in row.algorithms}
+    if not any(runs.values()):
+        return False
+    figure, axes = plt.subplots(1, len(row.metrics), figsize=(5 * len(row.metrics), 3.6), squeeze=False)
+    for axis, metric in zip(axes[0], row.metrics, strict=True):
+        for algo, algo_runs in runs.items():
+            length = min((len(result["curve"]) for result in algo_runs), default=0)
+            if not length:
+                continue
+            steps = np.array([point["steps"] for point in algo_runs[0]["curve"][:length]])
+            values = np.array([[point[metric] for point in result["curve"][:length]] for result in algo_runs])
+            mean, std = values.mean(axis=0), values.std(axis=0)
+            axis.plot(steps, mean, label=f"{ALGORITHMS[algo].paper_name} ({len(algo_runs)})")
+            axis.fill_between(steps, mean - std, mean + std, alpha=0.2)
+        axis.set(title=f"{row.name}: {METRIC_NAMES[metric]}", xlabel="env steps", ylabel="final distance to the goal")
+        axis.grid(alpha=0.3)
+    axes[0][0].legend(fontsize=8)
+    figure.tight_layout()
+    path.parent.mkdir(parents=True, exist_ok=True)
+    figure.savefig(path, dpi=110)
+    plt.close(figure)
+    return True
+
+
+def _versions(results: Results) -> str:
+    """The software of the runs (python, torch, SB3, ...), each with every version that occurs."""
+    found: dict[str, set[str]] = defaultdict(set)
+    for runs in results.values():
+        for run in runs:
+            for name, version in run["versions"].items():
+                found[name].add(version)
+    return ", ".join(f"{name} {' / '.join(sorted(versions))}" for name, versions in found.items()) or "none"
+
+
+def report(results: Path, out: Path, bounds_file: Path) -> str:
+    """Write ``out/tables.md`` and ``out/figures/<row>.png`` from the result files; return the tables' text."""
+    loaded = load_results(results)
+    bounds = json.loads(bounds_file.read_text())["bounds"]
+    figures = [row.name for row in ROWS.values() if curve_figure(row, loaded, out / "figures" / f"{row.name}.png")]
+    n_runs = sum(len(runs) for runs in loaded.values())
+    sections = [
+        "# The paper's Tables 3 and 4, reproduced",
+        "",
+        f"Generated by `python -m sb3_gcslnf.experiments report --results {results}` from {n_runs} result files. "
+        "Final distance to the goal after each row's budget (the same for every algorithm of a row), "
+        f"{_setting(loaded, 'final_episodes')} greedy episodes with fixed seeds, mean ± std over seeds (their number in "
+        "brackets); the paper's figures are its appendix C (5 seeds, its budget unstated). Lowest mean of each line in "
+        f"bold. Versions: {_versions(loaded)}.",
+        "",
+        table(TABLE_3, loaded, "Table 3: discrete actions"),
+        "",
+        table(TABLE_4, loaded, "Table 4: continuous actions"),
+        "",
+        aggregate(TABLE_3, loaded, bounds, "Aggregate over Table 3"),
+        "",
+        aggregate(TABLE_4, loaded, bounds, "Aggregate over Table 4"),
+        "",
+        "### Learning curves",
+        "",
+        *[f"![{name}](figures/{name}.png)" for name in figures],
+    ]
+    text = "\n".join(sections) + "\n"
+    out.mkdir(parents=True, exist_ok=True)
+    (out / "tables.md").write_text(text)
+    return text

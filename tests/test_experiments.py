@@ -1,0 +1,125 @@
+"""The experiment grid: a tiny grid end to end on embedded Ray, resumed runs, and the report's tables on
+fabricated result files whose means are known."""
+
+from __future__ import annotations
+
+import json
+from pathlib import Path
+
+import numpy as np
+import pytest
+
+from sb3_gcslnf.experiments import runs
+from sb3_gcslnf.experiments.__main__ import main
+from sb3_gcslnf.experiments.grid import grid, pending
+from sb3_gcslnf.experiments.report import load_results, normalised_scores, report, row_lines
+from sb3_gcslnf.experiments.runs import RunSpec, run
+from sb3_gcslnf.experiments.tables import ROWS, TABLE_3
+
+BOUNDS = Path(__file__).parents[1] / "benchmarks" / "results" / "envs_bounds.json"
+TINY = ["--rows", "point_mass", "--seeds", "0", "--steps", "1000", "--eval-freq", "500", "--eval-episodes", "3",
+        "--final-episodes", "5"]  # fmt: skip
+
+
+def test_a_tiny_grid_runs_on_embedded_ray_resumes_and_reports(tmp_path, capsys):
+    results = tmp_path / "runs"
+    main(["run", "--algos", "gcslnf", "her_dqn", *TINY, "--results", str(results)])
+    files = sorted(results.glob("point_mass/*.json"))
+    assert [path.name for path in files] == ["point_mass__gcslnf__seed0.json", "point_mass__her_dqn__seed0.json"]
+    result = json.loads(files[0].read_text())
+    assert [point["steps"] for point in result["curve"]] == [500, 1000]
+    assert set(result["final"]) == {"distance", "is_success"} and result["configuration"]["hyperparameters"]["alpha"] == 0.2
+    assert result["steps_per_second"] > 0 and result["versions"]["stable-baselines3"]
+    assert not (results / ".checkpoints" / "point_mass__gcslnf__seed0").exists()  # a finished run keeps no checkpoint
+
+    kept = files[1].read_text()
+    files[0].unlink()
+    main(["run", "--algos", "gcslnf", "her_dqn", *TINY, "--results", str(results)])
+    assert "2 runs, 1 finished before, 1 to run" in capsys.readouterr().out
+    assert files[0].exists() and files[1].read_text() == kept  # the finished run was not repeated
+
+    main(["report", "--results", str(results), "--bounds", str(BOUNDS)])
+    tables = (tmp_path / "tables.md").read_text()
+    assert "| point_mass (1000 steps) | final distance | ours |" in tables and "missing" in tables
+    assert (tmp_path / "figures" / "point_mass.png").stat().st_size > 0
+
+
+def test_a_run_killed_between_evaluations_resumes_from_its_last_checkpoint(tmp_path, monkeypatch):
+    spec = RunSpec("gcslnf", "point_mass", 0, steps=750, eval_freq=250, eval_episodes=2, final_episodes=2)
+    evaluate, calls = runs.evaluate, []
+
+    def killed_at_the_second_point(*args, **kwargs):
+        calls.append(1)
+        if len(calls) == 2:
+            raise KeyboardInterrupt  # the process dies after its first checkpoint
+        return evaluate(*args, **kwargs)
+
+    monkeypatch.setattr(runs, "evaluate", killed_at_the_second_point)
+    with pytest.raises(KeyboardInterrupt):
+        run(spec, tmp_path)
+    assert json.loads((spec.checkpoint_folder(tmp_path) / "progress.json").read_text())["steps"] == 250
+    monkeypatch.setattr(runs, "evaluate", evaluate)
+    with pytest.warns(UserWarning, match="dropped"):  # the checkpoint's running episode
+        result = run(spec, tmp_path)
+    assert result["resumed_at_steps"] == [250]
+    assert [point["steps"] for point in result["curve"]] == [250, 500, 750]
+    assert result["updates"] > 0
+
+
+def test_the_grid_takes_its_rows_algorithms_and_budgets_from_the_registries(tmp_path):
+    specs = grid(None, ["pusher", "car_point_mass"], [0, 1], None)
+    assert {(spec.row, spec.algo) for spec in specs} == {
+        *(("pusher", algo) for algo in TABLE_3),
+        *(("car_point_mass", algo) for algo in ROWS["car_point_mass"].algorithms),
+    }
+    assert {spec.steps for spec in specs} == {50_000} and len(specs) == 2 * (6 + 4)
+    assert [spec.algo for spec in grid(["gcslnf"], ["four_room"], [0], 999)] == ["gcslnf"]
+    finished = specs[0].result_file(tmp_path)
+    finished.parent.mkdir(parents=True)
+    finished.write_text("{}")
+    assert pending(specs, tmp_path) == specs[1:]
+
+
+def fabricate(results: Path, row: str, algo: str, distances: list[float]) -> None:
+    """Result files of ``row`` x ``algo``, one per seed, with the given final distances."""
+    for seed, distance in enumerate(distances):
+        configuration = {"row": row, "algo": algo, "seed": seed, "steps": 30_000, "final_episodes": 100}
+        curve = [{"steps": 15_000, "distance": 2 * distance}, {"steps": 30_000, "distance": distance}]
+        result = {"configuration": configuration, "final": {"distance": distance}, "curve": curve,
+                  "versions": {"torch": "x"}}  # fmt: skip
+        path = results / row / f"{row}__{algo}__seed{seed}.json"
+        path.parent.mkdir(parents=True, exist_ok=True)
+        path.write_text(json.dumps(result))
+
+
+def test_the_table_shows_mean_std_and_seeds_bolds_the_best_and_marks_missing_cells(tmp_path):
+    fabricate(tmp_path, "point_mass", "gcslnf", [0.1, 0.2, 0.3])
+    fabricate(tmp_path, "point_mass", "gcsl", [0.4, 0.5])
+    ours, paper = row_lines(ROWS["point_mass"], load_results(tmp_path))
+    cells = ours.split(" | ")
+    assert cells[3:] == ["**0.200 ± 0.082** (3)", "0.450 ± 0.050 (2)", "missing", "missing", "missing", "missing |"]
+    assert "**0.065 ± 0.014**" in paper and paper.count("**") == 2  # the paper's best of the row: CGCRL
+
+
+def test_the_aggregate_is_the_interquartile_mean_of_bound_normalised_scores(tmp_path):
+    for algo, distances in zip(TABLE_3, [[0.1, 0.2, 0.3, 0.4], *[[0.5] * 4] * 5], strict=True):
+        fabricate(tmp_path, "point_mass", algo, distances)
+    bounds = {"sb3_gcslnf/PointMass-v0": {"random": {"distance": 1.0}, "scripted": {"distance": 0.0}}}
+    scores, tasks = normalised_scores(TABLE_3, load_results(tmp_path), bounds)
+    assert tasks == ["point_mass/final distance"]
+    np.testing.assert_allclose(scores["gcslnf"][:, 0], [0.9, 0.8, 0.7, 0.6])
+    bounds_file = tmp_path / "bounds.json"
+    bounds_file.write_text(json.dumps({"bounds": bounds}))
+    text = report(tmp_path, tmp_path / "out", bounds_file)
+    assert "| GCSL-NF | 0.750 |" in text  # the mean of the middle two of 0.6, 0.7, 0.8, 0.9
+    assert "| GCSL | 0.500 |" in text
+    assert "No aggregate yet" in text  # Table 4 has no runs
+
+
+def test_the_initial_bias_row_biases_every_model_and_starts_gcsl_without_random_trajectories():
+    model = runs.build_model(RunSpec("gcsl", "initial_bias", 0, steps=100))
+    assert model.random_episodes == 0 and model.learning_starts == 0
+    observations = {key: np.random.default_rng(0).uniform(-1, 1, size=(200, 2)).astype(np.float32)
+                    for key in ("observation", "achieved_goal", "desired_goal")}  # fmt: skip
+    assert np.mean(model.predict(observations, deterministic=True)[0] == 3) > 0.95  # RIGHT
+    assert runs.build_model(RunSpec("wgcsl", "initial_bias", 0, steps=100)).random_episodes == 200
