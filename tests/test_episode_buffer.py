@@ -229,6 +229,15 @@ def test_other_episodes_are_drawn_uniformly_by_episode():
     assert np.mean(from_long == 1) == pytest.approx(0.5, abs=0.03)
 
 
+def test_rare_finished_transitions_are_still_sampled_uniformly():
+    fill = TaggedFill(EpisodeReplayBuffer(400, OBSERVATION_SPACE, ACTION_SPACE, device="cpu"), [[2, 300]])
+    fill.add(200)  # one finished episode of 2 transitions, 198 of a running one
+    assert fill.buffer.n_finished_transitions == 2
+    np.random.seed(0)
+    episode, step = _ids_and_steps(as_numpy(fill.buffer.sample_hindsight(2000)).observations)
+    assert set(episode) == {0} and np.mean(step == 0) == pytest.approx(0.5, abs=0.05)
+
+
 def test_samplers_return_typed_tensor_batches_on_the_buffer_device():
     fill = TaggedFill(EpisodeReplayBuffer(100, OBSERVATION_SPACE, ACTION_SPACE, device="cpu"), [[6]])
     fill.add(30)

@@ -22,7 +22,7 @@ from tests.algorithm_checks import POINT_MASS, small_model
 
 def finished_episodes(buffer: EpisodeReplayBuffer) -> list[tuple[int, int, int]]:
     """(env column, start position, length) of every finished episode in the buffer."""
-    position, env = np.divmod(buffer._finished()[1], buffer.n_envs)
+    position, env = np.divmod(buffer.episode_firsts(), buffer.n_envs)
     return [(int(e), int(p), int(buffer.episode_length[p, e])) for p, e in zip(position, env, strict=True)]
 
 

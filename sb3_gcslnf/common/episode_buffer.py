@@ -135,9 +135,10 @@ class EpisodeReplayBuffer(DictReplayBuffer):
         self._current_start = np.zeros(self.n_envs, dtype=np.int64)
         self._current_length = np.zeros(self.n_envs, dtype=np.int64)
         self._n_episodes = 0
+        self._n_finished_transitions = 0
         self.n_closed_episodes = 0  # finished episodes ever stored, overwritten ones included
-        self._version = 0  # changes whenever the set of finished episodes does
-        self._finished_cache: tuple[int, np.ndarray, np.ndarray] | None = None
+        self._episode_firsts: set[int] = set()  # flat index (position * n_envs + env) of each finished episode's start
+        self._firsts_cache: np.ndarray | None = None  # the same, sorted; rebuilt after an episode finishes or goes
 
     # ------------------------------------------------------------------ storage
     def add(
@@ -170,7 +171,9 @@ class EpisodeReplayBuffer(DictReplayBuffer):
             start, length = self.episode_start[position, env], self.episode_length[position, env]
             self.episode_length[(start + np.arange(length)) % self.buffer_size, env] = 0
             self._n_episodes -= 1
-            self._version += 1
+            self._n_finished_transitions -= int(length)
+            self._episode_firsts.discard(int(start) * self.n_envs + int(env))
+            self._firsts_cache = None
 
     def _close_episode(self, env: int) -> None:
         start, length = self._current_start[env], self._current_length[env]
@@ -180,8 +183,10 @@ class EpisodeReplayBuffer(DictReplayBuffer):
         self._current_start[env] = self.pos
         self._current_length[env] = 0
         self._n_episodes += 1
+        self._n_finished_transitions += int(length)
         self.n_closed_episodes += 1
-        self._version += 1
+        self._episode_firsts.add(int(start) * self.n_envs + env)
+        self._firsts_cache = None
 
     @property
     def n_unfinished_episodes(self) -> int:
@@ -205,27 +210,21 @@ class EpisodeReplayBuffer(DictReplayBuffer):
         super().reset()
         if hasattr(self, "episode_length"):
             self.episode_length[:] = 0
-            self._n_episodes = 0
+            self._n_episodes = self._n_finished_transitions = 0
+            self._episode_firsts.clear()
+            self._firsts_cache = None
             self.discard_unfinished_episodes()
-            self._version += 1
 
     # ------------------------------------------------------------------ episodes
-    def _finished(self) -> tuple[np.ndarray, np.ndarray]:
-        """Flat (position * n_envs + env) indices of all transitions of finished episodes, and of their first
-        transitions (one per episode, ascending); recomputed only when an episode finishes or is forgotten."""
-        if self._finished_cache is None or self._finished_cache[0] != self._version:
-            flat = np.flatnonzero(self.episode_length.ravel() > 0)
-            position, env = np.divmod(flat, self.n_envs)
-            first = flat[self.episode_start[position, env] == position]
-            self._finished_cache = (self._version, flat, first)
-        return self._finished_cache[1], self._finished_cache[2]
-
-    def _finished_flat_indices(self) -> np.ndarray:
-        return self._finished()[0]
+    def episode_firsts(self) -> np.ndarray:
+        """Flat indices (position * n_envs + env) of the first transition of every finished episode, ascending."""
+        if self._firsts_cache is None:
+            self._firsts_cache = np.array(sorted(self._episode_firsts), dtype=np.int64)
+        return self._firsts_cache
 
     @property
     def n_finished_transitions(self) -> int:
-        return len(self._finished_flat_indices())
+        return self._n_finished_transitions
 
     @property
     def n_finished_episodes(self) -> int:
@@ -233,11 +232,25 @@ class EpisodeReplayBuffer(DictReplayBuffer):
         return self._n_episodes
 
     def sample_transitions(self, batch_size: int) -> EpisodeIndex:
-        """Uniform transitions of finished episodes, with their episode's start, length and step t."""
-        flat = self._finished_flat_indices()
-        if len(flat) == 0:
+        """Uniform transitions of finished episodes, with their episode's start, length and step t.
+
+        Positions are drawn uniformly over the filled buffer and kept where a finished episode lies: no index
+        of transitions to maintain, and a cost that does not grow with the buffer. Where finished transitions
+        are too rare for that (a buffer of mostly dropped episodes), they are listed once instead.
+        """
+        if self._n_episodes == 0:
             raise RuntimeError("the buffer holds no finished episode yet")
-        return self._index_of(flat[np.random.randint(len(flat), size=batch_size)])
+        filled = (self.buffer_size if self.full else self.pos) * self.n_envs
+        lengths = self.episode_length.reshape(-1)  # a view, flat index = position * n_envs + env
+        accepted = np.empty(0, dtype=np.int64)
+        while len(accepted) < batch_size:
+            draws = int(1.2 * (batch_size - len(accepted)) * filled / self._n_finished_transitions) + 8
+            if draws > filled:  # rarer than one in a few: list them
+                finished = np.flatnonzero(lengths[:filled] > 0)
+                return self._index_of(finished[np.random.randint(len(finished), size=batch_size)])
+            candidates = np.random.randint(filled, size=draws)
+            accepted = np.concatenate([accepted, candidates[lengths[candidates] > 0]])
+        return self._index_of(accepted[:batch_size])
 
     def _index_of(self, flat: np.ndarray) -> EpisodeIndex:
         position, env = np.divmod(flat, self.n_envs)
@@ -323,7 +336,7 @@ class EpisodeReplayBuffer(DictReplayBuffer):
 
     def _other_episodes(self, index: EpisodeIndex) -> EpisodeIndex:
         """For each row, the first transition of a finished episode other than the row's, uniform over episodes."""
-        firsts = self._finished()[1]
+        firsts = self.episode_firsts()
         if len(firsts) < 2:
             raise RuntimeError("pairs from different episodes need at least two finished episodes")
         own = np.searchsorted(firsts, index.start * self.n_envs + index.env)
