@@ -1,0 +1,205 @@
+"""How fast GCSL-NF reaches a working agent, and where its time goes, beside SB3's DQN + HER on the same machine.
+
+One run prints and writes:
+- time-to-target: env steps and training wall time until the greedy final distance (50 episodes, fixed
+  seeds, every ``--eval-every`` steps) is <= 0.10 on point mass and <= 0.60 on four-room (capped at 60k steps),
+  for GCSL-NF with its defaults and DQN + HER with the paper's settings;
+- env steps/s of both at one gradient step per env step (their defaults);
+- GCSL-NF's gradient step against a pure-torch loop doing the same network work on preallocated tensors;
+- the cost of GCSL-NF's sampler calls with 1e4 and 1e6 transitions stored, and the bytes per stored transition.
+
+    python benchmarks/speed.py [--seed 0] [--skip-time-to-target]
+
+Each part runs alone on one torch thread (``configure_torch_for_small_networks``); run it on an idle machine.
+Writes benchmarks/results/speed.{md,json}.
+"""
+
+from __future__ import annotations
+
+import argparse
+import json
+import time
+from pathlib import Path
+
+import gymnasium as gym
+import numpy as np
+import torch as th
+import torch.nn.functional as F
+from stable_baselines3.common.env_util import make_vec_env
+
+from sb3_gcslnf import ALGORITHMS, GCSLNF, configure_torch_for_small_networks, evaluate_final_distance
+from sb3_gcslnf.common.episode_buffer import EpisodeReplayBuffer
+from sb3_gcslnf.common.torch_layers import default_optimizer_kwargs, mlp
+from sb3_gcslnf.common.versions import versions, versions_line
+
+RESULTS = Path(__file__).parent / "results" / "speed"
+TARGETS = {"sb3_gcslnf/PointMass-v0": 0.10, "sb3_gcslnf/FourRoom-v0": 0.60}
+CONTENDERS = ("gcslnf", "her_dqn")
+
+
+def build(algo: str, env_id: str, seed: int):
+    entry = ALGORITHMS[algo]
+    return entry.make(gym.make(env_id, **entry.env_kwargs), seed=seed)
+
+
+def time_to_target(algo: str, env_id: str, seed: int, every: int, cap: int = 60_000) -> dict:
+    """Env steps and training seconds until the greedy final distance reaches the env's target (or the cap)."""
+    model, seconds, distance = build(algo, env_id, seed), 0.0, float("inf")
+    while model.num_timesteps < cap and distance > TARGETS[env_id]:
+        started = time.perf_counter()
+        model.learn(every, reset_num_timesteps=False)
+        seconds += time.perf_counter() - started
+        distance = float(evaluate_final_distance(model, make_vec_env(env_id, n_envs=1, seed=10_000), 50)["distance"].mean())
+    reached = distance <= TARGETS[env_id]
+    return {"algo": algo, "env_id": env_id, "reached": reached, "steps": model.num_timesteps, "seconds": seconds,
+            "final_distance": distance}  # fmt: skip
+
+
+def steps_per_second(algo: str, seed: int, steps: int = 4_000, warmup: int = 1_000) -> float:
+    """Env steps/s on point mass at the algorithm's defaults (one gradient step per env step for both)."""
+    model = build(algo, "sb3_gcslnf/PointMass-v0", seed)
+    model.learn(warmup)
+    started = time.perf_counter()
+    model.learn(steps, reset_num_timesteps=False)
+    return steps / (time.perf_counter() - started)
+
+
+def gradient_step_seconds(model: GCSLNF, repeats: int) -> float:
+    """Mean wall time of one GCSL-NF gradient step (sampling, losses, both updates, logging)."""
+    model.train(gradient_steps=20, batch_size=model.batch_size)  # warm-up
+    started = time.perf_counter()
+    model.train(gradient_steps=repeats, batch_size=model.batch_size)
+    return (time.perf_counter() - started) / repeats
+
+
+def torch_floor_seconds(model: GCSLNF, repeats: int) -> float:
+    """The same network work as a GCSL-NF (Discrete) gradient step on preallocated tensors: Q forward/backward on
+    batch rows, p_phi forward on the L_o targets and forward/backward on its pairs, one Adam step each."""
+    batch, pairs = model.batch_size, 3 * max(model.batch_size // 3, 1)
+    observation_dim, goal_dim = model.policy.observation_dim, model.policy.goal_dim
+    q_net = mlp(observation_dim + goal_dim, int(model.action_space.n), model.policy.net_arch)
+    p_net = mlp(2 * goal_dim, 1, model.policy.net_arch)
+    optimizers = [
+        th.optim.Adam(net.parameters(), lr=1e-3, **default_optimizer_kwargs(th.optim.Adam, None)) for net in (q_net, p_net)
+    ]
+    q_inputs, p_inputs = th.randn(batch, observation_dim + goal_dim), th.randn(pairs, 2 * goal_dim)
+    target_inputs, actions = th.randn(batch // 2, 2 * goal_dim), th.randint(0, int(model.action_space.n), (batch,))
+
+    def step() -> None:
+        with th.no_grad():
+            targets = th.sigmoid(p_net(target_inputs)).squeeze(1)
+        logits = q_net(q_inputs)
+        taken = logits.gather(1, actions[:, None]).squeeze(1)
+        loss = F.softplus(-taken).mean() + F.softplus(logits).sum(1).mean()
+        loss = loss + F.binary_cross_entropy_with_logits(taken[: len(targets)], targets) + F.softplus(p_net(p_inputs)).mean()
+        for optimizer in optimizers:
+            optimizer.zero_grad(set_to_none=True)
+        loss.backward()
+        for optimizer in optimizers:
+            optimizer.step()
+
+    for _ in range(20):
+        step()
+    started = time.perf_counter()
+    for _ in range(repeats):
+        step()
+    return (time.perf_counter() - started) / repeats
+
+
+def filled_buffer(transitions: int, columns: int = 100) -> EpisodeReplayBuffer:
+    """A point-mass-shaped buffer holding ``transitions`` transitions in episodes of 50."""
+    space = gym.make("sb3_gcslnf/PointMass-v0").observation_space
+    buffer = EpisodeReplayBuffer(transitions, space, gym.spaces.Discrete(5), device="cpu", n_envs=columns)
+    rng = np.random.default_rng(0)
+    for step in range(transitions // columns):
+        obs = {key: rng.uniform(-1, 1, (columns, 2)).astype(np.float32) for key in space.spaces}
+        done = np.full(columns, step % 50 == 49)
+        buffer.add(obs, obs, rng.integers(0, 5, (columns, 1)), np.zeros(columns), done, [{}] * columns)
+    return buffer
+
+
+def sampler_milliseconds(buffer: EpisodeReplayBuffer, repeats: int = 300) -> float:
+    """One GCSL-NF step's sampler calls: 128 hindsight, 128 original-goal tuples and 85 distance anchors."""
+
+    def calls() -> None:
+        buffer.sample_hindsight(128)
+        buffer.sample_original(128)
+        buffer.sample_distance_pairs(85, 5)
+
+    calls()
+    started = time.perf_counter()
+    for _ in range(repeats):
+        calls()
+    return 1000 * (time.perf_counter() - started) / repeats
+
+
+def bytes_per_transition(buffer: EpisodeReplayBuffer) -> float:
+    arrays = [*buffer.observations.values(), *buffer.next_observations.values(), buffer.actions, buffer.rewards,
+              buffer.dones, buffer.timeouts, buffer.episode_start, buffer.episode_length]  # fmt: skip
+    return sum(array.nbytes for array in arrays) / (buffer.buffer_size * buffer.n_envs)
+
+
+def main() -> None:
+    parser = argparse.ArgumentParser(description=__doc__.splitlines()[0])
+    parser.add_argument("--seed", type=int, default=0)
+    parser.add_argument("--eval-every", type=int, default=2_500)
+    parser.add_argument("--skip-time-to-target", action="store_true")
+    args = parser.parse_args()
+    configure_torch_for_small_networks(1)
+    figures: dict = {"versions": versions(), "seed": args.seed}
+
+    small, large = filled_buffer(10_000), filled_buffer(1_000_000)
+    figures["sampler_ms"] = {"1e4": sampler_milliseconds(small), "1e6": sampler_milliseconds(large)}
+    figures["bytes_per_transition"] = bytes_per_transition(small)
+    print(f"sampler: {figures['sampler_ms']} ms, {figures['bytes_per_transition']:.0f} bytes/transition", flush=True)
+
+    model = build("gcslnf", "sb3_gcslnf/PointMass-v0", args.seed).learn(2_000)
+    step, floor = gradient_step_seconds(model, 300), torch_floor_seconds(model, 300)
+    figures["gradient_step_ms"], figures["torch_floor_ms"] = 1000 * step, 1000 * floor
+    print(f"gradient step {1000 * step:.2f} ms, pure-torch floor {1000 * floor:.2f} ms, ratio {step / floor:.2f}", flush=True)
+
+    figures["steps_per_second"] = {algo: steps_per_second(algo, args.seed) for algo in CONTENDERS}
+    print(f"env steps/s: {figures['steps_per_second']}", flush=True)
+
+    if not args.skip_time_to_target:
+        figures["time_to_target"] = []
+        for env_id in TARGETS:
+            for algo in CONTENDERS:
+                figures["time_to_target"].append(time_to_target(algo, env_id, args.seed, args.eval_every))
+                print(figures["time_to_target"][-1], flush=True)
+    text = report(figures)
+    print(text)
+    RESULTS.parent.mkdir(parents=True, exist_ok=True)
+    RESULTS.with_suffix(".md").write_text(text)
+    RESULTS.with_suffix(".json").write_text(json.dumps(figures, indent=2))
+
+
+def report(figures: dict) -> str:
+    sampler, speed = figures["sampler_ms"], figures["steps_per_second"]
+    lines = [
+        f"# Speed of GCSL-NF beside DQN + HER ({Path(__file__).name})",
+        "",
+        f"Seed {figures['seed']}, one torch thread, one part at a time; {versions_line()}.",
+        "",
+        "| figure | value |",
+        "|---|---|",
+        f"| sampler calls of one step, 1e4 stored | {sampler['1e4']:.3f} ms |",
+        f"| sampler calls of one step, 1e6 stored | {sampler['1e6']:.3f} ms ({sampler['1e6'] / sampler['1e4']:.2f}x) |",
+        f"| bytes per stored transition (point mass) | {figures['bytes_per_transition']:.0f} |",
+        f"| GCSL-NF gradient step | {figures['gradient_step_ms']:.2f} ms |",
+        f"| pure-torch floor of that step | {figures['torch_floor_ms']:.2f} ms "
+        f"({figures['gradient_step_ms'] / figures['torch_floor_ms']:.2f}x) |",
+        f"| env steps/s, GCSL-NF / DQN + HER (1 update per step) | {speed['gcslnf']:.0f} / {speed['her_dqn']:.0f} "
+        f"({speed['gcslnf'] / speed['her_dqn']:.2f}x) |",
+    ]
+    for row in figures.get("time_to_target", []):
+        status = "reached" if row["reached"] else "not reached by"
+        lines.append(
+            f"| time to target, {ALGORITHMS[row['algo']].paper_name} on {row['env_id'].split('/')[1]} | "
+            f"{status} {row['steps']} steps, {row['seconds']:.0f} s (final distance {row['final_distance']:.3f}) |"
+        )
+    return "\n".join(lines) + "\n"
+
+
+if __name__ == "__main__":
+    main()
