@@ -39,6 +39,42 @@ class FourRoomLayout:
     def is_move_allowed(self, start: np.ndarray, end: np.ndarray) -> bool:
         return self._crossing_open(start, end, axis=0) and self._crossing_open(start, end, axis=1)
 
+    def doors(self, points: int = 9) -> dict[tuple[int, int], np.ndarray]:
+        """(room, room) -> ``points`` points across the doorway between them, rooms numbered as ``room_of``."""
+        across = np.linspace(-self.door_width / 2, self.door_width / 2, points)
+        c, zero = self.door_center, np.zeros(points)
+        return {
+            (0, 1): np.stack([zero, -c + across], 1),  # the lower half of the wall x = 0
+            (2, 3): np.stack([zero, c + across], 1),  # its upper half
+            (0, 2): np.stack([-c + across, zero], 1),  # the left half of the wall y = 0
+            (1, 3): np.stack([c + across, zero], 1),  # its right half
+        }
+
+    def shortest_path_lengths(self, a: np.ndarray, b: np.ndarray) -> np.ndarray:
+        """Length of the shortest path between each pair of positions (N, 2) through the doorways, each door
+        crossed at the best of 9 points across it: the straight line within a room, one door to a neighbouring
+        room, the better of the two two-door routes to the opposite room."""
+        a, b = np.asarray(a, float), np.asarray(b, float)
+        rooms_a, rooms_b = ((x[:, 0] >= 0).astype(int) + 2 * (x[:, 1] >= 0) for x in (a, b))
+        doors = {**self.doors(), **{(j, i): door for (i, j), door in self.doors().items()}}
+        lengths = np.linalg.norm(a - b, axis=1)
+        for index in np.flatnonzero(rooms_a != rooms_b):
+            lengths[index] = self._through_doors(a[index], b[index], int(rooms_a[index]), int(rooms_b[index]), doors)
+        return lengths
+
+    @staticmethod
+    def _through_doors(a: np.ndarray, b: np.ndarray, start: int, end: int, doors: dict) -> float:
+        if (start, end) in doors:  # neighbouring rooms
+            door = doors[start, end]
+            return float(np.min(np.linalg.norm(door - a, axis=1) + np.linalg.norm(door - b, axis=1)))
+        best = np.inf
+        for middle in {0, 1, 2, 3} - {start, end}:  # the two rooms beside both
+            first, second = doors[start, middle], doors[middle, end]
+            hops = np.linalg.norm(first[:, None] - second[None], axis=2)
+            total = np.linalg.norm(first - a, axis=1)[:, None] + hops + np.linalg.norm(second - b, axis=1)[None]
+            best = min(best, float(total.min()))
+        return best
+
     def room_of(self, position: np.ndarray) -> int:
         """Room index 0..3: bit 0 set right of x = 0, bit 1 set above y = 0."""
         return int(position[0] >= 0) + 2 * int(position[1] >= 0)
@@ -72,6 +108,10 @@ class FourRoomWalls:
     def is_move_allowed(self, start: np.ndarray, end: np.ndarray) -> bool:
         """A move is refused when it crosses a wall outside a doorway."""
         return self.layout.is_move_allowed(start, end)
+
+    def shortest_path_lengths(self, goals: np.ndarray, other_goals: np.ndarray) -> np.ndarray:
+        """Shortest paths through the doorways between the positions (the first two coordinates) of goals."""
+        return self.layout.shortest_path_lengths(np.asarray(goals)[:, :2], np.asarray(other_goals)[:, :2])
 
     def draw_map(self, canvas: Canvas) -> None:
         self.layout.draw(canvas)

@@ -59,6 +59,11 @@ class PointMassEnv(GoalEnv):
         """A move is refused (the agent stays) when it ends in a blocked place."""
         return self.is_free(end)
 
+    def shortest_path_lengths(self, goals: np.ndarray, other_goals: np.ndarray) -> np.ndarray:
+        """Length of the shortest free path between each pair of positions, shape (N,) for (N, 2) arrays:
+        the straight line on the open map; obstacles and walls override this."""
+        return np.linalg.norm(np.asarray(goals) - np.asarray(other_goals), axis=-1)
+
     def _sample_free_position(self) -> np.ndarray:
         while True:
             position = self.np_random.uniform(-self.bound, self.bound, size=2)

@@ -38,6 +38,19 @@ class PointMassObstacleEnv(PointMassEnv):
     def is_move_allowed(self, start: np.ndarray, end: np.ndarray) -> bool:
         return segment_distance_to_point(start, end, self.obstacle_center) > self.obstacle_radius
 
+    def shortest_path_lengths(self, goals: np.ndarray, other_goals: np.ndarray) -> np.ndarray:
+        """The straight line where it clears the disc, else the taut string around it: tangent, arc, tangent."""
+        a, b = np.asarray(goals, float) - self.obstacle_center, np.asarray(other_goals, float) - self.obstacle_center
+        r = self.obstacle_radius
+        direction = b - a
+        along = np.clip(np.sum(-a * direction, axis=-1) / np.maximum(np.sum(direction**2, axis=-1), 1e-12), 0.0, 1.0)
+        clears = np.linalg.norm(a + along[..., None] * direction, axis=-1) >= r
+        da, db = np.maximum(np.linalg.norm(a, axis=-1), r), np.maximum(np.linalg.norm(b, axis=-1), r)
+        angle = np.arccos(np.clip(np.sum(a * b, axis=-1) / (da * db), -1.0, 1.0))
+        arc = np.maximum(angle - np.arccos(r / da) - np.arccos(r / db), 0.0)
+        around = np.sqrt(da**2 - r**2) + np.sqrt(db**2 - r**2) + r * arc
+        return np.where(clears, np.linalg.norm(direction, axis=-1), around)
+
     def draw_map(self, canvas: Canvas) -> None:
         canvas.disc(self.obstacle_center, self.obstacle_radius, GREY)
 

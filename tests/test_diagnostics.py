@@ -1,0 +1,56 @@
+"""The training instruments (issue 11) and the shortest paths of the envs with a known geometry."""
+
+from __future__ import annotations
+
+import math
+
+import gymnasium as gym
+import numpy as np
+import pytest
+
+from sb3_gcslnf.common.diagnostics import GoalDiagnostics
+from tests.algorithm_checks import small_model
+
+
+def shortest(env_id: str, a, b) -> np.ndarray:
+    return gym.make(env_id).unwrapped.shortest_path_lengths(np.array(a, float), np.array(b, float))
+
+
+def test_point_mass_paths_are_straight_lines():
+    np.testing.assert_allclose(shortest("sb3_gcslnf/PointMass-v0", [[0, 0], [1, 1]], [[0.3, 0.4], [1, 1]]), [0.5, 0])
+
+
+def test_obstacle_paths_clear_the_disc_or_wrap_around_it():
+    r = 0.4
+    around = 2 * math.sqrt(1 - r**2) + r * (math.pi - 2 * math.acos(r))  # (-1, 0) to (1, 0): tangents and arc
+    lengths = shortest("sb3_gcslnf/PointMassObstacle-v0", [[-1, 0], [-1, 0.5], [-0.5, -0.9]], [[1, 0], [1, 0.5], [0.5, -0.9]])
+    np.testing.assert_allclose(lengths, [around, 2.0, 1.0], rtol=1e-6)
+
+
+def test_four_room_paths_go_through_the_doorways():
+    a = [[-0.6, -0.6], [-0.6, -0.6], [-0.5, -0.6], [-0.6, -0.2]]
+    b = [[-0.2, -0.6], [0.6, -0.6], [-0.5, 0.6], [0.6, -0.2]]
+    lengths = shortest("sb3_gcslnf/FourRoom-v0", a, b)
+    door_edge = math.hypot(0.6, 0.2 - 0.4) * 2  # through the doorway's upper edge (0, -0.4), both halves alike
+    np.testing.assert_allclose(lengths[:3], [0.4, 1.2, 1.2])  # one room; straight through a door; through a door
+    assert lengths[3] == pytest.approx(door_edge, rel=1e-6)
+    opposite = shortest("sb3_gcslnf/FourRoom-v0", [[-0.6, -0.6]], [[0.6, 0.6]])[0]
+    assert math.hypot(1.2, 1.2) < opposite < 1.2 + 1.2  # two doors: longer than the diagonal, shorter than the walls
+
+
+def test_diagnostics_record_success_actions_targets_and_rank_correlation():
+    callback = GoalDiagnostics("sb3_gcslnf/FourRoom-v0", eval_freq=150, n_episodes=3, n_probes=64)
+    small_model("gcslnf", env=gym.make("sb3_gcslnf/FourRoom-v0")).learn(300, callback=callback)
+    first, second = callback.history
+    assert [first["steps"], second["steps"]] == [150, 300]
+    assert sum(second[f"action_share_{a}"] for a in range(5)) == pytest.approx(1.0)
+    assert 0 <= second["action_changed"] <= 1 and "action_changed" not in first
+    assert 0 <= second["target_far"] <= 1 and 0 <= second["near_share"] <= 1
+    assert -1 <= second["distance_rank_correlation"] <= 1 and 0 <= second["success_rate"] <= 1
+
+
+def test_diagnostics_of_a_model_without_a_distance_skip_its_parts():
+    callback = GoalDiagnostics("sb3_gcslnf/PointMass-v0", eval_freq=120, n_episodes=2, n_probes=16)
+    small_model("gcsl").learn(120, callback=callback)
+    assert "target_far" not in callback.history[0] and "distance_rank_correlation" not in callback.history[0]
+    assert "action_share_0" in callback.history[0]
