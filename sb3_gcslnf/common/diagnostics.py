@@ -52,9 +52,14 @@ class GoalDiagnostics(BaseCallback):
         return True
 
     def measure(self) -> dict[str, float]:
+        """A greedy evaluation and the ``extras``."""
         finals = evaluate_final_distance(self.model, make_vec_env(self.env_id, n_envs=1, seed=self.seed), self.n_episodes)
         record = {"success_rate": float(finals["is_success"].mean()), "final_distance": float(finals["distance"].mean())}
-        record.update(self._action_statistics())
+        return {**record, **self.extras()}
+
+    def extras(self) -> dict[str, float]:
+        """The action statistics and, for a model with a distance, its targets and rank correlation."""
+        record = self._action_statistics()
         distance = getattr(self.model, "distance", None)
         if distance is not None and getattr(self.model, "replay_buffer", None) is not None:
             record.update(self._targets(distance))

@@ -20,12 +20,15 @@ METRIC_NAMES = {"distance": "final distance", "orientation_distance": "orientati
 
 
 def load_results(results: Path) -> Results:
-    """Every result file under ``results`` (checkpoints aside), grouped by row and algorithm, sorted by seed."""
+    """Every result file under ``results`` (checkpoints aside), grouped by row and algorithm (with its variant:
+    ``gcslnf-batch512``; the paper's tables read the defaults only), sorted by seed."""
     grouped: Results = defaultdict(list)
     for path in sorted(results.glob("*/*.json")):
         result = json.loads(path.read_text())
         configuration = result["configuration"]
-        grouped[configuration["row"], configuration["algo"]].append(result)
+        variant = configuration.get("variant", "")
+        label = f"{configuration['algo']}-{variant}" if variant else configuration["algo"]
+        grouped[configuration["row"], label].append(result)
     for runs in grouped.values():
         runs.sort(key=lambda result: result["configuration"]["seed"])
     return dict(grouped)

@@ -24,6 +24,7 @@ from stable_baselines3.common.callbacks import BaseCallback
 from stable_baselines3.common.env_util import make_vec_env
 
 from sb3_gcslnf.algorithms import ALGORITHMS
+from sb3_gcslnf.common.diagnostics import GoalDiagnostics
 from sb3_gcslnf.common.evaluation import evaluate_final_distance
 from sb3_gcslnf.common.initial_bias import apply_initial_bias
 from sb3_gcslnf.common.torch_settings import configure_torch_for_small_networks
@@ -46,6 +47,8 @@ class RunSpec:
     :param eval_freq: env steps between two points of the learning curve (and two checkpoints).
     :param eval_episodes: greedy episodes per point of the curve.
     :param final_episodes: greedy episodes of the final evaluation.
+    :param variant: the name of a sweep's setting ("": the defaults).
+    :param overrides: the variant's constructor arguments, as (name, value) pairs.
     """
 
     algo: str
@@ -55,10 +58,17 @@ class RunSpec:
     eval_freq: int = 2_500
     eval_episodes: int = 20
     final_episodes: int = 100
+    variant: str = ""
+    overrides: tuple[tuple[str, Any], ...] = ()
+
+    @property
+    def label(self) -> str:
+        """The algorithm and its variant, e.g. ``gcslnf`` or ``gcslnf-batch512``."""
+        return f"{self.algo}-{self.variant}" if self.variant else self.algo
 
     @property
     def name(self) -> str:
-        return f"{self.row}__{self.algo}__seed{self.seed}"
+        return f"{self.row}__{self.label}__seed{self.seed}"
 
     def result_file(self, results: Path) -> Path:
         return results / self.row / f"{self.name}.json"
@@ -80,7 +90,7 @@ def build_model(spec: RunSpec) -> BaseAlgorithm:
     applied where the row asks."""
     entry, row = ALGORITHMS[spec.algo], ROWS[spec.row]
     env = gym.make(row.env_id, **entry.env_kwargs)
-    model = entry.make(env, seed=spec.seed, **row.algorithm_kwargs.get(spec.algo, {}))
+    model = entry.make(env, seed=spec.seed, **{**row.algorithm_kwargs.get(spec.algo, {}), **dict(spec.overrides)})
     if row.initial_bias:
         action = ENVIRONMENTS[row.env_id].initial_bias_action
         assert action is not None, f"{row.env_id} names no initial-bias action"
@@ -154,19 +164,22 @@ class Checkpoint:
 
 
 class EvaluateAndCheckpoint(BaseCallback):
-    """Every ``eval_freq`` env steps: a point of the learning curve, then a checkpoint. The time spent here is
-    kept apart, so that the run's steps/s counts training only (over all the processes that ran it)."""
+    """Every ``eval_freq`` env steps: a point of the learning curve (the evaluation and the instruments of
+    ``GoalDiagnostics``), then a checkpoint. The time spent here is kept apart, so that the run's steps/s counts
+    training only (over all the processes that ran it)."""
 
     def __init__(self, spec: RunSpec, checkpoint: Checkpoint, progress: dict[str, Any]):
         super().__init__()
         self.spec, self.checkpoint, self.progress = spec, checkpoint, progress
         self.env_id = ROWS[spec.row].env_id
+        self.diagnostics = GoalDiagnostics(self.env_id, spec.eval_freq, spec.eval_episodes, seed=CURVE_SEED)
         self.evaluation_seconds = 0.0
         self.started, self.first_step = time.perf_counter(), 0
         self.seconds_before, self.steps_before = progress["learn_seconds"], progress["steps_run"]
 
     def _on_training_start(self) -> None:
         self.started, self.first_step = time.perf_counter(), self.num_timesteps
+        self.diagnostics.init_callback(self.model)
 
     def record_training_time(self) -> None:
         """Training seconds and env steps of every process so far, into the progress."""
@@ -178,7 +191,7 @@ class EvaluateAndCheckpoint(BaseCallback):
             return True
         self.record_training_time()
         started = time.perf_counter()
-        point = evaluate(self.model, self.env_id, self.spec.eval_episodes, CURVE_SEED)
+        point = {**evaluate(self.model, self.env_id, self.spec.eval_episodes, CURVE_SEED), **self.diagnostics.extras()}
         self.progress["curve"].append({"steps": self.num_timesteps, **point})
         self.progress["steps"] = self.num_timesteps
         self.checkpoint.save(self.model, self.progress)

@@ -1,0 +1,91 @@
+"""Measured sweeps of what the paper leaves open, on the experiment harness (resumable, one Ray task per run).
+
+Each named variant is a set of constructor arguments of one algorithm; every (variant, row, seed) is a run
+of ``sb3_gcslnf.experiments`` (the row's budget, a curve with the training instruments every 2,500 steps,
+100 greedy final episodes), written under ``--results``. The script then prints and writes a table of
+the final distance per variant and row (mean ± std over seeds), the paper's figure beside it.
+
+    python benchmarks/sweep.py --algo gcslnf --rows four_room obstacle --seeds 0 1 2 [--variants default batch512]
+"""
+
+from __future__ import annotations
+
+import argparse
+from pathlib import Path
+
+import numpy as np
+
+from sb3_gcslnf.experiments.grid import pending, run_on_ray
+from sb3_gcslnf.experiments.report import load_results
+from sb3_gcslnf.experiments.runs import RunSpec
+from sb3_gcslnf.experiments.tables import ROWS
+
+RESULTS = Path(__file__).parent / "results" / "sweeps"
+# algorithm -> variant -> constructor arguments; "default" is the package's defaults
+VARIANTS: dict[str, dict[str, dict]] = {
+    "gcslnf": {
+        "default": {},
+        "batch512": {"batch_size": 512},  # Q: 256 hindsight + 256 original-goal rows; p_phi: 170 x 3 pairs
+        "threshold10": {"distance_kwargs": {"threshold": 10}},
+        "gamma099": {"gamma": 0.99},
+    },
+}
+
+
+def specs(algo: str, variants: list[str], rows: list[str], seeds: list[int], steps: int | None) -> list[RunSpec]:
+    return [
+        RunSpec(
+            algo,
+            row,
+            seed,
+            steps or ROWS[row].steps,
+            variant="" if name == "default" else name,
+            overrides=tuple(VARIANTS[algo][name].items()),
+        )  # fmt: skip
+        for row in rows
+        for name in variants
+        for seed in seeds
+    ]
+
+
+def table(algo: str, variants: list[str], rows: list[str], results: Path) -> str:
+    loaded = load_results(results)
+    lines = ["| variant | settings | " + " | ".join(rows) + " |", "|---|---|" + "---|" * len(rows)]
+    for name in variants:
+        label = algo if name == "default" else f"{algo}-{name}"
+        cells = []
+        for row in rows:
+            metric = ROWS[row].metrics[0]
+            values = np.array([result["final"][metric] for result in loaded.get((row, label), [])])
+            cells.append(f"{values.mean():.3f} ± {values.std():.3f} ({len(values)})" if len(values) else "missing")
+        lines.append(f"| {name} | `{VARIANTS[algo][name] or 'defaults'}` | " + " | ".join(cells) + " |")
+    paper = [f"{ROWS[row].paper[ROWS[row].metrics[0]][algo].mean:.3f} ± {ROWS[row].paper[ROWS[row].metrics[0]][algo].std:.3f}"
+             for row in rows]  # fmt: skip
+    lines.append("| paper | | " + " | ".join(paper) + " |")
+    return "\n".join(lines)
+
+
+def main() -> None:
+    parser = argparse.ArgumentParser(description=__doc__.splitlines()[0])
+    parser.add_argument("--algo", default="gcslnf", choices=list(VARIANTS))
+    parser.add_argument("--variants", nargs="+")
+    parser.add_argument("--rows", nargs="+", default=["four_room", "obstacle"], choices=list(ROWS))
+    parser.add_argument("--seeds", nargs="+", type=int, default=[0, 1, 2])
+    parser.add_argument("--steps", type=int, help="default: each row's budget")
+    parser.add_argument("--results", type=Path, default=RESULTS)
+    parser.add_argument("--address")
+    args = parser.parse_args()
+    variants = args.variants or list(VARIANTS[args.algo])
+    results = args.results / args.algo
+    todo = pending(specs(args.algo, variants, args.rows, args.seeds, args.steps), results)
+    print(f"{len(todo)} runs to go", flush=True)
+    for spec, result in run_on_ray(todo, results, args.address) if todo else []:
+        print(f"{spec.name}: {result['final']}", flush=True)
+    text = f"# Sweep of {args.algo} ({Path(__file__).name})\n\nFinal distance (first metric of each row), " \
+           f"mean ± std over seeds (number of runs).\n\n" + table(args.algo, variants, args.rows, results) + "\n"  # fmt: skip
+    print(text)
+    (args.results / f"{args.algo}.md").write_text(text)
+
+
+if __name__ == "__main__":
+    main()
