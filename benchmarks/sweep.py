@@ -41,7 +41,7 @@ def specs(algo: str, variants: list[str], rows: list[str], seeds: list[int], ste
             steps or ROWS[row].steps,
             variant="" if name == "default" else name,
             overrides=tuple(VARIANTS[algo][name].items()),
-        )  # fmt: skip
+        )
         for row in rows
         for name in variants
         for seed in seeds
