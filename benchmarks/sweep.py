@@ -29,6 +29,15 @@ VARIANTS: dict[str, dict[str, dict]] = {
         "threshold10": {"distance_kwargs": {"threshold": 10}},
         "gamma099": {"gamma": 0.99},
     },
+    "her_a2c": {  # issue 13: what keeps the softmax from collapsing off-policy
+        "default": {},
+        "entropy001": {"ent_coef": 0.01},
+        "entropy005": {"ent_coef": 0.05},
+        "importance1": {"importance_clip": 1.0},
+        "normalized": {"normalize_advantage": True},
+        "importance1_entropy001": {"importance_clip": 1.0, "ent_coef": 0.01},
+        "importance1_normalized": {"importance_clip": 1.0, "normalize_advantage": True},
+    },
 }
 
 

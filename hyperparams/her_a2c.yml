@@ -17,6 +17,8 @@ sb3_gcslnf/PointMass-v0:
   relabel_fraction: 0.8
   tau: 0.05
   ent_coef: 0.0
+  importance_clip: null
+  normalize_advantage: false
   monitor_kwargs: dict(info_keywords=('is_success', 'distance'))
 
 sb3_gcslnf/PointMassObstacle-v0:
@@ -34,6 +36,8 @@ sb3_gcslnf/PointMassObstacle-v0:
   relabel_fraction: 0.8
   tau: 0.05
   ent_coef: 0.0
+  importance_clip: null
+  normalize_advantage: false
   monitor_kwargs: dict(info_keywords=('is_success', 'distance'))
 
 sb3_gcslnf/FourRoom-v0:
@@ -51,6 +55,8 @@ sb3_gcslnf/FourRoom-v0:
   relabel_fraction: 0.8
   tau: 0.05
   ent_coef: 0.0
+  importance_clip: null
+  normalize_advantage: false
   monitor_kwargs: dict(info_keywords=('is_success', 'distance'))
 
 sb3_gcslnf/LidarNav-v0:
@@ -68,6 +74,8 @@ sb3_gcslnf/LidarNav-v0:
   relabel_fraction: 0.8
   tau: 0.05
   ent_coef: 0.0
+  importance_clip: null
+  normalize_advantage: false
   monitor_kwargs: dict(info_keywords=('is_success', 'distance'))
 
 sb3_gcslnf/Pusher-v0:
@@ -85,4 +93,6 @@ sb3_gcslnf/Pusher-v0:
   relabel_fraction: 0.8
   tau: 0.05
   ent_coef: 0.0
+  importance_clip: null
+  normalize_advantage: false
   monitor_kwargs: dict(info_keywords=('is_success', 'distance'))

@@ -100,3 +100,34 @@ def test_her_a2c_learns_point_mass():
     # collapses to one action within a few thousand steps (benchmarks/results/point_mass.md: 0.87 at 30k steps,
     # the paper 0.158), so this checks only that it moves clearly below the random policy.
     assert distance < 0.9
+
+
+def test_truncated_importance_ratios_and_normalized_advantages_by_hand():
+    from sb3_gcslnf.her_a2c.losses import normalized, truncated_importance_ratios
+
+    log_probs, behaviour = th.log(th.tensor([0.5, 0.1, 0.9])), th.log(th.tensor([0.25, 0.2, 0.3]))
+    np.testing.assert_allclose(truncated_importance_ratios(log_probs, behaviour, 1.0).numpy(), [1.0, 0.5, 1.0], rtol=1e-6)
+    np.testing.assert_allclose(truncated_importance_ratios(log_probs, behaviour, 10.0).numpy(), [2.0, 0.5, 3.0], rtol=1e-5)
+    advantages = normalized(th.tensor([1.0, 2.0, 3.0]))
+    np.testing.assert_allclose(advantages.numpy(), [-1.0, 0.0, 1.0], atol=1e-6)
+    weighted = a2c_actor_loss(th.tensor([-1.0, -2.0]), th.tensor([2.0, -1.0]), th.tensor([0.5, 1.0]))
+    assert weighted.item() == pytest.approx(-(-1.0 * 2.0 * 0.5 + -2.0 * -1.0 * 1.0) / 2)
+
+
+def test_the_buffer_records_the_behaviour_log_probabilities_of_the_softmax():
+    model = small_model().learn(40)  # before the first episode ends: no update, the policy is the initial one
+    fresh = small_model()
+    stored = model.replay_buffer
+    observations = th.as_tensor(stored.observations["observation"][:40, 0])
+    goals = th.as_tensor(stored.observations["desired_goal"][:40, 0])
+    with th.no_grad():
+        log_pi = fresh.policy.log_policy(observations, goals)
+    expected = log_pi.gather(1, th.as_tensor(stored.actions[:40, 0]).long().view(-1, 1)).squeeze(1).numpy()
+    np.testing.assert_allclose(stored.behaviour_log_probs[:40, 0], expected, rtol=1e-5)
+
+
+def test_the_options_change_the_update_and_are_logged(tmp_path):
+    row = last_logged_row(small_model(importance_clip=1.0, normalize_advantage=True), 150, tmp_path)
+    assert 0 < row["train/importance_ratio"] <= 1.0 and row["train/log_prob"] < 0
+    plain, weighted = small_model().learn(150), small_model(importance_clip=1.0).learn(150)
+    assert not th.equal(plain.policy.logits_net[0].weight, weighted.policy.logits_net[0].weight)

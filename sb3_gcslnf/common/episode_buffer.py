@@ -22,6 +22,8 @@ from stable_baselines3.common.buffers import DictReplayBuffer
 from stable_baselines3.common.vec_env import VecNormalize
 
 GOAL_KEYS = ("observation", "achieved_goal", "desired_goal")
+#: ``info`` key through which an algorithm hands the buffer log mu(a_t | s_t, g) of the action it took
+BEHAVIOUR_LOG_PROB = "behaviour_log_prob"
 Samples = TypeVar("Samples", bound=tuple)
 
 
@@ -73,7 +75,9 @@ class GoalTransitions(NamedTuple):
     Relabelled rows take as goal the achieved goal of a state i, t < i <= T, of the same episode
     (``goal_offsets`` = i - t); the other rows keep the original desired goal (``goal_offsets`` = 0).
     ``next_achieved_goals`` is the achieved goal of s_{t+1}, the input of the reward function;
-    ``terminated`` is True only where the env terminated (a time limit is not a termination).
+    ``terminated`` is True only where the env terminated (a time limit is not a termination);
+    ``behaviour_log_probs`` is log mu(a_t | s_t, g) of the policy that took the action, where the algorithm
+    recorded it (HER A2C), else 0.
     """
 
     observations: th.Tensor
@@ -85,6 +89,7 @@ class GoalTransitions(NamedTuple):
     goal_offsets: th.Tensor
     relabelled: th.Tensor
     terminated: th.Tensor
+    behaviour_log_probs: th.Tensor
 
 
 class StateTransitions(NamedTuple):
@@ -132,6 +137,7 @@ class EpisodeReplayBuffer(DictReplayBuffer):
         super().__init__(buffer_size, observation_space, action_space, device, n_envs, False, handle_timeout_termination)
         self.episode_start = np.zeros((self.buffer_size, self.n_envs), dtype=np.int64)
         self.episode_length = np.zeros((self.buffer_size, self.n_envs), dtype=np.int64)
+        self.behaviour_log_probs = np.zeros((self.buffer_size, self.n_envs), dtype=np.float32)
         self._current_start = np.zeros(self.n_envs, dtype=np.int64)
         self._current_length = np.zeros(self.n_envs, dtype=np.int64)
         self._n_episodes = 0
@@ -160,6 +166,7 @@ class EpisodeReplayBuffer(DictReplayBuffer):
                 "raise buffer_size"
             )
         self._forget_episodes_at(self.pos)
+        self.behaviour_log_probs[self.pos] = [info.get(BEHAVIOUR_LOG_PROB, 0.0) for info in infos]
         super().add(obs, next_obs, action, reward, done, infos)
         self._current_length += 1
         for env in np.flatnonzero(done):
@@ -369,6 +376,7 @@ class EpisodeReplayBuffer(DictReplayBuffer):
             np.where(relabelled, future_state - index.step, 0),
             relabelled,
             self._terminated(index),
+            self.behaviour_log_probs[index.position, index.env],
         )
 
     def sample_state_transitions(self, batch_size: int, env: VecNormalize | None = None) -> StateTransitions:

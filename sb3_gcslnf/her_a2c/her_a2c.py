@@ -8,10 +8,10 @@ import numpy as np
 import torch as th
 from stable_baselines3.common.type_aliases import GymEnv, Schedule
 
-from sb3_gcslnf.common.episode_buffer import EpisodeReplayBuffer, GoalTransitions
+from sb3_gcslnf.common.episode_buffer import BEHAVIOUR_LOG_PROB, EpisodeReplayBuffer, GoalTransitions
 from sb3_gcslnf.common.td_algorithm import GoalTDAlgorithm
 from sb3_gcslnf.common.value_policies import taken_log_probabilities
-from sb3_gcslnf.her_a2c.losses import a2c_actor_loss, policy_entropy
+from sb3_gcslnf.her_a2c.losses import a2c_actor_loss, normalized, policy_entropy, truncated_importance_ratios
 from sb3_gcslnf.her_a2c.policies import HerA2CPolicy, MultiInputPolicy
 
 REWARD_TYPES = ("inverse_l2", "env")
@@ -40,6 +40,9 @@ class HerA2C(GoalTDAlgorithm):
         target uses the current V, as eq. 16 is written).
     :param ent_coef: weight of an entropy bonus subtracted from eq. 15 (0: the paper's loss; not in the paper,
         as SB3's A2C has it).
+    :param importance_clip: weigh each row of eq. 15 by min(clip, pi(a_t) / mu(a_t)), mu the policy that took the
+        action (recorded in the buffer when it was stored); None: eq. 15 as written.
+    :param normalize_advantage: standardise the advantages over each batch before eq. 15 (False).
     :param train_freq: collect this many steps (or ``(n, "episode")``) between updates.
     :param gradient_steps: gradient steps per update; -1: one per env step collected.
     :param replay_buffer_class: an ``EpisodeReplayBuffer`` (sub)class (the default).
@@ -69,6 +72,8 @@ class HerA2C(GoalTDAlgorithm):
         relabel_fraction: float = 0.8,
         tau: float = 0.05,
         ent_coef: float = 0.0,
+        importance_clip: float | None = None,
+        normalize_advantage: bool = False,
         train_freq: int | tuple[int, str] = 1,
         gradient_steps: int = -1,
         replay_buffer_class: type[EpisodeReplayBuffer] | None = None,
@@ -106,6 +111,8 @@ class HerA2C(GoalTDAlgorithm):
         self.reward_type = reward_type
         self.relabel_fraction = relabel_fraction
         self.ent_coef = ent_coef
+        self.importance_clip = importance_clip
+        self.normalize_advantage = normalize_advantage
         if _init_setup_model:
             self._setup_model()
 
@@ -118,6 +125,28 @@ class HerA2C(GoalTDAlgorithm):
     def _actor_loss(
         self, log_pi: th.Tensor, advantages: th.Tensor, batch: GoalTransitions
     ) -> tuple[th.Tensor, dict[str, float]]:
+        log_probs = taken_log_probabilities(log_pi, batch.actions)
+        advantages = normalized(advantages) if self.normalize_advantage else advantages
+        weights = None
+        if self.importance_clip is not None:
+            weights = truncated_importance_ratios(log_probs, batch.behaviour_log_probs, self.importance_clip)
         entropy = policy_entropy(log_pi)
-        loss = a2c_actor_loss(taken_log_probabilities(log_pi, batch.actions), advantages) - self.ent_coef * entropy
-        return loss, {"entropy": entropy.item()}
+        loss = a2c_actor_loss(log_probs, advantages, weights) - self.ent_coef * entropy
+        logs = {"entropy": entropy.item(), "log_prob": log_probs.mean().item()}
+        if weights is not None:
+            logs["importance_ratio"] = weights.mean().item()
+        return loss, logs
+
+    def _store_transition(self, replay_buffer, buffer_action, new_obs, reward, dones, infos) -> None:
+        """SB3's, with log mu(a_t | s_t, g) of each action taken (the softmax's, or uniform before
+        ``learning_starts``) handed to the buffer for the importance ratios."""
+        if self.num_timesteps < self.learning_starts:
+            log_probs = np.full(len(infos), -np.log(self.action_space.n))
+        else:
+            observation, _ = self.policy.obs_to_tensor(self._last_obs)
+            with th.no_grad():
+                log_pi = self.policy.log_policy(observation["observation"], observation["desired_goal"])
+                actions = th.as_tensor(buffer_action, device=self.device)
+                log_probs = taken_log_probabilities(log_pi, actions).cpu().numpy()
+        infos = [{**info, BEHAVIOUR_LOG_PROB: float(log_prob)} for info, log_prob in zip(infos, log_probs, strict=True)]
+        super()._store_transition(replay_buffer, buffer_action, new_obs, reward, dones, infos)
