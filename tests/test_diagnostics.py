@@ -54,3 +54,20 @@ def test_diagnostics_of_a_model_without_a_distance_skip_its_parts():
     small_model("gcsl").learn(120, callback=callback)
     assert "target_far" not in callback.history[0] and "distance_rank_correlation" not in callback.history[0]
     assert "action_share_0" in callback.history[0]
+
+
+def test_the_proximity_map_covers_the_free_map_and_peaks_where_the_distance_does():
+    from sb3_gcslnf.common.heatmaps import plot_proximity_map, proximity_map
+
+    model = small_model("gcslnf", env=gym.make("sb3_gcslnf/PointMassObstacle-v0")).learn(200)
+    env = gym.make("sb3_gcslnf/PointMassObstacle-v0").unwrapped
+    values = proximity_map(model, env, reference=(-0.7, -0.7), resolution=20)
+    assert values.shape == (20, 20) and np.isnan(values[10, 10])  # the disc at the centre is blank
+    free = values[~np.isnan(values)]
+    assert np.all((free >= 0) & (free <= 1)) and len(free) > 300
+    expected = model.predict_proximity(np.array([[-1 + 0.05, 1 - 0.05]], np.float32), np.array([[-0.7, -0.7]], np.float32))
+    assert values[0, 0] == pytest.approx(float(expected[0]), rel=1e-5)  # row 0 is the top of the map
+    assert plot_proximity_map(model, env, reference=(-0.7, -0.7), resolution=10).images
+    lidar = gym.make("sb3_gcslnf/LidarNav-v0").unwrapped
+    lidar_model = small_model("gcslnf", env=gym.make("sb3_gcslnf/LidarNav-v0")).learn(110)
+    assert proximity_map(lidar_model, lidar, reference=(100, 100), resolution=8, heading_index=1).shape == (8, 8)

@@ -102,6 +102,15 @@ class LidarNavEnv(GoalEnv):
     def scan(self, position: np.ndarray, heading: float) -> np.ndarray:
         return (self.ranges(position, heading) / self.length_scale).astype(np.float32)
 
+    @property
+    def map_extent(self) -> tuple[float, float]:
+        """(low, high) of both map coordinates."""
+        return 0.0, self.map_size
+
+    def goal_at(self, position: np.ndarray, heading_index: int = 0) -> np.ndarray:
+        """The goal of standing at ``position`` with heading ``heading_index`` * pi/2: the scan seen there."""
+        return self.scan(np.asarray(position, dtype=float), self.heading_of(heading_index))
+
     def is_free(self, position: np.ndarray) -> bool:
         inside_map = bool(np.all((position > 0) & (position < self.map_size)))
         low, high = self.obstacles[:, :2], self.obstacles[:, 2:]

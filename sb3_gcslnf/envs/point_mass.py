@@ -59,6 +59,15 @@ class PointMassEnv(GoalEnv):
         """A move is refused (the agent stays) when it ends in a blocked place."""
         return self.is_free(end)
 
+    @property
+    def map_extent(self) -> tuple[float, float]:
+        """(low, high) of both map coordinates."""
+        return -self.bound, self.bound
+
+    def goal_at(self, position: np.ndarray) -> np.ndarray:
+        """The goal of standing at ``position`` (the position itself)."""
+        return np.asarray(position, dtype=np.float32)
+
     def shortest_path_lengths(self, goals: np.ndarray, other_goals: np.ndarray) -> np.ndarray:
         """Length of the shortest free path between each pair of positions, shape (N,) for (N, 2) arrays:
         the straight line on the open map; obstacles and walls override this."""
