@@ -100,3 +100,22 @@ def test_building_a_model_leaves_torch_settings_alone():
         assert th.get_num_threads() == threads + 1
     finally:
         th.set_num_threads(threads)
+
+
+def test_compiled_networks_give_the_eager_losses_and_load_back(tmp_path):
+    eager = small_model("gcslnf", seed=5).learn(100)
+    compiled = small_model("gcslnf", seed=5, compile_mode="default")
+    assert compiled.policy.q_net._compiled_call_impl is not None and compiled.distance.net._compiled_call_impl is not None
+    compiled.set_parameters(eager.get_parameters())  # the same networks and Adam moments
+    compiled.replay_buffer = eager.replay_buffer
+    logs = []
+    for model in (eager, compiled):
+        np.random.seed(0)
+        logs.append(model._gradient_step(32))  # the same batch through eager and compiled networks
+    for key in ("loss_plus", "loss_original", "loss_distance"):
+        assert logs[1][key] == pytest.approx(logs[0][key], rel=1e-5), key
+    compiled.save(tmp_path / "model")
+    loaded = GCSLNF.load(tmp_path / "model")  # compiles again, from the same state dict keys
+    assert loaded.compile_mode == "default" and loaded.policy.q_net._compiled_call_impl is not None
+    obs = observations()
+    np.testing.assert_array_equal(loaded.predict(obs, deterministic=True)[0], compiled.predict(obs, deterministic=True)[0])

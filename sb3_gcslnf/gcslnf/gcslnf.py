@@ -8,6 +8,7 @@ import numpy as np
 import torch as th
 from gymnasium import spaces
 from stable_baselines3.common.type_aliases import GymEnv, Schedule
+from torch import nn
 
 from sb3_gcslnf.common.episode_buffer import EpisodeReplayBuffer
 from sb3_gcslnf.common.goal_algorithm import GoalConditionedAlgorithm
@@ -44,6 +45,9 @@ class GCSLNF(GoalConditionedAlgorithm):
     :param distance_class: the distance giving the L_o targets: a ``GoalDistance`` class or a name of
         ``sb3_gcslnf.distances.DISTANCES`` (``"learned"`` = p_phi, ``"simclr_tt"``, ``"successor"``).
     :param distance_kwargs: its keyword arguments (e.g. ``threshold`` n = 5, ``net_arch``).
+    :param compile_mode: None (eager), or a ``torch.compile`` mode for every network of the policy and the distance
+        (``"reduce-overhead"``: CUDA graphs on a GPU, where a batch-256 step is launch-bound; on a CPU it compiles
+        without gaining). Compiled in place, so saved models load with or without it.
     :param replay_buffer_class: an ``EpisodeReplayBuffer`` (sub)class (the default).
     :param replay_buffer_kwargs: its keyword arguments.
     :param policy_kwargs: the policy's keyword arguments (``net_arch`` [400, 300], ``activation_fn`` SiLU, ...).
@@ -76,6 +80,7 @@ class GCSLNF(GoalConditionedAlgorithm):
         beta_original: float = 1.0,
         distance_class: str | type[GoalDistance] = LearnedDistance,
         distance_kwargs: dict[str, Any] | None = None,
+        compile_mode: str | None = None,
         replay_buffer_class: type[EpisodeReplayBuffer] | None = None,
         replay_buffer_kwargs: dict[str, Any] | None = None,
         policy_kwargs: dict[str, Any] | None = None,
@@ -110,6 +115,7 @@ class GCSLNF(GoalConditionedAlgorithm):
         self.beta_original = beta_original
         self.distance_class = distance_class_of(distance_class)
         self.distance_kwargs = distance_kwargs or {}
+        self.compile_mode = compile_mode
         if _init_setup_model:
             self._setup_model()
 
@@ -117,6 +123,10 @@ class GCSLNF(GoalConditionedAlgorithm):
         super()._setup_model()
         goal_dim = spaces.flatdim(self.observation_space["desired_goal"])
         self.distance = self.distance_class(goal_dim, self.lr_schedule, **self.distance_kwargs).to(self.device)
+        if self.compile_mode is not None:
+            for network in (*self.policy.children(), *self.distance.children()):
+                if isinstance(network, nn.Sequential):
+                    network.compile(mode=self.compile_mode)  # in place: the state dict keeps its keys
 
     def _get_torch_save_params(self) -> tuple[list[str], list[str]]:
         state_dicts, variables = super()._get_torch_save_params()
