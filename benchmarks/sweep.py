@@ -41,6 +41,22 @@ VARIANTS: dict[str, dict[str, dict]] = {
 }
 
 
+# variants run only when named (--variants): section 6 of the paper (issue 14)
+NAMED_ONLY: dict[str, dict[str, dict]] = {
+    "gcslnf": {
+        "positive_only": {"beta_original": 0.0},  # figure 7: relabelled goals only
+        "original_only": {"beta_plus": 0.0},  # figure 7: original goals only
+        "simclr_tt": {"distance_class": "simclr_tt"},  # figures 8, 9
+        "successor": {"distance_class": "successor"},
+    },
+}
+
+
+def settings(algo: str) -> dict[str, dict]:
+    """Every variant of ``algo``: the sweep's and those run only when named."""
+    return {**VARIANTS[algo], **NAMED_ONLY.get(algo, {})}
+
+
 def specs(algo: str, variants: list[str], rows: list[str], seeds: list[int], steps: int | None) -> list[RunSpec]:
     return [
         RunSpec(
@@ -49,7 +65,7 @@ def specs(algo: str, variants: list[str], rows: list[str], seeds: list[int], ste
             seed,
             steps or ROWS[row].steps,
             variant="" if name == "default" else name,
-            overrides=tuple(VARIANTS[algo][name].items()),
+            overrides=tuple(settings(algo)[name].items()),
         )
         for row in rows
         for name in variants
@@ -67,7 +83,7 @@ def table(algo: str, variants: list[str], rows: list[str], results: Path) -> str
             metric = ROWS[row].metrics[0]
             values = np.array([result["final"][metric] for result in loaded.get((row, label), [])])
             cells.append(f"{values.mean():.3f} ± {values.std():.3f} ({len(values)})" if len(values) else "missing")
-        lines.append(f"| {name} | `{VARIANTS[algo][name] or 'defaults'}` | " + " | ".join(cells) + " |")
+        lines.append(f"| {name} | `{settings(algo)[name] or 'defaults'}` | " + " | ".join(cells) + " |")
     paper = [f"{ROWS[row].paper[ROWS[row].metrics[0]][algo].mean:.3f} ± {ROWS[row].paper[ROWS[row].metrics[0]][algo].std:.3f}"
              for row in rows]  # fmt: skip
     lines.append("| paper | | " + " | ".join(paper) + " |")

@@ -87,18 +87,17 @@ class NaNAfterStepsEnv(ContinuousPointEnv):
         return obs, reward, terminated, truncated, info
 
 
-class MatrixGoalEnv(GoalEnv):
-    """Point mass whose observation and goals are (2, 2) matrices: the position in row 0, its negation in row 1;
-    five discrete moves of 0.1; horizon 20 (no TimeLimit spec: truncation by the env)."""
+class MatrixGoalEnv(ContinuousPointEnv):
+    """The continuous point's start and goal, with (2, 2) matrices as observation and goals (the position in row 0,
+    its negation in row 1) and five discrete moves of 0.1; horizon 20 (no TimeLimit spec: truncation by the env)."""
 
     MOVES = np.array([[0.0, 0.1], [0.0, -0.1], [-0.1, 0.0], [0.1, 0.0], [0.0, 0.0]])
 
     def __init__(self, horizon: int = 20):
-        super().__init__(distance_threshold=0.1)
+        super().__init__(horizon=horizon)
         box = spaces.Box(-1, 1, shape=(2, 2), dtype=np.float32)
         self.observation_space = spaces.Dict({"observation": box, "achieved_goal": box, "desired_goal": box})
         self.action_space = spaces.Discrete(5)
-        self.horizon = horizon
 
     @staticmethod
     def goal_distance(achieved_goal, desired_goal):
@@ -109,17 +108,8 @@ class MatrixGoalEnv(GoalEnv):
         goal = np.stack([self.goal, -self.goal]).astype(np.float32)
         return {"observation": matrix, "achieved_goal": matrix.copy(), "desired_goal": goal}
 
-    def reset(self, *, seed=None, options=None):
-        super().reset(seed=seed)
-        self.position, self.goal = self.np_random.uniform(-1, 1, size=(2, 2))
-        self.steps = 0
-        return self._observation(), self._info()
-
     def step(self, action):
-        self.position = np.clip(self.position + self.MOVES[self._checked_action(action)], -1, 1)
-        self.steps += 1
-        obs, reward, terminated, _, info = self._step_result()
-        return obs, reward, terminated, self.steps >= self.horizon, info
+        return super().step(self.MOVES[self._checked_action(action)] * 10)  # the point moves by 0.1 * action
 
 
 class ImageGoalEnv(MatrixGoalEnv):
