@@ -3,7 +3,8 @@
 Each named variant is a set of constructor arguments of one algorithm; every (variant, row, seed) is a run
 of ``sb3_gcslnf.experiments`` (the row's budget, a curve with the training instruments every 2,500 steps,
 100 greedy final episodes), written under ``--results``. The script then prints and writes a table of
-the final distance per variant and row (mean ± std over seeds), the paper's figure beside it.
+the final distance per variant and row (mean ± std over seeds), the paper's figure beside it, to
+``<results>/<algo>__<rows>__<variants>.md``.
 
     python benchmarks/sweep.py --algo gcslnf --rows four_room obstacle --seeds 0 1 2 [--variants default batch512]
 """
@@ -109,7 +110,7 @@ def main() -> None:
     text = f"# Sweep of {args.algo} ({Path(__file__).name})\n\nFinal distance (first metric of each row), " \
            f"mean ± std over seeds (number of runs).\n\n" + table(args.algo, variants, args.rows, results) + "\n"  # fmt: skip
     print(text)
-    (args.results / f"{args.algo}.md").write_text(text)
+    (args.results / f"{args.algo}__{'_'.join(args.rows)}__{'_'.join(variants)}.md").write_text(text)
 
 
 if __name__ == "__main__":
