@@ -12,7 +12,7 @@ from sb3_gcslnf.distances import DISTANCES, GoalDistance, LearnedDistance, SimCL
 from sb3_gcslnf.envs import ENVIRONMENTS, register_envs
 from sb3_gcslnf.gcsl import GCSL
 from sb3_gcslnf.gcslnf import GCSLNF
-from sb3_gcslnf.her import make_her_ddpg, make_her_dqn
+from sb3_gcslnf.her import make_her_ddpg, make_her_dqn, make_her_dqn_tuned, make_her_tqc
 from sb3_gcslnf.her_a2c import HerA2C
 from sb3_gcslnf.wgcsl import WGCSL
 
@@ -41,4 +41,6 @@ __all__ = [
     "evaluate_final_distance",
     "make_her_ddpg",
     "make_her_dqn",
+    "make_her_dqn_tuned",
+    "make_her_tqc",
 ]

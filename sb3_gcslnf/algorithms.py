@@ -1,9 +1,9 @@
 """The registry of algorithms: every algorithm of the paper's tables, declared once.
 
 ``ALGORITHMS[name].make(env, **kwargs)`` builds a model (the package's classes with their
-``"MultiInputPolicy"``, or SB3's DQN / DDPG + HER with the paper's settings); benchmarks, the
-rl-zoo3 launcher and the experiment grid take their lists from here. A new algorithm is one
-folder plus one entry.
+``"MultiInputPolicy"``, SB3's DQN / DDPG + HER with the paper's settings, or the extra columns beside
+the paper's: SB3's DQN and sb3-contrib's TQC + HER with rl-zoo3's settings); benchmarks, the rl-zoo3
+launcher and the experiment grid take their lists from here. A new algorithm is one folder plus one entry.
 """
 
 from __future__ import annotations
@@ -14,13 +14,14 @@ from dataclasses import dataclass, field
 from typing import Any
 
 from gymnasium import spaces
+from sb3_contrib import TQC
 from stable_baselines3 import DDPG, DQN
 from stable_baselines3.common.base_class import BaseAlgorithm
 
 from sb3_gcslnf.crl import ContrastiveRL
 from sb3_gcslnf.gcsl import GCSL
 from sb3_gcslnf.gcslnf import GCSLNF
-from sb3_gcslnf.her import make_her_ddpg, make_her_dqn
+from sb3_gcslnf.her import make_her_ddpg, make_her_dqn, make_her_dqn_tuned, make_her_tqc
 from sb3_gcslnf.her_a2c import HerA2C
 from sb3_gcslnf.wgcsl import WGCSL
 
@@ -30,7 +31,7 @@ class AlgorithmEntry:
     """How to build one algorithm and what it needs.
 
     :param name: the registry key (also the rl-zoo3 ``--algo`` name).
-    :param paper_name: its column in the paper's Tables 3-4.
+    :param paper_name: its column in Tables 3-4 (the paper's, or an extra column beside them).
     :param model_class: the class whose ``load`` restores a saved model.
     :param make: ``make(env, **kwargs)`` builds a model on a goal env (or env id).
     :param action_spaces: the action space types it supports.
@@ -65,5 +66,8 @@ ALGORITHMS: dict[str, AlgorithmEntry] = {
         _package_algorithm("crl", "CGCRL", ContrastiveRL),
         AlgorithmEntry("her_dqn", "HER DQN", DQN, make_her_dqn, (spaces.Discrete,), {"reward_type": "l2"}),
         AlgorithmEntry("her_ddpg", "HER DDPG", DDPG, make_her_ddpg, (spaces.Box,), {"reward_type": "l2"}),
+        # extra columns, not the paper's: what a user of the SB3 ecosystem would pick (rl-zoo3's settings)
+        AlgorithmEntry("her_dqn_tuned", "HER DQN (tuned)", DQN, make_her_dqn_tuned, (spaces.Discrete,), {"reward_type": "l2"}),
+        AlgorithmEntry("her_tqc", "TQC + HER", TQC, make_her_tqc, (spaces.Box,), {"reward_type": "l2"}),
     )
 }

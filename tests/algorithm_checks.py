@@ -23,7 +23,12 @@ SMALL_EXTRA = {
     "gcsl": dict(random_episodes=2),
     "wgcsl": dict(random_episodes=2),
     "crl": dict(policy_kwargs=dict(net_arch=[32, 32], representation_dim=8)),
+    # rl-zoo3's buffers (5e4, 1e6) would make every saved buffer large; learning starts after 2 episodes (100 steps);
+    # SB3 collects whole train_freq rollouts, so the tests' step counts (120 + 130) need a train_freq that divides them
+    "her_dqn_tuned": dict(buffer_size=10_000, learning_starts=100, train_freq=2),
+    "her_tqc": dict(buffer_size=10_000, learning_starts=100),
 }
+NEEDS_EPISODE_LENGTH = ("gcsl", "her_ddpg", "her_tqc")  # on ContinuousPointEnv, which has no TimeLimit spec
 CONTINUOUS_HORIZON = 20  # ContinuousPointEnv's; it has no TimeLimit spec
 # (algorithm, action space kind) for every registered algorithm and every kind it supports
 CASES = [
@@ -44,7 +49,7 @@ def make_env(name: str, kind: str) -> gym.Env:
 def small_model(name: str, kind: str = "discrete", env=None, seed: int = 0, **kwargs) -> BaseAlgorithm:
     """A registered algorithm with small networks and batches, on ``env`` (default: ``make_env``)."""
     settings = copy.deepcopy({**SMALL, **SMALL_EXTRA.get(name, {}), **kwargs})  # SB3 edits policy_kwargs in place
-    if kind == "box" and name in ("gcsl", "her_ddpg"):
+    if kind == "box" and name in NEEDS_EPISODE_LENGTH:
         settings.setdefault("episode_length", CONTINUOUS_HORIZON)
     return ALGORITHMS[name].make(make_env(name, kind) if env is None else env, seed=seed, **settings)
 

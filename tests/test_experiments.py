@@ -12,7 +12,7 @@ import pytest
 from sb3_gcslnf.experiments import runs
 from sb3_gcslnf.experiments.__main__ import main
 from sb3_gcslnf.experiments.grid import grid, pending
-from sb3_gcslnf.experiments.report import load_results, normalised_scores, report, row_lines
+from sb3_gcslnf.experiments.report import aggregate, load_results, normalised_scores, report, row_lines
 from sb3_gcslnf.experiments.runs import RunSpec, run
 from sb3_gcslnf.experiments.tables import ROWS, TABLE_3
 
@@ -69,10 +69,10 @@ def test_a_run_killed_between_evaluations_resumes_from_its_last_checkpoint(tmp_p
 def test_the_grid_takes_its_rows_algorithms_and_budgets_from_the_registries(tmp_path):
     specs = grid(None, ["pusher", "car_point_mass"], [0, 1], None)
     assert {(spec.row, spec.algo) for spec in specs} == {
-        *(("pusher", algo) for algo in TABLE_3),
-        *(("car_point_mass", algo) for algo in ROWS["car_point_mass"].algorithms),
+        *(("pusher", algo) for algo in (*TABLE_3, "her_dqn_tuned")),  # the paper's columns and the extra one
+        *(("car_point_mass", algo) for algo in ROWS["car_point_mass"].all_algorithms),
     }
-    assert {spec.steps for spec in specs} == {50_000} and len(specs) == 2 * (6 + 4)
+    assert {spec.steps for spec in specs} == {50_000} and len(specs) == 2 * (7 + 5)
     assert [spec.algo for spec in grid(["gcslnf"], ["four_room"], [0], 999)] == ["gcslnf"]
     finished = specs[0].result_file(tmp_path)
     finished.parent.mkdir(parents=True)
@@ -97,8 +97,40 @@ def test_the_table_shows_mean_std_and_seeds_bolds_the_best_and_marks_missing_cel
     fabricate(tmp_path, "point_mass", "gcsl", [0.4, 0.5])
     ours, paper = row_lines(ROWS["point_mass"], load_results(tmp_path))
     cells = ours.split(" | ")
-    assert cells[3:] == ["**0.200 ± 0.082** (3)", "0.450 ± 0.050 (2)", "missing", "missing", "missing", "missing |"]
+    assert cells[3:] == ["**0.200 ± 0.082** (3)", "0.450 ± 0.050 (2)", *["missing"] * 4, "missing |"]  # 6 + HER DQN (tuned)
     assert "**0.065 ± 0.014**" in paper and paper.count("**") == 2  # the paper's best of the row: CGCRL
+
+
+def test_the_extra_columns_come_after_the_papers_with_no_figure_of_the_paper(tmp_path):
+    fabricate(tmp_path, "point_mass", "gcslnf", [0.1, 0.2, 0.3])
+    fabricate(tmp_path, "point_mass", "her_dqn_tuned", [0.05, 0.07])
+    ours, paper = row_lines(ROWS["point_mass"], load_results(tmp_path))
+    assert ours.split(" | ")[3:] == ["0.200 ± 0.082 (3)", *["missing"] * 5, "**0.060 ± 0.010** (2) |"]  # ours: best of all
+    assert paper.endswith("| **0.065 ± 0.014** | — |")  # the paper's best among its own columns; none for the extra one
+    bounds_file = tmp_path / "bounds.json"
+    bounds_file.write_text(json.dumps({"bounds": {}}))
+    text = report(tmp_path, tmp_path / "out", bounds_file)
+    header = "| row | metric | | GCSL-NF | GCSL | HER DQN | HER A2C | W-GCSL | CGCRL | HER DQN (tuned) |"
+    assert f"{header}\n|---|---|---|{'---|' * 7}" in text
+    assert "| row | metric | | GCSL-NF | GCSL | HER DDPG | CGCRL | TQC + HER |" in text
+    assert "| car_point_mass (50000 steps, no runs) | position | ours | " + " | ".join(["missing"] * 5) + " |" in text
+
+
+def test_the_aggregate_takes_an_extra_column_only_where_it_has_runs_on_every_task(tmp_path):
+    for row in ("point_mass", "obstacle"):
+        for algo in TABLE_3:
+            fabricate(tmp_path, row, algo, [0.5] * 3)
+    fabricate(tmp_path, "point_mass", "her_dqn_tuned", [0.2] * 3)
+    bound = {"random": {"distance": 1.0}, "scripted": {"distance": 0.0}}
+    bounds = {"sb3_gcslnf/PointMass-v0": bound, "sb3_gcslnf/PointMassObstacle-v0": bound}
+    scores, tasks = normalised_scores(TABLE_3, load_results(tmp_path), bounds)
+    assert tasks == ["point_mass/final distance", "obstacle/final distance"] and list(scores) == list(TABLE_3)
+    fabricate(tmp_path, "obstacle", "her_dqn_tuned", [0.2] * 2)
+    scores, tasks = normalised_scores(TABLE_3, load_results(tmp_path), bounds)
+    assert list(scores) == [*TABLE_3, "her_dqn_tuned"] and len(tasks) == 2
+    np.testing.assert_allclose(scores["her_dqn_tuned"], np.full((2, 2), 0.8))  # on the 2 seeds every column has
+    assert scores["gcslnf"].shape == (2, 2)
+    assert "| HER DQN (tuned) | 0.800 |" in aggregate(TABLE_3, load_results(tmp_path), bounds, "Table 3", reps=50)
 
 
 def test_the_aggregate_is_the_interquartile_mean_of_bound_normalised_scores(tmp_path):

@@ -4,19 +4,22 @@ from __future__ import annotations
 
 import gymnasium as gym
 import pytest
+from sb3_contrib import TQC
 from stable_baselines3 import DDPG, DQN
 
 from sb3_gcslnf import ALGORITHMS, ENVIRONMENTS, GCSL, GCSLNF, WGCSL, ContrastiveRL, HerA2C
-from sb3_gcslnf.experiments.tables import ROWS, TABLE_3, TABLE_4
+from sb3_gcslnf.experiments.tables import EXTRA_3, EXTRA_4, ROWS, TABLE_3, TABLE_4
 
 
-def test_every_algorithm_of_the_paper_is_registered_once():
+def test_every_algorithm_of_the_paper_and_the_extra_columns_is_registered_once():
     classes = {name: entry.model_class for name, entry in ALGORITHMS.items()}
     assert classes == {
         "gcslnf": GCSLNF, "gcsl": GCSL, "wgcsl": WGCSL, "her_a2c": HerA2C, "crl": ContrastiveRL,
-        "her_dqn": DQN, "her_ddpg": DDPG,
+        "her_dqn": DQN, "her_ddpg": DDPG, "her_dqn_tuned": DQN, "her_tqc": TQC,
     }  # fmt: skip
     assert all(name == entry.name for name, entry in ALGORITHMS.items())
+    assert ALGORITHMS["her_dqn_tuned"].paper_name == "HER DQN (tuned)" and ALGORITHMS["her_tqc"].paper_name == "TQC + HER"
+    assert {*TABLE_3, *TABLE_4, *EXTRA_3, *EXTRA_4} == set(ALGORITHMS)
 
 
 @pytest.mark.parametrize("name", ALGORITHMS)
@@ -36,7 +39,10 @@ def test_each_row_reports_its_envs_metrics_for_algorithms_that_support_it(row):
     assert row.metrics == env_entry.table_metrics
     assert row.algorithms in (TABLE_3, TABLE_4)
     discrete = row.algorithms == TABLE_3
-    for algorithm in row.algorithms:
+    assert row.extra_algorithms == (EXTRA_3 if discrete else EXTRA_4)
+    assert row.all_algorithms == row.algorithms + row.extra_algorithms
+    assert all(set(row.extra_algorithms).isdisjoint(cells) for cells in row.paper.values())  # no figure in the paper
+    for algorithm in row.all_algorithms:
         supported = ALGORITHMS[algorithm].action_spaces
         assert (gym.spaces.Discrete in supported) if discrete else (gym.spaces.Box in supported), algorithm
     assert row.steps in (30_000, 50_000)

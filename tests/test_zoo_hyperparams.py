@@ -4,24 +4,33 @@ rl-zoo3's own ExperimentManager; the Optuna samplers, converters and objective."
 from __future__ import annotations
 
 import argparse
+import functools
+from pathlib import Path
 
 import numpy as np
 import optuna
 import pytest
+import rl_zoo3
 import yaml
 from rl_zoo3.exp_manager import ExperimentManager
+from stable_baselines3 import HerReplayBuffer
 from stable_baselines3.common.env_util import make_vec_env
 
 from sb3_gcslnf import ALGORITHMS, ENVIRONMENTS
-from sb3_gcslnf.her import her_ddpg_kwargs, her_dqn_kwargs
+from sb3_gcslnf.her import her_ddpg_kwargs, her_dqn_kwargs, her_dqn_tuned_kwargs, her_tqc_kwargs
 from sb3_gcslnf.zoo import register_with_zoo
-from sb3_gcslnf.zoo.hyperparams import file_text
+from sb3_gcslnf.zoo.hyperparams import HER_SETTINGS, file_text
 from sb3_gcslnf.zoo.launcher import HYPERPARAMS
 from sb3_gcslnf.zoo.objective import FinalDistanceTrialEvalCallback
 from sb3_gcslnf.zoo.samplers import CONVERTERS, SAMPLERS
 from tests.algorithm_checks import POINT_MASS, small_model
 
 ENTRIES = [(name, env_id) for name in ALGORITHMS for env_id in yaml.safe_load((HYPERPARAMS / f"{name}.yml").read_text())]
+# the HER baselines' helpers: T -> their settings (DDPG's noise for 4 action dimensions)
+HELPERS = {"her_dqn": her_dqn_kwargs, "her_ddpg": functools.partial(her_ddpg_kwargs, 4), "her_dqn_tuned": her_dqn_tuned_kwargs,
+           "her_tqc": her_tqc_kwargs}  # fmt: skip
+# the extra columns' rl-zoo3 entries: rl-zoo3's file, its entry
+RL_ZOO3_SOURCES = {"her_dqn_tuned": ("dqn.yml", "LunarLander-v3"), "her_tqc": ("tqc.yml", "FetchPush-v1")}
 
 
 @pytest.fixture(scope="module", autouse=True)
@@ -37,7 +46,7 @@ def test_each_file_is_what_the_registries_generate(name):
 @pytest.mark.parametrize("name", ALGORITHMS)
 def test_each_file_covers_every_env_of_its_action_type(name):
     settings = yaml.safe_load((HYPERPARAMS / f"{name}.yml").read_text())
-    discrete_only = name in ("wgcsl", "her_a2c", "her_dqn")
+    discrete_only = name in ("wgcsl", "her_a2c", "her_dqn", "her_dqn_tuned")
     expected = [env_id for env_id in ENVIRONMENTS if ("Car" in env_id or "Fetch" in env_id) != discrete_only]
     if name in ("gcslnf", "gcsl", "crl"):
         expected = list(ENVIRONMENTS)
@@ -55,22 +64,48 @@ def test_every_entry_builds_its_model_in_rl_zoo3(name, env_id, tmp_path):
     model, _ = manager.setup_experiment()
     assert type(model) is ALGORITHMS[name].model_class
     settings = yaml.safe_load((HYPERPARAMS / f"{name}.yml").read_text())[env_id]
-    described = ("batch_size", "gamma", "learning_starts", "alpha", "random_episodes", "tau", "relabel_fraction", "ent_coef")
+    described = ("batch_size", "gamma", "learning_starts", "alpha", "random_episodes", "tau", "relabel_fraction", "ent_coef",
+                 "buffer_size", "target_update_interval", "exploration_fraction", "exploration_final_eps")  # fmt: skip
     for key in (key for key in described if key in settings):
         assert getattr(model, key) == settings[key], key
-    assert model.policy_kwargs["net_arch"] == [400, 300]
+    assert model.lr_schedule(1.0) == settings["learning_rate"]  # rl-zoo3 makes it a ConstantSchedule
+    helper = HELPERS.get(name)
+    policy_kwargs = helper(ENVIRONMENTS[env_id].max_episode_steps)["policy_kwargs"] if helper else {"net_arch": [400, 300]}
+    assert {key: model.policy_kwargs[key] for key in policy_kwargs} == policy_kwargs
+    if helper:
+        assert isinstance(model.replay_buffer, HerReplayBuffer) and model.replay_buffer.n_sampled_goal == 4
     model.env.close()
 
 
-@pytest.mark.parametrize("name", ["her_dqn", "her_ddpg"])
+def test_every_her_baseline_has_its_helpers_settings_and_the_papers_reward():
+    assert set(HER_SETTINGS) == set(HELPERS) == {name for name, entry in ALGORITHMS.items() if entry.env_kwargs}
+    assert all(ALGORITHMS[name].env_kwargs == {"reward_type": "l2"} for name in HELPERS)
+
+
+@pytest.mark.parametrize("name", HELPERS)
 def test_the_her_entries_hold_the_helpers_settings(name):
     for env_id, entry in yaml.safe_load((HYPERPARAMS / f"{name}.yml").read_text()).items():
-        horizon = ENVIRONMENTS[env_id].max_episode_steps
-        expected = her_dqn_kwargs(horizon) if name == "her_dqn" else her_ddpg_kwargs(4, horizon)
-        expected.pop("action_noise", None)
-        for key in ("learning_rate", "batch_size", "gamma", "learning_starts", "train_freq", "gradient_steps"):
-            assert entry[key] == expected[key], (env_id, key)
+        expected = HELPERS[name](ENVIRONMENTS[env_id].max_episode_steps)
+        plain = {key: value for key, value in expected.items() if isinstance(value, (int, float, str))}
+        assert {key: entry[key] for key in plain} == plain, env_id
+        assert entry["replay_buffer_kwargs"] == "dict(n_sampled_goal=4, goal_selection_strategy='future')"
         assert entry["env_kwargs"] == {"reward_type": "l2"}
+
+
+@pytest.mark.parametrize("name", RL_ZOO3_SOURCES)
+def test_the_extra_columns_take_every_setting_of_their_rl_zoo3_entry(name):
+    file, zoo_env = RL_ZOO3_SOURCES[name]
+    zoo = yaml.safe_load((Path(rl_zoo3.__file__).parent / "hyperparams" / file).read_text())[zoo_env]
+    ours = HELPERS[name](50)
+    strings = {"policy_kwargs", "replay_buffer_kwargs"}  # rl-zoo3 writes them as Python text
+    for key in zoo.keys() - {"n_timesteps", "policy", "learning_starts", "replay_buffer_class", *strings}:
+        assert ours[key] == zoo[key], key
+    for key in strings & zoo.keys():
+        assert ours[key] == eval(zoo[key], {"__builtins__": {}, "dict": dict}), key
+    assert ours["replay_buffer_class"] is HerReplayBuffer and ours["replay_buffer_kwargs"] == {
+        "n_sampled_goal": 4, "goal_selection_strategy": "future"}  # fmt: skip
+    assert set(ours) - set(zoo) <= {"learning_starts", "replay_buffer_class", "replay_buffer_kwargs"}
+    assert ours["learning_starts"] >= max(zoo.get("learning_starts", 0), 2 * 50)  # HER samples finished episodes only
 
 
 @pytest.mark.parametrize("name", ALGORITHMS)

@@ -22,7 +22,7 @@ def grid(
     return [
         RunSpec(algo, row, seed, steps or ROWS[row].steps, **spec)
         for row in rows
-        for algo in ROWS[row].algorithms
+        for algo in ROWS[row].all_algorithms
         if chosen is None or algo in chosen
         for seed in seeds
     ]

@@ -1,6 +1,6 @@
-"""The report of the grid: Tables 3 and 4 beside the paper's, an aggregate over rows (rliable's interquartile
-mean with 95% stratified bootstrap intervals, each row normalised by its random and scripted bounds), and
-one learning-curve figure per row."""
+"""The report of the grid: Tables 3 and 4 beside the paper's (the paper's columns, then the extra ones, which
+the paper has no figure for), an aggregate over rows (rliable's interquartile mean with 95% stratified bootstrap
+intervals, each row normalised by its random and scripted bounds), and one learning-curve figure per row."""
 
 from __future__ import annotations
 
@@ -12,11 +12,12 @@ from typing import Any
 import numpy as np
 
 from sb3_gcslnf.algorithms import ALGORITHMS
-from sb3_gcslnf.experiments.tables import ROWS, TABLE_3, TABLE_4, TableRow
+from sb3_gcslnf.experiments.tables import EXTRAS, ROWS, TABLE_3, TABLE_4, TableRow
 
 Results = dict[tuple[str, str], list[dict[str, Any]]]  # (row, algo) -> the result of each seed
 METRIC_NAMES = {"distance": "final distance", "orientation_distance": "orientation", "position_distance": "position",
                 "puck_distance": "puck", "ee_distance": "end-effector", "velocity_distance": "velocity"}  # fmt: skip
+NOT_IN_PAPER = "—"  # the paper's cell of an extra column
 
 
 def load_results(results: Path) -> Results:
@@ -59,44 +60,60 @@ def _budget(row: TableRow, results: Results) -> str:
 
 
 def row_lines(row: TableRow, results: Results) -> list[str]:
-    """Two lines per metric of ``row``: ours (mean ± std over seeds, the number of seeds) and the paper's;
-    the lowest mean of each line in bold, a cell without runs marked missing."""
+    """Two lines per metric of ``row``, one cell per column (the paper's, then the extra ones): ours (mean ± std
+    over seeds, the number of seeds) and the paper's, whose extra cells are "—" (not in the paper); the lowest
+    mean of each line in bold (ours: over every column), a cell without runs marked missing."""
     lines = []
     for metric in row.metrics:
-        ours = {algo: finals(results, row.name, algo, metric) for algo in row.algorithms}
+        ours = {algo: finals(results, row.name, algo, metric) for algo in row.all_algorithms}
         present = {algo: values.mean() for algo, values in ours.items() if len(values)}
         best_ours = min(present.values()) if present else None
         best_paper = min(figure.mean for figure in row.paper[metric].values())
         cells = [_cell(v.mean(), v.std(), v.mean() == best_ours, len(v)) if len(v) else "missing" for v in ours.values()]
         paper = [_cell(f.mean, f.std, f.mean == best_paper) for f in row.paper[metric].values()]
+        paper += [NOT_IN_PAPER] * len(row.extra_algorithms)
         label = f"{row.name} ({_budget(row, results)})"
         lines.append(f"| {label} | {METRIC_NAMES[metric]} | ours | " + " | ".join(cells) + " |")
         lines.append("| | | paper | " + " | ".join(paper) + " |")
     return lines
 
 
+def rows_of(columns: tuple[str, ...]) -> list[TableRow]:
+    """The rows whose paper columns are ``columns`` (``TABLE_3`` or ``TABLE_4``)."""
+    return [row for row in ROWS.values() if row.algorithms == columns]
+
+
 def table(columns: tuple[str, ...], results: Results, title: str) -> str:
-    names = [ALGORITHMS[algo].paper_name for algo in columns]
+    """The table of the rows whose paper columns are ``columns``, with the extra columns (``EXTRAS``) after them."""
+    names = [ALGORITHMS[algo].paper_name for algo in (*columns, *EXTRAS[columns])]
     lines = [f"### {title}", "", "| row | metric | | " + " | ".join(names) + " |", "|---|---|---|" + "---|" * len(names)]
-    for row in ROWS.values():
-        if row.algorithms == columns:
-            lines += row_lines(row, results)
+    for row in rows_of(columns):
+        lines += row_lines(row, results)
     return "\n".join(lines)
+
+
+def _has_runs(results: Results, algo: str, tasks: list[tuple[TableRow, str]]) -> bool:
+    """Whether ``algo`` has runs on every (row, metric) task."""
+    return all(len(finals(results, row.name, algo, metric)) for row, metric in tasks)
 
 
 def normalised_scores(
     columns: tuple[str, ...], results: Results, bounds: dict[str, dict[str, dict[str, float]]]
 ) -> tuple[dict[str, np.ndarray], list[str]]:
-    """algo -> (seeds, tasks) scores (random - x) / (random - scripted), 1 = the scripted policy, 0 = random,
-    over the (row, metric) tasks where every algorithm of the table has runs, on the seeds all of them share."""
-    rows = [row for row in ROWS.values() if row.algorithms == columns]
-    tasks = [(row, metric) for row in rows for metric in row.metrics
-             if all(len(finals(results, row.name, algo, metric)) for algo in columns)]  # fmt: skip
+    """algo -> (seeds, tasks) scores (random - x) / (random - scripted), 1 = the scripted policy, 0 = random.
+
+    The tasks are the (row, metric) pairs of the rows whose paper columns are ``columns`` where every one of
+    the paper's algorithms has runs; the algorithms are the paper's and those extra columns (``EXTRAS``) that
+    have runs on every one of these tasks (an extra column with runs on only some is left out), so that every
+    score covers the same tasks, on the first seeds that all of them have."""
+    tasks = [(row, metric) for row in rows_of(columns) for metric in row.metrics
+             if all(_has_runs(results, algo, [(row, metric)]) for algo in columns)]  # fmt: skip
     if not tasks:
         return {}, []
-    seeds = min(len(finals(results, row.name, algo, metric)) for row, metric in tasks for algo in columns)
+    scored = [algo for algo in (*columns, *EXTRAS[columns]) if _has_runs(results, algo, tasks)]
+    seeds = min(len(finals(results, row.name, algo, metric)) for row, metric in tasks for algo in scored)
     scores = {}
-    for algo in columns:
+    for algo in scored:
         columns_of_tasks = []
         for row, metric in tasks:
             floor, ceiling = (bounds[row.env_id][kind][metric] for kind in ("random", "scripted"))
@@ -106,19 +123,20 @@ def normalised_scores(
 
 
 def aggregate(columns: tuple[str, ...], results: Results, bounds: dict, title: str, reps: int = 2000) -> str:
-    """The interquartile mean of the normalised scores with 95% stratified bootstrap intervals (rliable)."""
+    """The interquartile mean of the normalised scores with 95% stratified bootstrap intervals (rliable), one line
+    per algorithm that ``normalised_scores`` scores."""
     from rliable import library as rly
     from rliable import metrics
 
     scores, tasks = normalised_scores(columns, results, bounds)
     if not tasks:
-        return f"### {title}\n\nNo aggregate yet: no row has runs of every algorithm of the table."
+        return f"### {title}\n\nNo aggregate yet: no row has runs of every algorithm of the paper's columns."
     means, intervals = rly.get_interval_estimates(scores, lambda x: np.array([metrics.aggregate_iqm(x)]), reps=reps)
     seeds = len(next(iter(scores.values())))
     lines = [f"### {title}", "", f"IQM of the normalised score over {len(tasks)} tasks ({', '.join(tasks)}), {seeds} "
              "seeds each; 1 = the scripted policy, 0 = random (`benchmarks/results/envs_bounds.json`).", "",
              "| algorithm | IQM | 95% CI |", "|---|---|---|"]  # fmt: skip
-    for algo in columns:
+    for algo in scores:
         low, high = intervals[algo][:, 0]
         lines.append(f"| {ALGORITHMS[algo].paper_name} | {means[algo][0]:.3f} | [{low:.3f}, {high:.3f}] |")
     return "\n".join(lines)
@@ -131,7 +149,7 @@ def curve_figure(row: TableRow, results: Results, path: Path) -> bool:
     matplotlib.use("Agg")
     from matplotlib import pyplot as plt
 
-    runs = {algo: results.get((row.name, algo), []) for algo in row.algorithms}
+    runs = {algo: results.get((row.name, algo), []) for algo in row.all_algorithms}
     if not any(runs.values()):
         return False
     figure, axes = plt.subplots(1, len(row.metrics), figsize=(5 * len(row.metrics), 3.6), squeeze=False)
@@ -171,6 +189,7 @@ def report(results: Path, out: Path, bounds_file: Path) -> str:
     bounds = json.loads(bounds_file.read_text())["bounds"]
     figures = [row.name for row in ROWS.values() if curve_figure(row, loaded, out / "figures" / f"{row.name}.png")]
     n_runs = sum(len(runs) for runs in loaded.values())
+    extras = [ALGORITHMS[algo].paper_name for algo in (*EXTRAS[TABLE_3], *EXTRAS[TABLE_4])]
     sections = [
         "# The paper's Tables 3 and 4, reproduced",
         "",
@@ -178,7 +197,8 @@ def report(results: Path, out: Path, bounds_file: Path) -> str:
         "Final distance to the goal after each row's budget (the same for every algorithm of a row), "
         f"{_setting(loaded, 'final_episodes')} greedy episodes with fixed seeds, mean ± std over seeds (their number in "
         "brackets); the paper's figures are its appendix C (5 seeds, its budget unstated). Lowest mean of each line in "
-        f"bold. Versions: {_versions(loaded)}.",
+        f"bold. The columns after the paper's ({', '.join(extras)}) are extra baselines with rl-zoo3's settings, not in "
+        f"the paper ({NOT_IN_PAPER}). Versions: {_versions(loaded)}.",
         "",
         table(TABLE_3, loaded, "Table 3: discrete actions"),
         "",

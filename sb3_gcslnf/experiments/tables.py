@@ -3,7 +3,8 @@
 The figures are quoted from the paper (final distance to the goal, mean over 5 seeds, lower is better),
 for reading our results against; each row's metrics are the env's ``info`` keys that the env registry
 lists as its ``table_metrics``. ``steps`` is our budget (the paper states none), the same for every
-algorithm of a row.
+algorithm of a row. Beside the paper's columns each row has extra ones (``EXTRA_3``, ``EXTRA_4``): the
+baselines a user of the SB3 ecosystem would pick, with rl-zoo3's settings, for which the paper has no figure.
 """
 
 from __future__ import annotations
@@ -13,6 +14,9 @@ from typing import Any, NamedTuple
 
 TABLE_3 = ("gcslnf", "gcsl", "her_dqn", "her_a2c", "wgcsl", "crl")  # discrete envs, the paper's column order
 TABLE_4 = ("gcslnf", "gcsl", "her_ddpg", "crl")  # continuous envs
+EXTRA_3 = ("her_dqn_tuned",)  # extra columns after the paper's, not in the paper
+EXTRA_4 = ("her_tqc",)
+EXTRAS = {TABLE_3: EXTRA_3, TABLE_4: EXTRA_4}  # the paper's columns -> the extra ones after them
 
 
 class PaperFigure(NamedTuple):
@@ -32,6 +36,7 @@ class TableRow:
     :param paper: metric (``info`` key) -> algorithm name -> the paper's figure.
     :param initial_bias: whether each model first gets the initial-bias protocol (section 5.1.2).
     :param algorithm_kwargs: algorithm name -> constructor arguments this row changes (the paper's exceptions).
+    :param extra_algorithms: the columns after the paper's (registry names), which the paper has no figure for.
     """
 
     name: str
@@ -40,11 +45,17 @@ class TableRow:
     paper: dict[str, dict[str, PaperFigure]]
     initial_bias: bool = False
     algorithm_kwargs: dict[str, dict[str, Any]] = field(default_factory=dict)
+    extra_algorithms: tuple[str, ...] = ()
 
     @property
     def algorithms(self) -> tuple[str, ...]:
-        """The row's algorithms (registry names), in the paper's column order."""
+        """The paper's algorithms of the row (registry names), in the paper's column order."""
         return tuple(next(iter(self.paper.values())))
+
+    @property
+    def all_algorithms(self) -> tuple[str, ...]:
+        """The paper's algorithms, then the extra ones."""
+        return self.algorithms + self.extra_algorithms
 
     @property
     def metrics(self) -> tuple[str, ...]:
@@ -52,14 +63,15 @@ class TableRow:
 
 
 def _row(name: str, env_id: str, steps: int, columns: tuple[str, ...], figures: dict[str, str], **kwargs) -> TableRow:
-    """A row from the paper's cells written as "mean std mean std ...", one string per metric."""
+    """A row from the paper's cells written as "mean std mean std ...", one string per metric, with the extra
+    columns of its table (``EXTRAS[columns]``)."""
     paper = {}
     for metric, cells in figures.items():
         numbers = [float(x) for x in cells.split()]
         if len(numbers) != 2 * len(columns):
             raise ValueError(f"row {name}, {metric}: {len(numbers)} numbers for {len(columns)} columns")
         paper[metric] = {a: PaperFigure(*numbers[2 * i : 2 * i + 2]) for i, a in enumerate(columns)}
-    return TableRow(name, env_id, steps, paper, **kwargs)
+    return TableRow(name, env_id, steps, paper, extra_algorithms=EXTRAS[columns], **kwargs)
 
 
 # The paper's appendix C, cell by cell: mean std for each column.

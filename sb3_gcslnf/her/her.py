@@ -1,17 +1,23 @@
-"""The paper's HER baselines (appendix A) are SB3's own DQN / DDPG with ``HerReplayBuffer``.
+"""The HER baselines: SB3's own DQN / DDPG with ``HerReplayBuffer`` and the paper's settings (appendix A),
+and two extra columns beside the paper's, with the settings a user of the SB3 ecosystem would pick: SB3's
+DQN + HER with rl-zoo3's tuned DQN settings, and sb3-contrib's TQC + HER with rl-zoo3's Fetch settings.
 
-These helpers only fix the paper's settings; pass the env with the paper's reward
-(``reward_type="l2"``, r = -||s - g||) and override anything by keyword.
+These helpers only fix the settings; pass the env with the paper's reward (``reward_type="l2"``,
+r = -||s - g||) and override anything by keyword.
 """
 
 from __future__ import annotations
 
-from typing import Any
+import functools
+from collections.abc import Callable
+from typing import Any, TypeVar
 
 import gymnasium as gym
 import numpy as np
 import torch as th
+from sb3_contrib import TQC
 from stable_baselines3 import DDPG, DQN, HerReplayBuffer
+from stable_baselines3.common.base_class import BaseAlgorithm
 from stable_baselines3.common.noise import NormalActionNoise
 from stable_baselines3.common.type_aliases import GymEnv
 from stable_baselines3.common.vec_env import VecEnv
@@ -19,10 +25,14 @@ from stable_baselines3.common.vec_env import VecEnv
 from sb3_gcslnf.common.torch_layers import DEFAULT_NET_ARCH
 
 HER_KWARGS = dict(n_sampled_goal=4, goal_selection_strategy="future")
+Model = TypeVar("Model", bound=BaseAlgorithm)
 
 
 def her_dqn_kwargs(episode_length: int = 50) -> dict[str, Any]:
-    """HER DQN of the paper: epsilon 0.001, gamma 0.99, target net copied after every trajectory."""
+    """HER DQN of the paper: epsilon 0.001, gamma 0.99, target net copied after every trajectory.
+
+    :param episode_length: T, the target net copy interval; learning starts after 2 episodes.
+    """
     return dict(
         learning_rate=1e-3,
         batch_size=256,
@@ -40,7 +50,12 @@ def her_dqn_kwargs(episode_length: int = 50) -> dict[str, Any]:
 
 
 def her_ddpg_kwargs(action_dim: int, episode_length: int = 50, noise_std: float = 0.1) -> dict[str, Any]:
-    """HER DDPG: Gaussian exploration noise (DDPG's source of exploration), gamma 0.99."""
+    """HER DDPG of the paper: Gaussian exploration noise (DDPG's source of exploration), gamma 0.99.
+
+    :param action_dim: the size of the Box action space (of the noise).
+    :param episode_length: T; learning starts after 2 episodes.
+    :param noise_std: the noise's standard deviation, in SB3's scaled actions [-1, 1].
+    """
     return dict(
         learning_rate=1e-3,
         batch_size=256,
@@ -55,6 +70,64 @@ def her_ddpg_kwargs(action_dim: int, episode_length: int = 50, noise_std: float 
     )
 
 
+def her_dqn_tuned_kwargs(episode_length: int = 50) -> dict[str, Any]:
+    """SB3's DQN + HER with rl-zoo3's tuned DQN settings: an extra column, not the paper's.
+
+    rl-zoo3 has no HER DQN entry for goal envs; every number is its tuned ``LunarLander-v3`` entry of
+    ``rl_zoo3/hyperparams/dqn.yml`` (the same numbers as its tuned ``Acrobot-v1``): LunarLander is its
+    closest small-control task, reaching a target (the pad) under a dense distance-shaped reward, as our
+    -||s - g|| is. learning_rate 6.3e-4, batch_size 128, buffer_size 50000, gamma 0.99,
+    target_update_interval 250, train_freq 4, gradient_steps -1 (as many as env steps), exploration
+    1.0 -> 0.1 over the first 12% of training (``exploration_fraction=0.12, exploration_final_eps=0.1``,
+    SB3's initial 1.0) and ``net_arch=[256, 256]`` (SB3's ReLU). Only ``learning_starts`` differs: rl-zoo3's
+    0 becomes 2 episodes, since HER samples finished episodes only. HER relabels as the paper's HER DQN
+    (``n_sampled_goal=4``, ``"future"``).
+
+    :param episode_length: T; learning starts after 2 episodes.
+    """
+    return dict(
+        learning_rate=6.3e-4,
+        batch_size=128,
+        buffer_size=50_000,
+        learning_starts=2 * episode_length,
+        gamma=0.99,
+        target_update_interval=250,
+        train_freq=4,
+        gradient_steps=-1,
+        exploration_fraction=0.12,
+        exploration_final_eps=0.1,
+        replay_buffer_class=HerReplayBuffer,
+        replay_buffer_kwargs=dict(HER_KWARGS),
+        policy_kwargs=dict(net_arch=[256, 256]),
+    )
+
+
+def her_tqc_kwargs(episode_length: int = 50) -> dict[str, Any]:
+    """sb3-contrib's TQC + HER with rl-zoo3's Fetch settings: an extra column, not the paper's.
+
+    Every number is the ``FetchPush-v1`` entry (``&her-defaults``) of ``rl_zoo3/hyperparams/tqc.yml``, the
+    one rl-zoo3 shares between its Fetch and Panda tasks: buffer_size 1e6, batch_size 2048, gamma 0.95,
+    learning_rate 1e-3, tau 0.05, ``net_arch=[512, 512, 512]``, ``n_critics=2``, HER ``"future"`` with
+    ``n_sampled_goal=4``; the rest is TQC's default (``ent_coef="auto"``, 25 quantiles, 2 dropped per net,
+    one gradient step per env step). It serves every continuous row: rl-zoo3's ``FetchReach-v1`` entry
+    normalises observations (``normalize: True``), which the grid does not do. The entry leaves
+    ``learning_starts`` at TQC's 100; here it is at least 2 episodes, since HER samples finished episodes only.
+
+    :param episode_length: T; learning starts after max(100, 2 T) steps.
+    """
+    return dict(
+        learning_rate=1e-3,
+        buffer_size=1_000_000,
+        batch_size=2048,
+        gamma=0.95,
+        tau=0.05,
+        learning_starts=max(100, 2 * episode_length),
+        replay_buffer_class=HerReplayBuffer,
+        replay_buffer_kwargs=dict(HER_KWARGS),
+        policy_kwargs=dict(net_arch=[512, 512, 512], n_critics=2),
+    )
+
+
 def _episode_length(env: gym.Env | VecEnv, episode_length: int | None) -> int:
     """``episode_length`` if given, else the env's ``spec.max_episode_steps``."""
     if episode_length is not None:
@@ -65,6 +138,25 @@ def _episode_length(env: gym.Env | VecEnv, episode_length: int | None) -> int:
     return int(spec.max_episode_steps)
 
 
+def _her_model(
+    model_class: type[Model],
+    settings: Callable[[int], dict[str, Any]],
+    env: GymEnv | str,
+    episode_length: int | None,
+    overrides: dict[str, Any],
+) -> Model:
+    """``model_class("MultiInputPolicy", env)`` with ``settings(T)``, any of them replaced by ``overrides``.
+
+    :param model_class: SB3's (or sb3-contrib's) off-policy class.
+    :param settings: T -> the class's keyword arguments.
+    :param env: the goal env, or its id.
+    :param episode_length: T; None reads the env's spec.
+    :param overrides: keyword arguments replacing those of ``settings``.
+    """
+    env = gym.make(env) if isinstance(env, str) else env
+    return model_class("MultiInputPolicy", env, **{**settings(_episode_length(env, episode_length)), **overrides})
+
+
 def make_her_dqn(env: GymEnv | str, episode_length: int | None = None, **overrides: Any) -> DQN:
     """SB3's DQN + ``HerReplayBuffer`` with the paper's settings; T from the env's spec unless given.
 
@@ -72,8 +164,7 @@ def make_her_dqn(env: GymEnv | str, episode_length: int | None = None, **overrid
     :param episode_length: T (target net copy interval, learning starts); None reads the env's spec.
     :param overrides: any DQN keyword argument, replacing the paper's.
     """
-    env = gym.make(env) if isinstance(env, str) else env
-    return DQN("MultiInputPolicy", env, **{**her_dqn_kwargs(_episode_length(env, episode_length)), **overrides})
+    return _her_model(DQN, her_dqn_kwargs, env, episode_length, overrides)
 
 
 def make_her_ddpg(env: GymEnv | str, episode_length: int | None = None, **overrides: Any) -> DDPG:
@@ -84,6 +175,25 @@ def make_her_ddpg(env: GymEnv | str, episode_length: int | None = None, **overri
     :param overrides: any DDPG keyword argument, replacing the paper's.
     """
     env = gym.make(env) if isinstance(env, str) else env
-    action_dim = int(np.prod(env.action_space.shape))
-    kwargs = her_ddpg_kwargs(action_dim, _episode_length(env, episode_length))
-    return DDPG("MultiInputPolicy", env, **{**kwargs, **overrides})
+    settings = functools.partial(her_ddpg_kwargs, gym.spaces.flatdim(env.action_space))
+    return _her_model(DDPG, settings, env, episode_length, overrides)
+
+
+def make_her_dqn_tuned(env: GymEnv | str, episode_length: int | None = None, **overrides: Any) -> DQN:
+    """SB3's DQN + ``HerReplayBuffer`` with rl-zoo3's tuned DQN settings (``her_dqn_tuned_kwargs``).
+
+    :param env: a goal env with Discrete actions whose reward is -||s - g|| (``reward_type="l2"``), or its id.
+    :param episode_length: T (learning starts); None reads the env's spec.
+    :param overrides: any DQN keyword argument, replacing rl-zoo3's.
+    """
+    return _her_model(DQN, her_dqn_tuned_kwargs, env, episode_length, overrides)
+
+
+def make_her_tqc(env: GymEnv | str, episode_length: int | None = None, **overrides: Any) -> TQC:
+    """sb3-contrib's TQC + ``HerReplayBuffer`` with rl-zoo3's Fetch settings (``her_tqc_kwargs``).
+
+    :param env: a goal env with Box actions whose reward is -||s - g|| (``reward_type="l2"``), or its id.
+    :param episode_length: T (learning starts); None reads the env's spec.
+    :param overrides: any TQC keyword argument, replacing rl-zoo3's.
+    """
+    return _her_model(TQC, her_tqc_kwargs, env, episode_length, overrides)

@@ -1,9 +1,10 @@
 """The rl-zoo3 files ``hyperparams/<algo>.yml``, generated from the registries with the paper's settings.
 
 One entry per registered env id that the algorithm supports: appendix A and B's settings (and DESIGN.md's
-defaults where the paper is silent), the row's step budget as ``n_timesteps``, and ``monitor_kwargs`` so
-that rl-zoo3's ``monitor.csv`` and success rate see ``is_success`` and ``distance``. Strings that rl-zoo3
-evaluates name only what its ``exp_manager`` module can see (``nn``, ``HerReplayBuffer``).
+defaults where the paper is silent; rl-zoo3's own for the extra columns ``her_dqn_tuned`` and ``her_tqc``),
+the row's step budget as ``n_timesteps``, and ``monitor_kwargs`` so that rl-zoo3's ``monitor.csv`` and
+success rate see ``is_success`` and ``distance``. Strings that rl-zoo3 evaluates name only what its
+``exp_manager`` module can see (``nn``, ``HerReplayBuffer``).
 
     python -m sb3_gcslnf.zoo.hyperparams [--out hyperparams]   # rewrites the files
 """
@@ -12,16 +13,19 @@ from __future__ import annotations
 
 import argparse
 import copy
+import functools
+from collections.abc import Callable
 from pathlib import Path
 from typing import Any
 
 import gymnasium as gym
 import yaml
+from torch import nn
 
 from sb3_gcslnf.algorithms import ALGORITHMS
 from sb3_gcslnf.envs import ENVIRONMENTS
 from sb3_gcslnf.experiments.tables import ROWS
-from sb3_gcslnf.her.her import HER_KWARGS, her_ddpg_kwargs, her_dqn_kwargs
+from sb3_gcslnf.her import her_ddpg_kwargs, her_dqn_kwargs, her_dqn_tuned_kwargs, her_tqc_kwargs
 
 PAPER_NETWORKS = "dict(net_arch=[400, 300], activation_fn=nn.SiLU)"  # appendix B
 MONITOR = "dict(info_keywords=('is_success', 'distance'))"
@@ -38,6 +42,18 @@ SETTINGS: dict[str, dict[str, Any]] = {
                 "ent_coef": 0.0, "importance_clip": None, "normalize_advantage": False},
     "crl": {"learning_starts": 0, "policy_kwargs": "dict(net_arch=[400, 300], activation_fn=nn.SiLU, representation_dim=64)"},
 }  # fmt: skip
+# The HER baselines: T -> the helper's keyword arguments (DDPG's noise object is built for 4 action dimensions;
+# rl-zoo3 rebuilds it for the env's from noise_type and noise_std).
+HER_SETTINGS: dict[str, Callable[[int], dict[str, Any]]] = {
+    "her_dqn": her_dqn_kwargs,
+    "her_ddpg": functools.partial(her_ddpg_kwargs, 4),
+    "her_dqn_tuned": her_dqn_tuned_kwargs,
+    "her_tqc": her_tqc_kwargs,
+}
+# Where each file's settings come from, for its header (default: the paper's).
+ORIGINS = {"her_dqn_tuned": "rl-zoo3's tuned DQN settings (its LunarLander-v3), an extra column beside the paper's",
+           "her_tqc": "rl-zoo3's TQC settings for Fetch (its FetchPush-v1), an extra column beside the paper's"}  # fmt: skip
+PAPERS = "the paper's (appendix A, B)"
 
 
 def budget(env_id: str) -> int:
@@ -52,25 +68,34 @@ def action_space_of(env_id: str) -> gym.spaces.Space:
     return gym.make(env_id).action_space
 
 
+def python_text(value: Any) -> str:
+    """``value`` as the Python text rl-zoo3 evaluates: dicts as ``dict(key=...)``, torch layers as ``nn.<Name>``."""
+    if isinstance(value, dict):
+        return "dict(" + ", ".join(f"{key}={python_text(item)}" for key, item in value.items()) + ")"
+    if isinstance(value, type) and issubclass(value, nn.Module):
+        return f"nn.{value.__name__}"
+    return repr(value)
+
+
 def her_settings(name: str, env_id: str) -> dict[str, Any]:
-    """SB3's DQN / DDPG + HER with the paper's settings, in rl-zoo3's words."""
-    horizon = ENVIRONMENTS[env_id].max_episode_steps
-    if name == "her_dqn":
-        settings = her_dqn_kwargs(horizon)
-    else:
-        settings = her_ddpg_kwargs(action_dim=4, episode_length=horizon)
-        noise = settings.pop("action_noise")
+    """The HER baseline ``name`` (SB3's DQN / DDPG, sb3-contrib's TQC) with its helper's settings on ``env_id``,
+    in rl-zoo3's words: the action noise as ``noise_type`` and ``noise_std``, the replay buffer class by name,
+    its kwargs and the policy's as strings."""
+    settings = HER_SETTINGS[name](ENVIRONMENTS[env_id].max_episode_steps)
+    noise = settings.pop("action_noise", None)
+    if noise is not None:
         settings.update(noise_type="normal", noise_std=float(noise._sigma[0]))
-    replay = ", ".join(f"{key}={value!r}" for key, value in HER_KWARGS.items())
     settings.update(
-        policy_kwargs=PAPER_NETWORKS, replay_buffer_class="HerReplayBuffer", replay_buffer_kwargs=f"dict({replay})"
+        replay_buffer_class=settings["replay_buffer_class"].__name__,
+        replay_buffer_kwargs=python_text(settings["replay_buffer_kwargs"]),
+        policy_kwargs=python_text(settings["policy_kwargs"]),
     )
     return {"policy": "MultiInputPolicy", **settings}
 
 
 def entry(name: str, env_id: str) -> dict[str, Any]:
     """The rl-zoo3 entry of algorithm ``name`` on ``env_id``."""
-    settings = her_settings(name, env_id) if name in ("her_dqn", "her_ddpg") else {**COMMON, **SETTINGS[name]}
+    settings = her_settings(name, env_id) if name in HER_SETTINGS else {**COMMON, **SETTINGS[name]}
     env_kwargs = ALGORITHMS[name].env_kwargs
     return {"n_timesteps": budget(env_id), **({"env_kwargs": dict(env_kwargs)} if env_kwargs else {}), **settings,
             "monitor_kwargs": MONITOR}  # fmt: skip
@@ -85,7 +110,8 @@ def file_text(name: str) -> str:
     """The file's text: a header that says how it is used and made, then one block per env id."""
     settings = hyperparams(name)
     header = (
-        f"# rl-zoo3 settings of {ALGORITHMS[name].paper_name} for every env it supports, the paper's (appendix A, B).\n"
+        f"# rl-zoo3 settings of {ALGORITHMS[name].paper_name} for every env it supports, "
+        f"{ORIGINS.get(name, PAPERS)}.\n"
         f"#   python -m sb3_gcslnf.zoo train --algo {name} --env {next(iter(settings))}\n"
         "# Generated by `python -m sb3_gcslnf.zoo.hyperparams`; tests/test_zoo_hyperparams.py checks it is current.\n\n"
     )

@@ -2,7 +2,7 @@
 
 rl-zoo3 calls ``SAMPLERS[algo](trial, n_actions, n_envs, additional_args)`` for a trial's hyperparameters
 and ``CONVERTERS[algo](trial.params)`` to rebuild them for ``--trial-id``; both go through one conversion
-per algorithm, so the two cannot disagree. The HER baselines use rl-zoo3's own DQN / TD3 spaces.
+per algorithm, so the two cannot disagree. The HER baselines use rl-zoo3's own DQN / TD3 / TQC spaces.
 """
 
 from __future__ import annotations
@@ -11,7 +11,7 @@ from collections.abc import Callable
 from typing import Any
 
 import optuna
-from rl_zoo3.hyperparams_opt import convert_offpolicy_params, sample_dqn_params, sample_td3_params
+from rl_zoo3.hyperparams_opt import convert_offpolicy_params, sample_dqn_params, sample_td3_params, sample_tqc_params
 from torch import nn
 
 NET_ARCHS = {"small": [64, 64], "medium": [256, 256], "paper": [400, 300], "big": [512, 512]}
@@ -140,7 +140,8 @@ def convert_her_params(params: Params) -> Params:
     return converted
 
 
-SAMPLERS = {name: _sampler(*space) for name, space in SPACES.items()}
-SAMPLERS.update(her_dqn=sample_dqn_params, her_ddpg=sample_td3_params)
-CONVERTERS = {name: convert for name, (_, convert) in SPACES.items()}
-CONVERTERS.update(her_dqn=convert_her_params, her_ddpg=convert_her_params)
+# the HER baselines: SB3's classes (and sb3-contrib's TQC) with rl-zoo3's own search space of their class
+HER_SAMPLERS = {"her_dqn": sample_dqn_params, "her_ddpg": sample_td3_params, "her_dqn_tuned": sample_dqn_params,
+                "her_tqc": sample_tqc_params}  # fmt: skip
+SAMPLERS = {**{name: _sampler(*space) for name, space in SPACES.items()}, **HER_SAMPLERS}
+CONVERTERS = {**{name: convert for name, (_, convert) in SPACES.items()}, **dict.fromkeys(HER_SAMPLERS, convert_her_params)}
