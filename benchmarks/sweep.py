@@ -28,6 +28,8 @@ VARIANTS: dict[str, dict[str, dict]] = {
         "default": {},
         "batch512": {"batch_size": 512},  # Q: 256 hindsight + 256 original-goal rows; p_phi: 170 x 3 pairs
         "threshold10": {"distance_kwargs": {"threshold": 10}},
+        "threshold15": {"distance_kwargs": {"threshold": 15}},
+        "threshold25": {"distance_kwargs": {"threshold": 25}},
         "gamma099": {"gamma": 0.99},
     },
     "her_a2c": {  # issue 13: what keeps the softmax from collapsing off-policy
