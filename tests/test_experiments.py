@@ -28,6 +28,7 @@ def test_a_tiny_grid_runs_on_embedded_ray_resumes_and_reports(tmp_path, capsys):
     assert [path.name for path in files] == ["point_mass__gcslnf__seed0.json", "point_mass__her_dqn__seed0.json"]
     result = json.loads(files[0].read_text())
     assert [point["steps"] for point in result["curve"]] == [500, 1000]
+    assert 0 < result["curve"][-1]["train/original_fraction"] < 1  # the training means of figure 7
     assert set(result["final"]) == {"distance", "is_success"} and result["configuration"]["hyperparameters"]["alpha"] == 0.2
     assert result["steps_per_second"] > 0 and result["versions"]["stable-baselines3"]
     assert not (results / ".checkpoints" / "point_mass__gcslnf__seed0").exists()  # a finished run keeps no checkpoint

@@ -87,6 +87,7 @@ class GoalConditionedAlgorithm(OffPolicyAlgorithm):
             sde_support=False,
         )
         self._warned_no_update = False
+        self.last_train_means: dict[str, float] = {}  # the logged means of the latest ``train`` call
         if self.env is not None:
             check_goal_env(self.env, self.supported_action_spaces(), type(self).__name__)
             self._check_buffer_holds_enough_episodes()
@@ -207,6 +208,8 @@ class GoalConditionedAlgorithm(OffPolicyAlgorithm):
         raise NotImplementedError
 
     def _record_means(self, values: dict[str, list[float]]) -> None:
+        """Log the mean of each value of this ``train`` call, and keep them in ``last_train_means``."""
+        self.last_train_means = {key: float(np.mean(series)) for key, series in values.items()}
         self.logger.record("train/n_updates", self._n_updates, exclude="tensorboard")
-        for key, series in values.items():
-            self.logger.record(f"train/{key}", float(np.mean(series)))
+        for key, mean in self.last_train_means.items():
+            self.logger.record(f"train/{key}", mean)

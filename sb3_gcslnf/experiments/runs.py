@@ -164,8 +164,9 @@ class Checkpoint:
 
 
 class EvaluateAndCheckpoint(BaseCallback):
-    """Every ``eval_freq`` env steps: a point of the learning curve (the evaluation and the instruments of
-    ``GoalDiagnostics``), then a checkpoint. The time spent here is kept apart, so that the run's steps/s counts
+    """Every ``eval_freq`` env steps: a point of the learning curve (the evaluation, the instruments of
+    ``GoalDiagnostics`` and the package algorithms' latest training means, e.g. ``train/original_fraction``),
+    then a checkpoint. The time spent here is kept apart, so that the run's steps/s counts
     training only (over all the processes that ran it)."""
 
     def __init__(self, spec: RunSpec, checkpoint: Checkpoint, progress: dict[str, Any]):
@@ -192,6 +193,7 @@ class EvaluateAndCheckpoint(BaseCallback):
         self.record_training_time()
         started = time.perf_counter()
         point = {**evaluate(self.model, self.env_id, self.spec.eval_episodes, CURVE_SEED), **self.diagnostics.extras()}
+        point.update({f"train/{key}": value for key, value in getattr(self.model, "last_train_means", {}).items()})
         self.progress["curve"].append({"steps": self.num_timesteps, **point})
         self.progress["steps"] = self.num_timesteps
         self.checkpoint.save(self.model, self.progress)
