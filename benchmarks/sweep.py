@@ -60,7 +60,9 @@ def settings(algo: str) -> dict[str, dict]:
     return {**VARIANTS[algo], **NAMED_ONLY.get(algo, {})}
 
 
-def specs(algo: str, variants: list[str], rows: list[str], seeds: list[int], steps: int | None) -> list[RunSpec]:
+def specs(
+    algo: str, variants: list[str], rows: list[str], seeds: list[int], steps: int | None, keep_models: bool = False
+) -> list[RunSpec]:
     return [
         RunSpec(
             algo,
@@ -69,6 +71,7 @@ def specs(algo: str, variants: list[str], rows: list[str], seeds: list[int], ste
             steps or ROWS[row].steps,
             variant="" if name == "default" else name,
             overrides=tuple(settings(algo)[name].items()),
+            keep_model=keep_models,
         )
         for row in rows
         for name in variants
@@ -102,10 +105,11 @@ def main() -> None:
     parser.add_argument("--steps", type=int, help="default: each row's budget")
     parser.add_argument("--results", type=Path, default=RESULTS)
     parser.add_argument("--address")
+    parser.add_argument("--keep-models", action="store_true", help="save each trained model beside its result file")
     args = parser.parse_args()
     variants = args.variants or list(VARIANTS[args.algo])
     results = args.results / args.algo
-    todo = pending(specs(args.algo, variants, args.rows, args.seeds, args.steps), results)
+    todo = pending(specs(args.algo, variants, args.rows, args.seeds, args.steps, args.keep_models), results)
     print(f"{len(todo)} runs to go", flush=True)
     for spec, result in run_on_ray(todo, results, args.address) if todo else []:
         print(f"{spec.name}: {result['final']}", flush=True)

@@ -49,6 +49,8 @@ class RunSpec:
     :param final_episodes: greedy episodes of the final evaluation.
     :param variant: the name of a sweep's setting ("": the defaults).
     :param overrides: the variant's constructor arguments, as (name, value) pairs.
+    :param keep_model: also save the trained model beside the result file (``<name>.zip``), for figures that
+        need the networks (the distance heatmaps of section 6).
     """
 
     algo: str
@@ -60,6 +62,7 @@ class RunSpec:
     final_episodes: int = 100
     variant: str = ""
     overrides: tuple[tuple[str, Any], ...] = ()
+    keep_model: bool = False
 
     @property
     def label(self) -> str:
@@ -231,6 +234,8 @@ def run(spec: RunSpec, results: Path) -> dict[str, Any]:
         "resumed_at_steps": progress["resumed_at"],
         "versions": versions(),
     }
+    if spec.keep_model:
+        model.save(result_file.with_suffix(".zip"))
     write_atomically(result_file, json.dumps(result, indent=1))
     checkpoint.remove()
     return result
