@@ -1,0 +1,188 @@
+"""Section 6 of the paper: which feedback matters (figure 7), the learned distance and its rivals (figures 8, 9),
+and the distance learned with the policy against one learned from random or scripted trajectories (figure 10).
+
+    python benchmarks/section6.py figures     # figures 7, 8, 9 from the runs in benchmarks/results/section6
+    python benchmarks/section6.py figure10    # trains p_phi on random and scripted trajectories, draws figure 10
+
+The runs come from the harness: ``python benchmarks/sweep.py --algo gcslnf --rows obstacle --variants default
+positive_only original_only --results benchmarks/results/section6`` (figure 7) and ``... --rows four_room lidar
+--variants default simclr_tt successor --keep-models`` (figures 8, 9). Each picture goes to ``docs/`` and its
+numbers (Spearman's correlation of 1 - p with the shortest path on four-room) to
+``benchmarks/results/section6/figures.json``.
+"""
+
+from __future__ import annotations
+
+import argparse
+import json
+from pathlib import Path
+from types import SimpleNamespace
+
+import gymnasium as gym
+import matplotlib
+import numpy as np
+import torch as th
+from scipy.stats import spearmanr
+
+from sb3_gcslnf import GCSLNF, configure_torch_for_small_networks
+from sb3_gcslnf.common.diagnostics import _probes
+from sb3_gcslnf.common.episode_buffer import EpisodeReplayBuffer
+from sb3_gcslnf.common.heatmaps import plot_proximity_map
+from sb3_gcslnf.common.torch_layers import minimise
+from sb3_gcslnf.distances import LearnedDistance
+from sb3_gcslnf.envs import ENVIRONMENTS
+from sb3_gcslnf.experiments.report import load_results
+
+matplotlib.use("Agg")
+from matplotlib import pyplot as plt
+
+ROOT = Path(__file__).parents[1]
+RESULTS, DOCS = ROOT / "benchmarks" / "results" / "section6", ROOT / "docs"
+FOUR_ROOM, LIDAR = "sb3_gcslnf/FourRoom-v0", "sb3_gcslnf/LidarNav-v0"
+REFERENCES = {FOUR_ROOM: (-0.6, -0.6), LIDAR: (100.0, 90.0)}  # the marked reference state of each heatmap
+
+
+def rank_correlation(distance: object, env_id: str = FOUR_ROOM, pairs: int = 512) -> float:
+    """Spearman's correlation of 1 - p(x, x') with the shortest path over random pairs of states."""
+    probes = _probes(env_id, pairs, seed=10_000)
+    x, x_prime = probes["achieved_goal"], probes["desired_goal"]
+    with th.no_grad():
+        proximity = distance.proximity(th.as_tensor(x), th.as_tensor(x_prime)).numpy()
+    return float(spearmanr(1 - proximity, gym.make(env_id).unwrapped.shortest_path_lengths(x, x_prime)).statistic)
+
+
+def plot_curves(results: Path, row: str, labels: dict[str, str], keys: dict[str, str], path: Path) -> None:
+    """One panel per curve key (``keys``: key -> axis label), one line per run label, mean with a std band."""
+    loaded = load_results(results)
+    figure, axes = plt.subplots(1, len(keys), figsize=(5 * len(keys), 3.6), squeeze=False)
+    for axis, (key, ylabel) in zip(axes[0], keys.items(), strict=True):
+        for label, name in labels.items():
+            runs = loaded.get((row, label), [])
+            length = min((len(run["curve"]) for run in runs), default=0)
+            if not length or key not in runs[0]["curve"][-1]:
+                continue
+            steps = np.array([point["steps"] for point in runs[0]["curve"][:length]])
+            values = np.array([[point.get(key, np.nan) for point in run["curve"][:length]] for run in runs])
+            mean, std = np.nanmean(values, axis=0), np.nanstd(values, axis=0)
+            axis.plot(steps, mean, label=f"{name} ({len(runs)} seeds)")
+            axis.fill_between(steps, mean - std, mean + std, alpha=0.2)
+        axis.set(xlabel="env steps", ylabel=ylabel, title=f"{row}: {ylabel}")
+        axis.grid(alpha=0.3)
+        axis.legend(fontsize=8)
+    figure.tight_layout()
+    figure.savefig(path, dpi=110)
+    plt.close(figure)
+
+
+def heatmap_grid(panels: list[tuple[str, object, str, object]], path: Path, columns: int) -> dict[str, float]:
+    """Heatmaps (title, model with a ``distance``, env id, reference) on one figure; their Spearman numbers on four-room."""
+    rows = -(-len(panels) // columns)
+    figure, axes = plt.subplots(rows, columns, figsize=(4.4 * columns, 4 * rows), squeeze=False)
+    numbers = {}
+    for axis, (title, model, env_id, reference) in zip(axes.ravel(), panels, strict=False):
+        plot_proximity_map(model, gym.make(env_id).unwrapped, reference, ax=axis, resolution=60, **heading(env_id))
+        if env_id == FOUR_ROOM:
+            numbers[title] = rank_correlation(model.distance)
+            title = f"{title}\nSpearman {numbers[title]:.2f}"
+        axis.set_title(title, fontsize=9)
+    for axis in axes.ravel()[len(panels) :]:
+        axis.axis("off")
+    figure.tight_layout()
+    figure.savefig(path, dpi=110)
+    plt.close(figure)
+    return numbers
+
+
+def heading(env_id: str) -> dict[str, int]:
+    return {"heading_index": 0} if env_id == LIDAR else {}
+
+
+def figures() -> dict:
+    """Figures 7, 8 and 9 from the section 6 runs (seed 0 for the heatmaps)."""
+    results = RESULTS / "gcslnf"
+    feedback = {
+        "gcslnf": "both",
+        "gcslnf-positive_only": "relabelled goals only",
+        "gcslnf-original_only": "original goals only",
+    }
+    plot_curves(results, "obstacle", feedback, {"distance": "final distance", "train/original_fraction": "L_o / (L_o + L+)"},
+                DOCS / "figure7_feedback.png")  # fmt: skip
+    distances = {"gcslnf": "learned p_phi", "gcslnf-simclr_tt": "SimCLR-TT", "gcslnf-successor": "successor"}
+    for row in ("four_room", "lidar"):
+        plot_curves(results, row, distances, {"distance": "final distance"}, DOCS / f"figure9_{row}.png")
+    panels = []
+    for row, env_id in (("four_room", FOUR_ROOM), ("lidar", LIDAR)):
+        for label, name in distances.items():
+            path = results / row / f"{row}__{label}__seed0.zip"
+            if path.exists():
+                panels.append((f"{row}: {name}", GCSLNF.load(path), env_id, REFERENCES[env_id]))
+    return {"figure8_spearman": heatmap_grid(panels, DOCS / "figure8_distances.png", columns=3) if panels else {}}
+
+
+def collect(policy: str, transitions: int, seed: int) -> EpisodeReplayBuffer:
+    """A buffer of four-room episodes of a random policy or the scripted one (``through_the_doors``)."""
+    env = gym.make(FOUR_ROOM)
+    env.action_space.seed(seed)
+    buffer = EpisodeReplayBuffer(transitions + 100, env.observation_space, env.action_space, device="cpu")
+    scripted = ENVIRONMENTS[FOUR_ROOM].scripted_policy
+    episode = 0
+    while buffer.pos < transitions:
+        obs, _ = env.reset(seed=seed + episode)
+        done = False
+        while not done:
+            action = env.action_space.sample() if policy == "random" else scripted(env.unwrapped, obs)
+            next_obs, reward, terminated, truncated, _ = env.step(action)
+            done = terminated or truncated
+            buffer.add(*({k: v[None] for k, v in o.items()} for o in (obs, next_obs)), np.array([[action]]),
+                       np.array([reward]), np.array([done]), [{"TimeLimit.truncated": truncated}])  # fmt: skip
+            obs = next_obs
+        episode += 1
+    return buffer
+
+
+def train_distance(buffer: EpisodeReplayBuffer, threshold: int, steps: int, seed: int) -> LearnedDistance:
+    """p_phi trained on the buffer alone, ``steps`` gradient steps of 256 pairs (as in GCSL-NF)."""
+    th.manual_seed(seed)
+    np.random.seed(seed)
+    distance = LearnedDistance(2, lambda _: 1e-3, threshold=threshold)
+    for _ in range(steps):
+        minimise(distance.loss(distance.sample(buffer, 256)), [distance.optimizer])
+    return distance
+
+
+def figure10(steps: int, seed: int) -> dict:
+    """p_phi learned with the policy (GCSL-NF runs kept by the sweeps), on random and on scripted trajectories,
+    n = 5 and n = 25, on four-room."""
+    sweeps = ROOT / "benchmarks" / "results" / "sweeps" / "gcslnf" / "four_room"
+    with_policy = {5: RESULTS / "gcslnf" / "four_room" / "four_room__gcslnf__seed0.zip",
+                   25: sweeps / "four_room__gcslnf-threshold25__seed0.zip"}  # fmt: skip
+    buffers = {policy: collect(policy, steps, seed) for policy in ("random", "scripted")}
+    panels = []
+    for threshold in (5, 25):
+        if with_policy[threshold].exists():
+            panels.append(
+                (f"with the policy, n = {threshold}", GCSLNF.load(with_policy[threshold]), FOUR_ROOM, REFERENCES[FOUR_ROOM])
+            )
+        for policy, buffer in buffers.items():
+            model = SimpleNamespace(distance=train_distance(buffer, threshold, steps, seed), device=th.device("cpu"))
+            panels.append((f"{policy} trajectories, n = {threshold}", model, FOUR_ROOM, REFERENCES[FOUR_ROOM]))
+    return {"figure10_spearman": heatmap_grid(panels, DOCS / "figure10_four_room.png", columns=len(panels) // 2)}
+
+
+def main() -> None:
+    parser = argparse.ArgumentParser(description=__doc__.splitlines()[0])
+    parser.add_argument("what", choices=["figures", "figure10"])
+    parser.add_argument("--steps", type=int, default=30_000, help="figure 10: transitions and gradient steps of p_phi")
+    parser.add_argument("--seed", type=int, default=0)
+    args = parser.parse_args()
+    configure_torch_for_small_networks(1)
+    numbers = figures() if args.what == "figures" else figure10(args.steps, args.seed)
+    path = RESULTS / "figures.json"
+    path.parent.mkdir(parents=True, exist_ok=True)
+    saved = json.loads(path.read_text()) if path.exists() else {}
+    path.write_text(json.dumps({**saved, **numbers}, indent=2))
+    print(json.dumps(numbers, indent=2))
+
+
+if __name__ == "__main__":
+    main()
