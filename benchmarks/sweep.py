@@ -31,6 +31,10 @@ VARIANTS: dict[str, dict[str, dict]] = {
         "threshold15": {"distance_kwargs": {"threshold": 15}},
         "threshold25": {"distance_kwargs": {"threshold": 25}},
         "gamma099": {"gamma": 0.99},
+        # the greedy action shares collapse (an action greedy on 1-2% of probes for a whole run): does the
+        # regularisation of eq. 2, which pushes every action down on every hindsight row, keep it there?
+        "alpha005": {"alpha": 0.05},
+        "alpha0": {"alpha": 0.0},
     },
     "her_a2c": {  # issue 13: what keeps the softmax from collapsing off-policy
         "default": {},
