@@ -15,6 +15,7 @@ import argparse
 from pathlib import Path
 
 import numpy as np
+from speed import TARGETS
 
 from sb3_gcslnf.experiments.grid import pending, run_on_ray
 from sb3_gcslnf.experiments.report import load_results
@@ -35,6 +36,10 @@ VARIANTS: dict[str, dict[str, dict]] = {
         # regularisation of eq. 2, which pushes every action down on every hindsight row, keep it there?
         "alpha005": {"alpha": 0.05},
         "alpha0": {"alpha": 0.0},
+        # issue 12: the compute a step costs (DQN + HER updates once per 4 env steps)
+        "train_freq2": {"train_freq": 2, "gradient_steps": 1},
+        "train_freq4": {"train_freq": 4, "gradient_steps": 1},
+        "batch128": {"batch_size": 128},
     },
     "her_a2c": {  # issue 13: what keeps the softmax from collapsing off-policy
         "default": {},
@@ -100,6 +105,36 @@ def table(algo: str, variants: list[str], rows: list[str], results: Path) -> str
     return "\n".join(lines)
 
 
+def reached(result: dict, metric: str, target: float) -> tuple[int, float] | None:
+    """Env steps and training seconds at the first curve point whose ``metric`` is <= ``target`` (runs older
+    than the curve's clock: the steps at the run's mean steps/s)."""
+    point = next((point for point in result["curve"] if point[metric] <= target), None)
+    if point is None:
+        return None
+    return point["steps"], point.get("learn_seconds", point["steps"] / result["steps_per_second"])
+
+
+def time_to_target_table(algo: str, variants: list[str], rows: list[str], results: Path) -> str:
+    """Mean env steps and training seconds to the row's target of ``speed.py`` (over the seeds that reach it)."""
+    rows = [row for row in rows if ROWS[row].env_id in TARGETS]
+    if not rows:
+        return ""
+    loaded = load_results(results)
+    lines = ["| variant | " + " | ".join(f"{row} (<= {TARGETS[ROWS[row].env_id]})" for row in rows) + " |",
+             "|---|" + "---|" * len(rows)]  # fmt: skip
+    for name in variants:
+        runs = {row: loaded.get((row, algo if name == "default" else f"{algo}-{name}"), []) for row in rows}
+        cells = []
+        for row, row_runs in runs.items():
+            times = [reached(result, ROWS[row].metrics[0], TARGETS[ROWS[row].env_id]) for result in row_runs]
+            times = [time for time in times if time is not None]
+            steps, seconds = np.mean([t[0] for t in times]) if times else 0, np.mean([t[1] for t in times]) if times else 0
+            cells.append(f"{steps:.0f} steps, {seconds:.0f} s ({len(times)}/{len(row_runs)} reached)" if times
+                         else f"not reached (0/{len(row_runs)})")  # fmt: skip
+        lines.append(f"| {name} | " + " | ".join(cells) + " |")
+    return "\n\nTime to target (first curve point at or below it; training seconds exclude evaluation):\n\n" + "\n".join(lines)
+
+
 def main() -> None:
     parser = argparse.ArgumentParser(description=__doc__.splitlines()[0])
     parser.add_argument("--algo", default="gcslnf", choices=list(VARIANTS))
@@ -118,7 +153,8 @@ def main() -> None:
     for spec, result in run_on_ray(todo, results, args.address) if todo else []:
         print(f"{spec.name}: {result['final']}", flush=True)
     text = f"# Sweep of {args.algo} ({Path(__file__).name})\n\nFinal distance (first metric of each row), " \
-           f"mean ± std over seeds (number of runs).\n\n" + table(args.algo, variants, args.rows, results) + "\n"  # fmt: skip
+           f"mean ± std over seeds (number of runs).\n\n" + table(args.algo, variants, args.rows, results) \
+        + time_to_target_table(args.algo, variants, args.rows, results) + "\n"  # fmt: skip
     print(text)
     (args.results / f"{args.algo}__{'_'.join(args.rows)}__{'_'.join(variants)}.md").write_text(text)
 

@@ -29,6 +29,7 @@ def test_a_tiny_grid_runs_on_embedded_ray_resumes_and_reports(tmp_path, capsys):
     result = json.loads(files[0].read_text())
     assert [point["steps"] for point in result["curve"]] == [500, 1000]
     assert 0 < result["curve"][-1]["train/original_fraction"] < 1  # the training means of figure 7
+    assert 0 < result["curve"][0]["learn_seconds"] < result["curve"][1]["learn_seconds"] == result["learn_seconds"]
     assert set(result["final"]) == {"distance", "is_success"} and result["configuration"]["hyperparameters"]["alpha"] == 0.2
     assert result["steps_per_second"] > 0 and result["versions"]["stable-baselines3"]
     assert not (results / ".checkpoints" / "point_mass__gcslnf__seed0").exists()  # a finished run keeps no checkpoint

@@ -197,7 +197,7 @@ class EvaluateAndCheckpoint(BaseCallback):
         started = time.perf_counter()
         point = {**evaluate(self.model, self.env_id, self.spec.eval_episodes, CURVE_SEED), **self.diagnostics.extras()}
         point.update({f"train/{key}": value for key, value in getattr(self.model, "last_train_means", {}).items()})
-        self.progress["curve"].append({"steps": self.num_timesteps, **point})
+        self.progress["curve"].append({"steps": self.num_timesteps, "learn_seconds": self.progress["learn_seconds"], **point})
         self.progress["steps"] = self.num_timesteps
         self.checkpoint.save(self.model, self.progress)
         self.evaluation_seconds += time.perf_counter() - started
