@@ -187,7 +187,7 @@ class GoalConditionedAlgorithm(OffPolicyAlgorithm):
         for _ in range(gradient_steps):
             for key, value in self._gradient_step(batch_size).items():
                 logs[key].append(value)
-        self._n_updates += gradient_steps
+            self._n_updates += 1
         self._record_means(logs)
 
     def _warn_if_buffer_too_small(self) -> None:

@@ -7,6 +7,7 @@ from typing import Any, ClassVar
 import numpy as np
 import torch as th
 from gymnasium import spaces
+from stable_baselines3.common.noise import ActionNoise
 from stable_baselines3.common.type_aliases import GymEnv, Schedule
 from torch import nn
 
@@ -40,6 +41,12 @@ class GCSLNF(GoalConditionedAlgorithm):
     :param train_freq: collect this many steps (or ``(n, "episode")``) between updates.
     :param gradient_steps: gradient steps per update; -1: one per env step collected.
     :param alpha: weight of the regularising negatives in L+ (0.2, appendix B).
+    :param action_noise: Box actions only: noise added to the actor's action when collecting (an SB3
+        ``ActionNoise``); None, the paper's reading, collects with the deterministic actor.
+    :param policy_delay: Box actions only: the actor takes its step (eq. 11) once every ``policy_delay``
+        gradient steps of Q (1, the paper's reading: every step).
+    :param tau: Box actions only: Polyak rate of the target actor whose action is eq. 10's negative
+        (1.0, the paper's reading: the actor itself).
     :param beta_plus: beta_1, weight of L+ in eq. 5 (0 gives the original-goals-only ablation).
     :param beta_original: beta_2, weight of L_o in eq. 5 (0 gives the relabelled-goals-only ablation).
     :param distance_class: the distance giving the L_o targets: a ``GoalDistance`` class or a name of
@@ -76,6 +83,9 @@ class GCSLNF(GoalConditionedAlgorithm):
         train_freq: int | tuple[int, str] = 1,
         gradient_steps: int = -1,
         alpha: float = 0.2,
+        action_noise: ActionNoise | None = None,
+        policy_delay: int = 1,
+        tau: float = 1.0,
         beta_plus: float = 1.0,
         beta_original: float = 1.0,
         distance_class: str | type[GoalDistance] = LearnedDistance,
@@ -109,8 +119,11 @@ class GCSLNF(GoalConditionedAlgorithm):
             verbose=verbose,
             device=device,
             seed=seed,
+            action_noise=action_noise,
+            tau=tau,
         )
         self.alpha = alpha
+        self.policy_delay = policy_delay
         self.beta_plus = beta_plus
         self.beta_original = beta_original
         self.distance_class = distance_class_of(distance_class)
@@ -120,6 +133,7 @@ class GCSLNF(GoalConditionedAlgorithm):
             self._setup_model()
 
     def _setup_model(self) -> None:
+        self._check_box_only_options()
         super()._setup_model()
         goal_dim = spaces.flatdim(self.observation_space["desired_goal"])
         self.distance = self.distance_class(goal_dim, self.lr_schedule, **self.distance_kwargs).to(self.device)
@@ -127,6 +141,17 @@ class GCSLNF(GoalConditionedAlgorithm):
             for network in (*self.policy.children(), *self.distance.children()):
                 if isinstance(network, nn.Sequential):
                     network.compile(mode=self.compile_mode)  # in place: the state dict keeps its keys
+
+    def _check_box_only_options(self) -> None:
+        if not (isinstance(self.policy_delay, int) and self.policy_delay >= 1):
+            raise ValueError(f"policy_delay must be an int >= 1, got {self.policy_delay!r}")
+        if not 0.0 < self.tau <= 1.0:
+            raise ValueError(f"tau must be in (0, 1], got {self.tau!r}")
+        if not isinstance(self.action_space, spaces.Box):
+            used = [name for name, unset in (("action_noise", self.action_noise is None), ("policy_delay",
+                    self.policy_delay == 1), ("tau", self.tau == 1.0)) if not unset]  # fmt: skip
+            if used:
+                raise ValueError(f"{', '.join(used)}: only for Box actions (the actor of eq. 10-11), not {self.action_space}")
 
     def _get_torch_save_params(self) -> tuple[list[str], list[str]]:
         state_dicts, variables = super()._get_torch_save_params()
@@ -150,7 +175,10 @@ class GCSLNF(GoalConditionedAlgorithm):
         original_loss = loss_original(logits.original_taken, targets, original.steps_to_end, self.gamma)
         total = feedback_loss(plus, original_loss, self.beta_plus, self.beta_original) + distance_loss
         minimise(total, [self.policy.q_optimizer, self.distance.optimizer])
-        return {**self._logs(plus, original_loss, distance_loss), **self.policy.actor_step(hindsight, original)}
+        logs = self._logs(plus, original_loss, distance_loss)
+        if self._n_updates % self.policy_delay == 0:  # eq. 11 once every policy_delay steps of Q
+            logs.update(self.policy.actor_step(hindsight, original, self.tau))
+        return logs
 
     @staticmethod
     def _logs(plus: th.Tensor, original: th.Tensor, distance: th.Tensor) -> dict[str, float]:

@@ -2,11 +2,13 @@
 
 from __future__ import annotations
 
-from typing import ClassVar, NamedTuple
+import copy
+from typing import Any, ClassVar, NamedTuple
 
 import torch as th
 from gymnasium import spaces
 from stable_baselines3.common.type_aliases import PyTorchObs, Schedule
+from stable_baselines3.common.utils import polyak_update
 
 from sb3_gcslnf.common.episode_buffer import HindsightSamples, OriginalGoalSamples
 from sb3_gcslnf.common.policies import ActionSpaceSelector, GoalConditionedPolicy
@@ -41,8 +43,9 @@ class GCSLNFPolicy(GoalConditionedPolicy):
         """Q's logits for L+ and L_o, from one forward pass over both kinds of rows."""
         raise NotImplementedError
 
-    def actor_step(self, hindsight: HindsightSamples, original: OriginalGoalSamples) -> dict[str, float]:
-        """After Q's update: one update of the actor, if the policy has one (Box); returns the values to log."""
+    def actor_step(self, hindsight: HindsightSamples, original: OriginalGoalSamples, tau: float = 1.0) -> dict[str, float]:
+        """After Q's update: one update of the actor and a Polyak step of rate ``tau`` of its target, if the policy
+        has an actor (Box); returns the values to log."""
         return {}
 
 
@@ -81,20 +84,39 @@ class DiscreteGCSLNFPolicy(GCSLNFPolicy):
 class ContinuousGCSLNFPolicy(GCSLNFPolicy):
     """Logistic critic Q(a, s, g) (``q_net``) and deterministic actor pi(s, g) in [-1, 1] (tanh), section 5.4.1.
 
+    Eq. 10's negative is the action of ``actor_target``, a Polyak average of the actor (with the algorithm's
+    ``tau = 1``, the default, it is the actor itself, as in the paper).
+
     :param observation_space, action_space, lr_schedule: as in ``GoalConditionedPolicy``.
+    :param random_negatives: uniform random actions per hindsight row added to eq. 10's negatives beside the
+        actor's (0: the actor's action is the only negative, as in the paper).
     :param kwargs: ``net_arch``, ``activation_fn``, ``optimizer_class``, ``optimizer_kwargs``.
     """
 
     optimizer_names: ClassVar[tuple[str, ...]] = ("q_optimizer", "actor_optimizer")
 
-    def __init__(self, observation_space: spaces.Dict, action_space: spaces.Box, lr_schedule: Schedule, **kwargs):
+    def __init__(
+        self,
+        observation_space: spaces.Dict,
+        action_space: spaces.Box,
+        lr_schedule: Schedule,
+        random_negatives: int = 0,
+        **kwargs,
+    ):
         super().__init__(observation_space, action_space, lr_schedule, squash_output=True, **kwargs)
-        action_dim = spaces.flatdim(action_space)
+        if not (isinstance(random_negatives, int) and random_negatives >= 0):
+            raise ValueError(f"random_negatives must be an int >= 0, got {random_negatives!r}")
+        self.random_negatives = random_negatives
+        self.action_dim = spaces.flatdim(action_space)
         inputs = self.observation_dim + self.goal_dim
-        self.actor = self._mlp(inputs, action_dim, squash=True)
-        self.q_net = self._mlp(inputs + action_dim, 1)
+        self.actor = self._mlp(inputs, self.action_dim, squash=True)
+        self.q_net = self._mlp(inputs + self.action_dim, 1)
+        self.actor_target = copy.deepcopy(self.actor).requires_grad_(False)  # a copy: draws no random numbers
         self.q_optimizer = self._make_optimizer(self.q_net, lr_schedule)
         self.actor_optimizer = self._make_optimizer(self.actor, lr_schedule)
+
+    def _get_constructor_parameters(self) -> dict[str, Any]:
+        return {**super()._get_constructor_parameters(), "random_negatives": self.random_negatives}
 
     def q_logits(self, state_goal: th.Tensor, action: th.Tensor) -> th.Tensor:
         """Logit of Q(a, s, g) from concat(s, g) and a, shape (batch,)."""
@@ -104,17 +126,22 @@ class ContinuousGCSLNFPolicy(GCSLNFPolicy):
         observations, goals, actions = _rows(hindsight, original)
         state_goal = self.state_goal(observations, goals)
         n_hindsight, n_original = len(hindsight.observations), len(original.observations)
-        with th.no_grad():
-            policy_actions = self.actor(state_goal[:n_hindsight])  # eq. 10's negative, no gradient to the actor
-        logits = self.q_logits(th.cat([state_goal, state_goal[:n_hindsight]]), th.cat([actions, policy_actions]))
-        hindsight_taken, original_taken, policy = logits.split([n_hindsight, n_original, n_hindsight])
-        return FeedbackLogits(hindsight_taken, policy[:, None], original_taken)
+        negatives = 1 + self.random_negatives
+        with th.no_grad():  # eq. 10's negatives, no gradient to the actor: (n_hindsight, negatives, action_dim)
+            negative_actions = self.actor_target(state_goal[:n_hindsight])[:, None].repeat(1, negatives, 1)
+            if self.random_negatives:
+                negative_actions[:, 1:].uniform_(-1.0, 1.0)
+        negative_rows = state_goal[:n_hindsight].repeat_interleave(negatives, dim=0)
+        logits = self.q_logits(th.cat([state_goal, negative_rows]), th.cat([actions, negative_actions.flatten(0, 1)]))
+        hindsight_taken, original_taken, negative = logits.split([n_hindsight, n_original, n_hindsight * negatives])
+        return FeedbackLogits(hindsight_taken, negative.view(n_hindsight, negatives), original_taken)
 
-    def actor_step(self, hindsight: HindsightSamples, original: OriginalGoalSamples) -> dict[str, float]:
+    def actor_step(self, hindsight: HindsightSamples, original: OriginalGoalSamples, tau: float = 1.0) -> dict[str, float]:
         observations, goals, _ = _rows(hindsight, original)
         state_goal = self.state_goal(observations, goals)
         loss = actor_loss(self.q_logits(state_goal, self.actor(state_goal)))
         minimise(loss, [self.actor_optimizer])
+        polyak_update(self.actor.parameters(), self.actor_target.parameters(), tau)
         return {"actor_loss": loss.item()}
 
     def _predict(self, observation: PyTorchObs, deterministic: bool = True) -> th.Tensor:

@@ -1,0 +1,94 @@
+"""The options of GCSL-NF's continuous variant (eq. 10-11) that the paper leaves open: the actor's update rate,
+a target actor, random negatives beside the actor's action and exploration noise; each off by default."""
+
+from __future__ import annotations
+
+import copy
+
+import numpy as np
+import pytest
+import torch as th
+from stable_baselines3.common.noise import NormalActionNoise
+
+from sb3_gcslnf import GCSLNF
+from tests.algorithm_checks import small_model
+
+
+def tensors(module: th.nn.Module) -> list[th.Tensor]:
+    return [p.detach().clone() for p in module.parameters()]
+
+
+def changed(before: list[th.Tensor], module: th.nn.Module) -> bool:
+    return any(not th.equal(a, b) for a, b in zip(before, module.parameters(), strict=True))
+
+
+@pytest.mark.parametrize("option", [{"policy_delay": 2}, {"tau": 0.5}, {"action_noise": NormalActionNoise(0, 1)}])
+def test_the_box_only_options_are_refused_for_discrete_actions(option):
+    with pytest.raises(ValueError, match=f"{next(iter(option))}: only for Box actions"):
+        small_model("gcslnf", **option)
+
+
+@pytest.mark.parametrize("option", [{"policy_delay": 0}, {"tau": 0.0}, {"tau": 1.5}])
+def test_out_of_range_options_are_refused(option):
+    with pytest.raises(ValueError, match=next(iter(option))):
+        small_model("gcslnf", "box", **option)
+
+
+def test_policy_delay_steps_the_actor_once_every_k_steps_of_q():
+    model = small_model("gcslnf", "box", policy_delay=2).learn(150)
+    for step in range(4):
+        actor, critic = tensors(model.policy.actor), tensors(model.policy.q_net)
+        moves_actor = model._n_updates % 2 == 0
+        model.train(gradient_steps=1, batch_size=model.batch_size)
+        assert changed(critic, model.policy.q_net), step
+        assert changed(actor, model.policy.actor) == moves_actor, step
+
+
+def test_the_target_actor_is_the_actor_by_default_and_a_polyak_average_with_tau():
+    default = small_model("gcslnf", "box").learn(150)
+    for target, actor in zip(default.policy.actor_target.parameters(), default.policy.actor.parameters(), strict=True):
+        assert th.equal(target, actor)
+    model = small_model("gcslnf", "box", tau=0.25).learn(150)
+    target_before = tensors(model.policy.actor_target)
+    model.train(gradient_steps=1, batch_size=model.batch_size)
+    for old, new, actor in zip(
+        target_before, model.policy.actor_target.parameters(), model.policy.actor.parameters(), strict=True
+    ):
+        th.testing.assert_close(new, 0.75 * old + 0.25 * actor)
+    assert not any(p.requires_grad for p in model.policy.actor_target.parameters())
+
+
+def test_random_negatives_join_the_actors_action_in_eq_10():
+    model = small_model("gcslnf", "box", policy_kwargs={"net_arch": [16], "random_negatives": 3}).learn(150)
+    hindsight = model.replay_buffer.sample_hindsight(8)
+    original = model.replay_buffer.sample_original(8)
+    with th.no_grad():
+        logits = model.policy.feedback_logits(hindsight, original)
+        state_goal = model.policy.state_goal(hindsight.observations, hindsight.goals)
+        actor_logits = model.policy.q_logits(state_goal, model.policy.actor_target(state_goal))
+    assert logits.hindsight_negatives.shape == (8, 4)
+    th.testing.assert_close(logits.hindsight_negatives[:, 0], actor_logits)  # the first negative is the actor's
+    assert not th.allclose(logits.hindsight_negatives[:, 1], actor_logits)
+
+
+@pytest.mark.parametrize("noise", [None, NormalActionNoise(np.zeros(2), 0.5 * np.ones(2))])
+def test_action_noise_moves_the_collected_actions_off_the_actor(noise):
+    model = small_model("gcslnf", "box", action_noise=noise, train_freq=100)  # collects 100 steps before the first update
+    collecting_actor = copy.deepcopy(model.policy.actor)
+    model.learn(100)
+    buffer = model.replay_buffer
+    with th.no_grad():
+        state_goal = model.policy.state_goal(
+            *(th.as_tensor(buffer.observations[key][:100, 0]) for key in ("observation", "desired_goal"))
+        )
+        acted = collecting_actor(state_goal).numpy()  # in [-1, 1], as the buffer stores actions
+    assert np.allclose(buffer.actions[:100, 0], acted, atol=1e-5) == (noise is None)
+
+
+def test_the_options_survive_save_load(tmp_path):
+    model = small_model("gcslnf", "box", policy_delay=3, tau=0.5, policy_kwargs={"net_arch": [16], "random_negatives": 2})
+    model.learn(150).save(tmp_path / "model")
+    loaded = GCSLNF.load(tmp_path / "model")
+    assert (loaded.policy_delay, loaded.tau, loaded.policy.random_negatives) == (3, 0.5, 2)
+    for target, saved in zip(loaded.policy.actor_target.parameters(), model.policy.actor_target.parameters(), strict=True):
+        assert th.equal(target, saved)
