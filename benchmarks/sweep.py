@@ -16,6 +16,7 @@ from pathlib import Path
 
 import numpy as np
 from speed import TARGETS
+from stable_baselines3.common.noise import NormalActionNoise
 
 from sb3_gcslnf.experiments.grid import pending, run_on_ray
 from sb3_gcslnf.experiments.report import load_results
@@ -60,6 +61,11 @@ NAMED_ONLY: dict[str, dict[str, dict]] = {
         "original_only": {"beta_plus": 0.0},  # figure 7: original goals only
         "simclr_tt": {"distance_class": "simclr_tt"},  # figures 8, 9
         "successor": {"distance_class": "successor"},
+        # issue 11: the continuous variant's open choices (Box rows only: car point mass, car four-room)
+        "delay2": {"policy_delay": 2},
+        "tau005": {"tau": 0.005},
+        "negatives4": {"policy_kwargs": {"random_negatives": 4}},
+        "noise01": {"action_noise": NormalActionNoise(np.zeros(2), np.full(2, 0.1))},  # the cars' 2-D actions
     },
 }
 

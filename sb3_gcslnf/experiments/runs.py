@@ -107,7 +107,7 @@ def configuration(spec: RunSpec, model: BaseAlgorithm) -> dict[str, Any]:
     hyperparameters = {name: _plain(getattr(model, name)) for name in parameters if name not in ("self", "env", "policy")
                        and not name.startswith("_") and hasattr(model, name)}  # fmt: skip
     entry = ALGORITHMS[spec.algo]
-    return {**asdict(spec), "env_id": ROWS[spec.row].env_id, "env_kwargs": entry.env_kwargs,
+    return {**_plain(asdict(spec)), "env_id": ROWS[spec.row].env_id, "env_kwargs": entry.env_kwargs,
             "model_class": entry.model_class.__name__, "hyperparameters": hyperparameters}  # fmt: skip
 
 
