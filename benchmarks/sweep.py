@@ -51,6 +51,14 @@ VARIANTS: dict[str, dict[str, dict]] = {
         "importance1_entropy001": {"importance_clip": 1.0, "ent_coef": 0.01},
         "importance1_normalized": {"importance_clip": 1.0, "normalize_advantage": True},
     },
+    "crl": {  # issue 13: what the paper's appendix A leaves open for Contrastive GCRL
+        "default": {},
+        "repr16": {"policy_kwargs": {"representation_dim": 16}},
+        "repr256": {"policy_kwargs": {"representation_dim": 256}},
+        "lr3e4": {"learning_rate": 3e-4},
+        "logsumexp001": {"logsumexp_coef": 0.01},
+        "random_start": {"learning_starts": 10_000},  # 200 random trajectories first, as GCSL and W-GCSL (appendix A)
+    },
 }
 
 

@@ -12,7 +12,7 @@ from stable_baselines3.common.env_util import make_vec_env
 
 from sb3_gcslnf import evaluate_final_distance
 from sb3_gcslnf.crl import ContinuousContrastivePolicy, ContrastiveRL, DiscreteContrastivePolicy
-from sb3_gcslnf.crl.losses import actor_loss, binary_nce_loss, logits_accuracy
+from sb3_gcslnf.crl.losses import actor_loss, binary_nce_loss, logits_accuracy, logsumexp_penalty
 from tests.algorithm_checks import POINT_MASS, last_logged_row, observations, small_model
 
 
@@ -43,6 +43,15 @@ def test_binary_nce_on_a_two_by_two_matrix_by_hand():
     assert positives == pytest.approx((softplus(-1.5) + softplus(1.0)) / 2)
     assert logits_accuracy(th.tensor(f)).item() == 0.5  # row 0 prefers its own goal, row 1 the other one
     assert actor_loss(th.tensor([1.0, 3.0])).item() == -2.0
+
+
+def test_logsumexp_penalty_by_hand_and_as_an_option():
+    logits = th.tensor([[0.0, 0.0], [1.0, 1.0]])
+    expected = (math.log(2) ** 2 + (1 + math.log(2)) ** 2) / 2
+    assert logsumexp_penalty(logits).item() == pytest.approx(expected, rel=1e-6)
+    plain, penalised = (small_model("crl", logsumexp_coef=coef).learn(150) for coef in (0.0, 1.0))
+    assert penalised.logsumexp_coef == 1.0
+    assert any(not th.equal(a, b) for a, b in zip(plain.policy.parameters(), penalised.policy.parameters(), strict=True))
 
 
 def test_multi_input_policy_resolves_by_action_space(discrete, continuous):

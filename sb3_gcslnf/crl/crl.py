@@ -11,7 +11,7 @@ from stable_baselines3.common.type_aliases import GymEnv, Schedule
 from sb3_gcslnf.common.episode_buffer import EpisodeReplayBuffer
 from sb3_gcslnf.common.goal_algorithm import GoalConditionedAlgorithm
 from sb3_gcslnf.common.torch_layers import minimise
-from sb3_gcslnf.crl.losses import binary_nce_loss, logits_accuracy
+from sb3_gcslnf.crl.losses import binary_nce_loss, logits_accuracy, logsumexp_penalty
 from sb3_gcslnf.crl.policies import ContinuousContrastivePolicy, ContrastivePolicy, DiscreteContrastivePolicy, MultiInputPolicy
 
 
@@ -39,6 +39,8 @@ class ContrastiveRL(GoalConditionedAlgorithm):
     :param train_freq: collect this many steps (or ``(n, "episode")``) between updates.
     :param gradient_steps: gradient steps per update; -1: one per env step collected.
     :param action_noise: SB3 ``ActionNoise`` added to Box actions during collection.
+    :param logsumexp_coef: weight of ``logsumexp_penalty`` added to eq. 20 (0: eq. 20 as written; the
+        original CRL code has such a term).
     :param replay_buffer_class: an ``EpisodeReplayBuffer`` (sub)class (the default).
     :param replay_buffer_kwargs: its keyword arguments.
     :param policy_kwargs: e.g. ``net_arch`` ([400, 300]), ``activation_fn`` (SiLU), ``representation_dim`` (64).
@@ -65,6 +67,7 @@ class ContrastiveRL(GoalConditionedAlgorithm):
         train_freq: int | tuple[int, str] = 1,
         gradient_steps: int = -1,
         action_noise: ActionNoise | None = None,
+        logsumexp_coef: float = 0.0,
         replay_buffer_class: type[EpisodeReplayBuffer] | None = None,
         replay_buffer_kwargs: dict[str, Any] | None = None,
         policy_kwargs: dict[str, Any] | None = None,
@@ -97,6 +100,7 @@ class ContrastiveRL(GoalConditionedAlgorithm):
             seed=seed,
             action_noise=action_noise,
         )
+        self.logsumexp_coef = logsumexp_coef
         if _init_setup_model:
             self._setup_model()
 
@@ -104,6 +108,8 @@ class ContrastiveRL(GoalConditionedAlgorithm):
         hindsight = self.replay_buffer.sample_hindsight(batch_size, self._vec_normalize_env)
         logits = self.policy.critic_logits(hindsight.observations, hindsight.actions, hindsight.goals)
         critic_loss = binary_nce_loss(logits)
+        if self.logsumexp_coef:
+            critic_loss = critic_loss + self.logsumexp_coef * logsumexp_penalty(logits)
         minimise(critic_loss, [self.policy.critic_optimizer])
         logs = {"critic_loss": critic_loss.item(), "logits_accuracy": logits_accuracy(logits.detach()).item()}
         return {**logs, **self.policy.actor_step(hindsight)}

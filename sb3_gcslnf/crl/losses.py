@@ -20,6 +20,15 @@ def binary_nce_loss(logits: th.Tensor) -> th.Tensor:
     return F.softplus(-positives).mean() + F.softplus(negatives).mean()
 
 
+def logsumexp_penalty(logits: th.Tensor) -> th.Tensor:
+    """Not in the paper's text: mean_i (logsumexp_j f(s_i, a_i, g_j))^2, which keeps the critic's logits from
+    drifting by a constant per row (binary NCE does not fix that offset); weighted by ``logsumexp_coef``.
+
+    :param logits: f(s_i, a_i, g_j), shape (B, B).
+    """
+    return th.logsumexp(logits, dim=1).square().mean()
+
+
 def logits_accuracy(logits: th.Tensor) -> th.Tensor:
     """Fraction of rows of the (B, B) logits whose own goal scores highest among the batch's goals."""
     return (logits.argmax(dim=1) == th.arange(len(logits), device=logits.device)).float().mean()
