@@ -271,9 +271,11 @@ class EpisodeReplayBuffer(DictReplayBuffer):
     def achieved_goals(self, index: EpisodeIndex, state: np.ndarray) -> np.ndarray:
         """Achieved goal of state ``state`` (0 <= state <= T) of each sampled episode, raw; goals of any shape."""
         state = np.asarray(state)
-        after = self.next_observations["achieved_goal"][self._at_step(index, np.maximum(state - 1, 0)), index.env]
-        before = self.observations["achieved_goal"][index.start % self.buffer_size, index.env]
-        return np.where(_rows_mask(state == 0, after.ndim), before, after)
+        goals = self.next_observations["achieved_goal"][self._at_step(index, np.maximum(state - 1, 0)), index.env]
+        first = np.flatnonzero(state == 0)  # the episode's first state is only an observation: gather those few apart
+        if len(first):
+            goals[first] = self.observations["achieved_goal"][index.start[first] % self.buffer_size, index.env[first]]
+        return goals
 
     def _observation_and_action(self, index: EpisodeIndex, env: VecNormalize | None) -> tuple[np.ndarray, np.ndarray]:
         observations = self.observations["observation"][index.position, index.env]
