@@ -31,6 +31,7 @@ from sb3_gcslnf.common.heatmaps import plot_proximity_map
 from sb3_gcslnf.common.torch_layers import minimise
 from sb3_gcslnf.distances import LearnedDistance
 from sb3_gcslnf.envs import ENVIRONMENTS
+from sb3_gcslnf.experiments.curves import plot_curves
 from sb3_gcslnf.experiments.report import load_results
 
 matplotlib.use("Agg")
@@ -49,29 +50,6 @@ def rank_correlation(distance: object, env_id: str = FOUR_ROOM, pairs: int = 512
     with th.no_grad():
         proximity = distance.proximity(th.as_tensor(x), th.as_tensor(x_prime)).numpy()
     return float(spearmanr(1 - proximity, gym.make(env_id).unwrapped.shortest_path_lengths(x, x_prime)).statistic)
-
-
-def plot_curves(results: Path, row: str, labels: dict[str, str], keys: dict[str, str], path: Path) -> None:
-    """One panel per curve key (``keys``: key -> axis label), one line per run label, mean with a std band."""
-    loaded = load_results(results)
-    figure, axes = plt.subplots(1, len(keys), figsize=(5 * len(keys), 3.6), squeeze=False)
-    for axis, (key, ylabel) in zip(axes[0], keys.items(), strict=True):
-        for label, name in labels.items():
-            runs = loaded.get((row, label), [])
-            length = min((len(run["curve"]) for run in runs), default=0)
-            if not length or key not in runs[0]["curve"][-1]:
-                continue
-            steps = np.array([point["steps"] for point in runs[0]["curve"][:length]])
-            values = np.array([[point.get(key, np.nan) for point in run["curve"][:length]] for run in runs])
-            mean, std = np.nanmean(values, axis=0), np.nanstd(values, axis=0)
-            axis.plot(steps, mean, label=f"{name} ({len(runs)} seeds)")
-            axis.fill_between(steps, mean - std, mean + std, alpha=0.2)
-        axis.set(xlabel="env steps", ylabel=ylabel, title=f"{row}: {ylabel}")
-        axis.grid(alpha=0.3)
-        axis.legend(fontsize=8)
-    figure.tight_layout()
-    figure.savefig(path, dpi=110)
-    plt.close(figure)
 
 
 def heatmap_grid(panels: list[tuple[str, object, str, object]], path: Path, columns: int) -> dict[str, float]:
@@ -105,11 +83,12 @@ def figures() -> dict:
         "gcslnf-positive_only": "relabelled goals only",
         "gcslnf-original_only": "original goals only",
     }
-    plot_curves(results, "obstacle", feedback, {"distance": "final distance", "train/original_fraction": "L_o / (L_o + L+)"},
+    loaded = load_results(results)
+    plot_curves(loaded, "obstacle", feedback, {"distance": "final distance", "train/original_fraction": "L_o / (L_o + L+)"},
                 DOCS / "figure7_feedback.png")  # fmt: skip
     distances = {"gcslnf": "learned p_phi", "gcslnf-simclr_tt": "SimCLR-TT", "gcslnf-successor": "successor"}
     for row in ("four_room", "lidar"):
-        plot_curves(results, row, distances, {"distance": "final distance"}, DOCS / f"figure9_{row}.png")
+        plot_curves(loaded, row, distances, {"distance": "final distance"}, DOCS / f"figure9_{row}.png")
     panels = []
     for row, env_id in (("four_room", FOUR_ROOM), ("lidar", LIDAR)):
         for label, name in distances.items():

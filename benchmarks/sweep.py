@@ -18,8 +18,9 @@ import numpy as np
 from speed import TARGETS
 from stable_baselines3.common.noise import NormalActionNoise
 
+from sb3_gcslnf.experiments.curves import plot_curves
 from sb3_gcslnf.experiments.grid import pending, run_on_ray
-from sb3_gcslnf.experiments.report import load_results
+from sb3_gcslnf.experiments.report import METRIC_NAMES, load_results
 from sb3_gcslnf.experiments.runs import RunSpec
 from sb3_gcslnf.experiments.tables import ROWS
 
@@ -102,11 +103,16 @@ def specs(
     ]
 
 
+def label_of(algo: str, variant: str) -> str:
+    """The run label of a variant: ``gcslnf`` for the defaults, ``gcslnf-batch512`` otherwise."""
+    return algo if variant == "default" else f"{algo}-{variant}"
+
+
 def table(algo: str, variants: list[str], rows: list[str], results: Path) -> str:
     loaded = load_results(results)
     lines = ["| variant | settings | " + " | ".join(rows) + " |", "|---|---|" + "---|" * len(rows)]
     for name in variants:
-        label = algo if name == "default" else f"{algo}-{name}"
+        label = label_of(algo, name)
         cells = []
         for row in rows:
             metric = ROWS[row].metrics[0]
@@ -137,7 +143,7 @@ def time_to_target_table(algo: str, variants: list[str], rows: list[str], result
     lines = ["| variant | " + " | ".join(f"{row} (<= {TARGETS[ROWS[row].env_id]})" for row in rows) + " |",
              "|---|" + "---|" * len(rows)]  # fmt: skip
     for name in variants:
-        runs = {row: loaded.get((row, algo if name == "default" else f"{algo}-{name}"), []) for row in rows}
+        runs = {row: loaded.get((row, label_of(algo, name)), []) for row in rows}
         cells = []
         for row, row_runs in runs.items():
             times = [reached(result, ROWS[row].metrics[0], TARGETS[ROWS[row].env_id]) for result in row_runs]
@@ -169,8 +175,14 @@ def main() -> None:
     text = f"# Sweep of {args.algo} ({Path(__file__).name})\n\nFinal distance (first metric of each row), " \
            f"mean ± std over seeds (number of runs).\n\n" + table(args.algo, variants, args.rows, results) \
         + time_to_target_table(args.algo, variants, args.rows, results) + "\n"  # fmt: skip
+    stem = f"{args.algo}__{'_'.join(args.rows)}__{'_'.join(variants)}"
+    loaded, labels = load_results(results), {label_of(args.algo, name): name for name in variants}
+    for row in args.rows:
+        metrics = {metric: METRIC_NAMES[metric] for metric in ROWS[row].metrics}
+        if plot_curves(loaded, row, labels, metrics, args.results / f"{stem}__{row}.png"):
+            text += f"\n![{row}]({stem}__{row}.png)\n"
     print(text)
-    (args.results / f"{args.algo}__{'_'.join(args.rows)}__{'_'.join(variants)}.md").write_text(text)
+    (args.results / f"{stem}.md").write_text(text)
 
 
 if __name__ == "__main__":

@@ -7,14 +7,13 @@ from __future__ import annotations
 import json
 from collections import defaultdict
 from pathlib import Path
-from typing import Any
 
 import numpy as np
 
 from sb3_gcslnf.algorithms import ALGORITHMS
+from sb3_gcslnf.experiments.curves import Results, plot_curves
 from sb3_gcslnf.experiments.tables import EXTRAS, ROWS, TABLE_3, TABLE_4, TableRow
 
-Results = dict[tuple[str, str], list[dict[str, Any]]]  # (row, algo) -> the result of each seed
 METRIC_NAMES = {"distance": "final distance", "orientation_distance": "orientation", "position_distance": "position",
                 "puck_distance": "puck", "ee_distance": "end-effector", "velocity_distance": "velocity"}  # fmt: skip
 NOT_IN_PAPER = "—"  # the paper's cell of an extra column
@@ -143,34 +142,9 @@ def aggregate(columns: tuple[str, ...], results: Results, bounds: dict, title: s
 
 
 def curve_figure(row: TableRow, results: Results, path: Path) -> bool:
-    """The row's learning curves, one panel per metric, mean with a shaded std band over seeds; False without runs."""
-    import matplotlib
-
-    matplotlib.use("Agg")
-    from matplotlib import pyplot as plt
-
-    runs = {algo: results.get((row.name, algo), []) for algo in row.all_algorithms}
-    if not any(runs.values()):
-        return False
-    figure, axes = plt.subplots(1, len(row.metrics), figsize=(5 * len(row.metrics), 3.6), squeeze=False)
-    for axis, metric in zip(axes[0], row.metrics, strict=True):
-        for algo, algo_runs in runs.items():
-            length = min((len(result["curve"]) for result in algo_runs), default=0)
-            if not length:
-                continue
-            steps = np.array([point["steps"] for point in algo_runs[0]["curve"][:length]])
-            values = np.array([[point[metric] for point in result["curve"][:length]] for result in algo_runs])
-            mean, std = values.mean(axis=0), values.std(axis=0)
-            axis.plot(steps, mean, label=f"{ALGORITHMS[algo].paper_name} ({len(algo_runs)})")
-            axis.fill_between(steps, mean - std, mean + std, alpha=0.2)
-        axis.set(title=f"{row.name}: {METRIC_NAMES[metric]}", xlabel="env steps", ylabel="final distance to the goal")
-        axis.grid(alpha=0.3)
-    axes[0][0].legend(fontsize=8)
-    figure.tight_layout()
-    path.parent.mkdir(parents=True, exist_ok=True)
-    figure.savefig(path, dpi=110)
-    plt.close(figure)
-    return True
+    """The row's learning curves, one panel per metric, one line per algorithm; False without runs."""
+    labels = {algo: ALGORITHMS[algo].paper_name for algo in row.all_algorithms}
+    return plot_curves(results, row.name, labels, {metric: METRIC_NAMES[metric] for metric in row.metrics}, path)
 
 
 def _versions(results: Results) -> str:
