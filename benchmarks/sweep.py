@@ -42,6 +42,7 @@ VARIANTS: dict[str, dict[str, dict]] = {
         "train_freq2": {"train_freq": 2, "gradient_steps": 1},
         "train_freq4": {"train_freq": 4, "gradient_steps": 1},
         "batch128": {"batch_size": 128},
+        "distance_every2": {"distance_interval": 2},  # p_phi costs about as much as Q per step
     },
     "her_a2c": {  # issue 13: what keeps the softmax from collapsing off-policy
         "default": {},

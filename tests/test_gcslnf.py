@@ -119,3 +119,19 @@ def test_compiled_networks_give_the_eager_losses_and_load_back(tmp_path):
     assert loaded.compile_mode == "default" and loaded.policy.q_net._compiled_call_impl is not None
     obs = observations()
     np.testing.assert_array_equal(loaded.predict(obs, deterministic=True)[0], compiled.predict(obs, deterministic=True)[0])
+
+
+def test_distance_interval_steps_the_distance_once_every_k_steps_of_q():
+    model = small_model("gcslnf", distance_interval=3).learn(150)
+    for step in range(4):
+        distance, q = (
+            [p.detach().clone() for p in model.distance.parameters()],
+            [p.detach().clone() for p in model.policy.parameters()],
+        )
+        trains_distance = model._n_updates % 3 == 0
+        model.train(gradient_steps=1, batch_size=model.batch_size)
+        assert any(not th.equal(a, b) for a, b in zip(q, model.policy.parameters(), strict=True)), step
+        moved = any(not th.equal(a, b) for a, b in zip(distance, model.distance.parameters(), strict=True))
+        assert moved == trains_distance, step
+    with pytest.raises(ValueError, match="distance_interval"):
+        small_model("gcslnf", distance_interval=0)

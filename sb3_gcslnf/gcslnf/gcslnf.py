@@ -52,6 +52,8 @@ class GCSLNF(GoalConditionedAlgorithm):
     :param distance_class: the distance giving the L_o targets: a ``GoalDistance`` class or a name of
         ``sb3_gcslnf.distances.DISTANCES`` (``"learned"`` = p_phi, ``"simclr_tt"``, ``"successor"``).
     :param distance_kwargs: its keyword arguments (e.g. ``threshold`` n = 5, ``net_arch``).
+    :param distance_interval: the distance takes its gradient step (eq. 9) once every ``distance_interval``
+        steps of Q (1: every step; the paper trains both together and says no more).
     :param compile_mode: None (eager), or a ``torch.compile`` mode for every network of the policy and the distance
         (``"reduce-overhead"``: CUDA graphs on a GPU, where a batch-256 step is launch-bound; on a CPU it compiles
         without gaining). Compiled in place, so saved models load with or without it.
@@ -90,6 +92,7 @@ class GCSLNF(GoalConditionedAlgorithm):
         beta_original: float = 1.0,
         distance_class: str | type[GoalDistance] = LearnedDistance,
         distance_kwargs: dict[str, Any] | None = None,
+        distance_interval: int = 1,
         compile_mode: str | None = None,
         replay_buffer_class: type[EpisodeReplayBuffer] | None = None,
         replay_buffer_kwargs: dict[str, Any] | None = None,
@@ -128,12 +131,13 @@ class GCSLNF(GoalConditionedAlgorithm):
         self.beta_original = beta_original
         self.distance_class = distance_class_of(distance_class)
         self.distance_kwargs = distance_kwargs or {}
+        self.distance_interval = distance_interval
         self.compile_mode = compile_mode
         if _init_setup_model:
             self._setup_model()
 
     def _setup_model(self) -> None:
-        self._check_box_only_options()
+        self._check_options()
         super()._setup_model()
         goal_dim = spaces.flatdim(self.observation_space["desired_goal"])
         self.distance = self.distance_class(goal_dim, self.lr_schedule, **self.distance_kwargs).to(self.device)
@@ -142,7 +146,9 @@ class GCSLNF(GoalConditionedAlgorithm):
                 if isinstance(network, nn.Sequential):
                     network.compile(mode=self.compile_mode)  # in place: the state dict keeps its keys
 
-    def _check_box_only_options(self) -> None:
+    def _check_options(self) -> None:
+        if not (isinstance(self.distance_interval, int) and self.distance_interval >= 1):
+            raise ValueError(f"distance_interval must be an int >= 1, got {self.distance_interval!r}")
         if not (isinstance(self.policy_delay, int) and self.policy_delay >= 1):
             raise ValueError(f"policy_delay must be an int >= 1, got {self.policy_delay!r}")
         if not 0.0 < self.tau <= 1.0:
@@ -165,30 +171,37 @@ class GCSLNF(GoalConditionedAlgorithm):
         n_original = max(batch_size // 2, 1)
         hindsight = self.replay_buffer.sample_hindsight(max(batch_size - n_original, 1), self._vec_normalize_env)
         original = self.replay_buffer.sample_original(n_original, self._vec_normalize_env)
-        distance_batch = self.distance.sample(self.replay_buffer, batch_size, self._vec_normalize_env)
-        # eq. 9 on this batch, and the L_o targets p(s_T, g) from the distance before its update
-        distance_loss, targets = self.distance.loss_and_proximity(
-            distance_batch, original.final_achieved_goals, original.desired_goals
-        )
         logits = self.policy.feedback_logits(hindsight, original)
         plus = loss_plus(logits.hindsight_taken, logits.hindsight_negatives, self.alpha)
+        if self._n_updates % self.distance_interval == 0:  # eq. 9 on its batch; the L_o targets from p before its update
+            distance_batch = self.distance.sample(self.replay_buffer, batch_size, self._vec_normalize_env)
+            distance_loss, targets = self.distance.loss_and_proximity(
+                distance_batch, original.final_achieved_goals, original.desired_goals
+            )
+        else:
+            distance_loss = None
+            with th.no_grad():
+                targets = self.distance.proximity(original.final_achieved_goals, original.desired_goals)
         original_loss = loss_original(logits.original_taken, targets, original.steps_to_end, self.gamma)
-        total = feedback_loss(plus, original_loss, self.beta_plus, self.beta_original) + distance_loss
-        minimise(total, [self.policy.q_optimizer, self.distance.optimizer])
+        total = feedback_loss(plus, original_loss, self.beta_plus, self.beta_original)
+        if distance_loss is None:
+            minimise(total, [self.policy.q_optimizer])
+        else:
+            minimise(total + distance_loss, [self.policy.q_optimizer, self.distance.optimizer])
         logs = self._logs(plus, original_loss, distance_loss)
         if self._n_updates % self.policy_delay == 0:  # eq. 11 once every policy_delay steps of Q
             logs.update(self.policy.actor_step(hindsight, original, self.tau))
         return logs
 
     @staticmethod
-    def _logs(plus: th.Tensor, original: th.Tensor, distance: th.Tensor) -> dict[str, float]:
+    def _logs(plus: th.Tensor, original: th.Tensor, distance: th.Tensor | None) -> dict[str, float]:
         plus_value, original_value = plus.item(), original.item()
-        return {
+        logs = {
             "loss_plus": plus_value,
             "loss_original": original_value,
-            "loss_distance": distance.item(),
             "original_fraction": original_value / max(original_value + plus_value, 1e-12),  # figure 7
         }
+        return logs if distance is None else {**logs, "loss_distance": distance.item()}
 
     # ------------------------------------------------------------------ inspection
     def predict_proximity(self, x: np.ndarray, x_prime: np.ndarray) -> np.ndarray:
