@@ -7,6 +7,7 @@ import math
 import gymnasium as gym
 import numpy as np
 import pytest
+import torch as th
 
 from sb3_gcslnf.common.diagnostics import GoalDiagnostics
 from tests.algorithm_checks import small_model
@@ -47,6 +48,13 @@ def test_diagnostics_record_success_actions_targets_and_rank_correlation():
     assert 0 <= second["action_changed"] <= 1 and "action_changed" not in first
     assert 0 <= second["target_far"] <= 1 and 0 <= second["near_share"] <= 1
     assert -1 <= second["distance_rank_correlation"] <= 1 and 0 <= second["success_rate"] <= 1
+    assert second["score_margin"] >= 0
+    observation, _ = callback.model.policy.obs_to_tensor(callback.probes)
+    with th.no_grad():
+        logits = callback.model.policy.action_scores(observation).sort(dim=1, descending=True).values.numpy()
+    now = callback.extras()  # the model has trained on after the last record: measure it again, by hand too
+    assert now["greedy_score"] == pytest.approx(float(np.median(logits[:, 0])), rel=1e-5)  # Q's logits on the probes
+    assert now["score_margin"] == pytest.approx(float(np.median(logits[:, 0] - logits[:, 1])), rel=1e-5)
 
 
 def test_diagnostics_of_a_model_without_a_distance_skip_its_parts():

@@ -6,6 +6,9 @@
 - ``success_rate`` and ``final_distance`` of ``n_episodes`` greedy episodes with fixed seeds;
 - ``action_share_<a>``: how often each action is greedy on fixed probe (observation, goal) pairs, and
   ``action_changed``: the share of probes whose greedy action changed since the previous evaluation;
+- for a policy with per-action scores (``action_scores``: GCSL-NF's Q logits), ``greedy_score``: the median
+  over the probes of the greedy action's score, and ``score_margin``: the median gap to the runner-up (Q logits
+  far below 0 with small margins: sigmoids saturated at 0, where BCE no longer moves them);
 - for a model with a learned distance (GCSL-NF), ``target_near`` / ``target_far``: the mean L_o target
   p(s_T, g) of replayed episodes whose final achieved goal lies within the env's success threshold of their
   goal, and of the others (``near_share``: how many are near);
@@ -72,10 +75,19 @@ class GoalDiagnostics(BaseCallback):
         actions = self.model.predict(self.probes, deterministic=True)[0]
         shares = np.bincount(actions, minlength=int(self.model.action_space.n)) / len(actions)
         record = {f"action_share_{action}": float(share) for action, share in enumerate(shares)}
+        record.update(self._scores())
         if self._previous_actions is not None:
             record["action_changed"] = float(np.mean(actions != self._previous_actions))
         self._previous_actions = actions
         return record
+
+    def _scores(self) -> dict[str, float]:
+        if not hasattr(self.model.policy, "action_scores"):
+            return {}
+        observation, _ = self.model.policy.obs_to_tensor(self.probes)
+        with th.no_grad():
+            top = self.model.policy.action_scores(observation).topk(2, dim=1).values.cpu().numpy()
+        return {"greedy_score": float(np.median(top[:, 0])), "score_margin": float(np.median(top[:, 0] - top[:, 1]))}
 
     def _targets(self, distance: Any) -> dict[str, float]:
         buffer = self.model.replay_buffer
