@@ -1,0 +1,36 @@
+"""Slow learning checks: every discrete algorithm reaches its point-mass figure of the paper's Table 3 (mean +
+std) at the grid's budget, seed 0, built, trained and evaluated as the experiment harness does a run
+(``build_model``, 30k env steps, 100 greedy episodes with the final evaluation's seeds).
+
+HER A2C and Contrastive GCRL do not reach theirs yet (issue 13): they are expected failures, strict, so that
+the day they pass the marker has to go."""
+
+from __future__ import annotations
+
+import pytest
+
+from sb3_gcslnf.experiments.runs import FINAL_SEED, RunSpec, build_model, evaluate
+from sb3_gcslnf.experiments.tables import ROWS
+
+POINT_MASS = ROWS["point_mass"]
+NOT_YET = {
+    "her_a2c": "issue 13: 0.873 +- 0.139 over 3 seeds (benchmarks/results/point_mass.md) against the paper's 0.158",
+    "crl": "issue 13: 0.185 +- 0.017 over 3 seeds (benchmarks/results/point_mass.md) against the paper's 0.065",
+}
+
+
+@pytest.mark.slow
+@pytest.mark.parametrize(
+    "algo",
+    [
+        pytest.param(algo, marks=pytest.mark.xfail(strict=True, reason=NOT_YET[algo])) if algo in NOT_YET else algo
+        for algo in POINT_MASS.paper["distance"]
+    ],  # fmt: skip
+)
+def test_point_mass_reaches_the_papers_figure(algo):
+    spec = RunSpec(algo, POINT_MASS.name, seed=0, steps=POINT_MASS.steps)
+    model = build_model(spec).learn(spec.steps)
+    distance = evaluate(model, POINT_MASS.env_id, 100, FINAL_SEED)["distance"]
+    paper = POINT_MASS.paper["distance"][algo]
+    print(f"{algo}: final distance {distance:.3f}, the paper's {paper.mean} +- {paper.std}")
+    assert distance <= paper.mean + paper.std
