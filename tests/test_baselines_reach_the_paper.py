@@ -19,14 +19,12 @@ NOT_YET = {
 }
 
 
+def marked(algo: str):
+    return pytest.param(algo, marks=pytest.mark.xfail(strict=True, reason=NOT_YET[algo])) if algo in NOT_YET else algo
+
+
 @pytest.mark.slow
-@pytest.mark.parametrize(
-    "algo",
-    [
-        pytest.param(algo, marks=pytest.mark.xfail(strict=True, reason=NOT_YET[algo])) if algo in NOT_YET else algo
-        for algo in POINT_MASS.paper["distance"]
-    ],  # fmt: skip
-)
+@pytest.mark.parametrize("algo", [marked(algo) for algo in POINT_MASS.paper["distance"]])
 def test_point_mass_reaches_the_papers_figure(algo):
     spec = RunSpec(algo, POINT_MASS.name, seed=0, steps=POINT_MASS.steps)
     model = build_model(spec).learn(spec.steps)
