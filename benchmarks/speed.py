@@ -4,7 +4,7 @@ One run prints and writes:
 - time-to-target: env steps and training wall time until the greedy final distance (50 episodes, fixed
   seeds, every ``--eval-every`` steps) is <= 0.10 on point mass and <= 0.60 on four-room (capped at 60k steps),
   for GCSL-NF with its defaults and DQN + HER with the paper's settings;
-- env steps/s of both at one gradient step per env step (their defaults);
+- env steps/s of both at one gradient step per env step (otherwise their defaults);
 - GCSL-NF's gradient step against a pure-torch loop doing the same network work on preallocated tensors;
 - the cost of GCSL-NF's sampler calls with 1e4 and 1e6 transitions stored, and the bytes per stored transition.
 
@@ -37,9 +37,12 @@ TARGETS = {"sb3_gcslnf/PointMass-v0": 0.10, "sb3_gcslnf/FourRoom-v0": 0.60}
 CONTENDERS = ("gcslnf", "her_dqn")
 
 
-def build(algo: str, env_id: str, seed: int):
+EQUAL_UPDATES = {"train_freq": 1, "gradient_steps": 1}  # one gradient step per env step, whatever the defaults
+
+
+def build(algo: str, env_id: str, seed: int, **overrides):
     entry = ALGORITHMS[algo]
-    return entry.make(gym.make(env_id, **entry.env_kwargs), seed=seed)
+    return entry.make(gym.make(env_id, **entry.env_kwargs), seed=seed, **overrides)
 
 
 def time_to_target(algo: str, env_id: str, seed: int, every: int, cap: int = 60_000) -> dict:
@@ -56,8 +59,8 @@ def time_to_target(algo: str, env_id: str, seed: int, every: int, cap: int = 60_
 
 
 def steps_per_second(algo: str, seed: int, steps: int = 4_000, warmup: int = 1_000) -> float:
-    """Env steps/s on point mass at the algorithm's defaults (one gradient step per env step for both)."""
-    model = build(algo, "sb3_gcslnf/PointMass-v0", seed)
+    """Env steps/s on point mass with one gradient step per env step (the rest of each algorithm's defaults)."""
+    model = build(algo, "sb3_gcslnf/PointMass-v0", seed, **EQUAL_UPDATES)
     model.learn(warmup)
     started = time.perf_counter()
     model.learn(steps, reset_num_timesteps=False)
