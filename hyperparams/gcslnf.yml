@@ -8,8 +8,8 @@ sb3_gcslnf/PointMass-v0:
   learning_rate: 0.001
   batch_size: 256
   buffer_size: 1000000
-  train_freq: 1
-  gradient_steps: -1
+  train_freq: 4
+  gradient_steps: 1
   policy_kwargs: dict(net_arch=[400, 300], activation_fn=nn.SiLU)
   learning_starts: 0
   gamma: 0.98
@@ -27,8 +27,8 @@ sb3_gcslnf/PointMassObstacle-v0:
   learning_rate: 0.001
   batch_size: 256
   buffer_size: 1000000
-  train_freq: 1
-  gradient_steps: -1
+  train_freq: 4
+  gradient_steps: 1
   policy_kwargs: dict(net_arch=[400, 300], activation_fn=nn.SiLU)
   learning_starts: 0
   gamma: 0.98
@@ -46,8 +46,8 @@ sb3_gcslnf/FourRoom-v0:
   learning_rate: 0.001
   batch_size: 256
   buffer_size: 1000000
-  train_freq: 1
-  gradient_steps: -1
+  train_freq: 4
+  gradient_steps: 1
   policy_kwargs: dict(net_arch=[400, 300], activation_fn=nn.SiLU)
   learning_starts: 0
   gamma: 0.98
@@ -65,8 +65,8 @@ sb3_gcslnf/LidarNav-v0:
   learning_rate: 0.001
   batch_size: 256
   buffer_size: 1000000
-  train_freq: 1
-  gradient_steps: -1
+  train_freq: 4
+  gradient_steps: 1
   policy_kwargs: dict(net_arch=[400, 300], activation_fn=nn.SiLU)
   learning_starts: 0
   gamma: 0.98
@@ -84,8 +84,8 @@ sb3_gcslnf/Pusher-v0:
   learning_rate: 0.001
   batch_size: 256
   buffer_size: 1000000
-  train_freq: 1
-  gradient_steps: -1
+  train_freq: 4
+  gradient_steps: 1
   policy_kwargs: dict(net_arch=[400, 300], activation_fn=nn.SiLU)
   learning_starts: 0
   gamma: 0.98
@@ -103,8 +103,8 @@ sb3_gcslnf/CarPointMass-v0:
   learning_rate: 0.001
   batch_size: 256
   buffer_size: 1000000
-  train_freq: 1
-  gradient_steps: -1
+  train_freq: 4
+  gradient_steps: 1
   policy_kwargs: dict(net_arch=[400, 300], activation_fn=nn.SiLU)
   learning_starts: 0
   gamma: 0.98
@@ -122,8 +122,8 @@ sb3_gcslnf/CarFourRoom-v0:
   learning_rate: 0.001
   batch_size: 256
   buffer_size: 1000000
-  train_freq: 1
-  gradient_steps: -1
+  train_freq: 4
+  gradient_steps: 1
   policy_kwargs: dict(net_arch=[400, 300], activation_fn=nn.SiLU)
   learning_starts: 0
   gamma: 0.98
@@ -141,8 +141,8 @@ sb3_gcslnf/FetchReach-v0:
   learning_rate: 0.001
   batch_size: 256
   buffer_size: 1000000
-  train_freq: 1
-  gradient_steps: -1
+  train_freq: 4
+  gradient_steps: 1
   policy_kwargs: dict(net_arch=[400, 300], activation_fn=nn.SiLU)
   learning_starts: 0
   gamma: 0.98
@@ -160,8 +160,8 @@ sb3_gcslnf/FetchPush-v0:
   learning_rate: 0.001
   batch_size: 256
   buffer_size: 1000000
-  train_freq: 1
-  gradient_steps: -1
+  train_freq: 4
+  gradient_steps: 1
   policy_kwargs: dict(net_arch=[400, 300], activation_fn=nn.SiLU)
   learning_starts: 0
   gamma: 0.98

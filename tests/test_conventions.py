@@ -101,8 +101,8 @@ def test_set_env_and_continue_training(name, kind):
     model = small_model(name, kind).learn(120)
     updates = model._n_updates
     model.set_env(make_env(name, kind))
-    model.learn(130, reset_num_timesteps=False)
-    assert model.num_timesteps == 250 and model._n_updates > updates
+    model.learn(128, reset_num_timesteps=False)  # multiples of every train_freq (GCSL-NF's 4)
+    assert model.num_timesteps == 248 and model._n_updates > updates
 
 
 @cases

@@ -36,13 +36,13 @@ def assert_episodes_are_seamless(buffer: EpisodeReplayBuffer) -> None:
 
 
 def test_loading_a_buffer_into_a_running_model_never_joins_two_trajectories(tmp_path):
-    model = small_model("gcslnf").learn(125)  # two finished episodes, 25 steps of a third
+    model = small_model("gcslnf").learn(124)  # two finished episodes, 24 steps of a third (steps come in fours)
     model.save_replay_buffer(tmp_path / "buffer")
-    model.learn(10, reset_num_timesteps=False)  # the env is now 35 steps into its episode
-    with pytest.warns(UserWarning, match=r"dropped 1 unfinished episode\(s\), 25 transition\(s\)"):
+    model.learn(12, reset_num_timesteps=False)  # the env is now 36 steps into its episode
+    with pytest.warns(UserWarning, match=r"dropped 1 unfinished episode\(s\), 24 transition\(s\)"):
         model.load_replay_buffer(tmp_path / "buffer")
-    model.learn(50, reset_num_timesteps=False)
-    assert sorted(length for *_, length in finished_episodes(model.replay_buffer)) == [15, 50, 50]
+    model.learn(48, reset_num_timesteps=False)
+    assert sorted(length for *_, length in finished_episodes(model.replay_buffer)) == [14, 50, 50]
     assert_episodes_are_seamless(model.replay_buffer)
 
 

@@ -38,7 +38,9 @@ class GCSLNF(GoalConditionedAlgorithm):
     :param batch_size: rows per network and gradient step: the policy sees half hindsight tuples and half
         original-goal tuples (at least one of each), the distance ``batch_size`` pairs (a third of each kind).
     :param gamma: discount of the L_o weight gamma^(T - t) (0.98 = 1 - 1/T at T = 50).
-    :param train_freq: collect this many steps (or ``(n, "episode")``) between updates.
+    :param train_freq: collect this many steps (or ``(n, "episode")``) between updates. The paper states no update
+        rate; 4 (one gradient step per 4 env steps) beat one per step on point mass, four-room and the obstacle at a
+        quarter of the compute (``benchmarks/results/sweeps/train_freq1``).
     :param gradient_steps: gradient steps per update; -1: one per env step collected.
     :param alpha: weight of the regularising negatives in L+ (0.2, appendix B).
     :param action_noise: Box actions only: noise added to the actor's action when collecting (an SB3
@@ -82,8 +84,8 @@ class GCSLNF(GoalConditionedAlgorithm):
         learning_starts: int = 0,
         batch_size: int = 256,
         gamma: float = 0.98,
-        train_freq: int | tuple[int, str] = 1,
-        gradient_steps: int = -1,
+        train_freq: int | tuple[int, str] = 4,
+        gradient_steps: int = 1,
         alpha: float = 0.2,
         action_noise: ActionNoise | None = None,
         policy_delay: int = 1,
