@@ -38,9 +38,11 @@ VARIANTS: dict[str, dict[str, dict]] = {
         # regularisation of eq. 2, which pushes every action down on every hindsight row, keep it there?
         "alpha005": {"alpha": 0.05},
         "alpha0": {"alpha": 0.0},
-        # issue 12: the compute a step costs (DQN + HER updates once per 4 env steps)
+        # issue 12: the compute a step costs (the default: one update per 4 env steps)
+        "every_step": {"train_freq": 1, "gradient_steps": -1},  # the default before the train_freq sweep
         "train_freq2": {"train_freq": 2, "gradient_steps": 1},
         "train_freq4": {"train_freq": 4, "gradient_steps": 1},
+        "train_freq8": {"train_freq": 8, "gradient_steps": 1},
         "batch128": {"batch_size": 128},
         "distance_every2": {"distance_interval": 2},  # p_phi costs about as much as Q per step
     },
