@@ -84,8 +84,9 @@ def figures() -> dict:
         "gcslnf-original_only": "original goals only",
     }
     loaded = load_results(results)
-    plot_curves(loaded, "obstacle", feedback, {"distance": "final distance", "train/original_fraction": "L_o / (L_o + L+)"},
-                DOCS / "figure7_feedback.png")  # fmt: skip
+    plot_curves(loaded, "obstacle", feedback, {"distance": "final distance"}, DOCS / "figure7_feedback.png")
+    both = {"gcslnf": "both"}  # the paper's bottom panel: the share of L_o in GCSL-NF's loss
+    plot_curves(loaded, "obstacle", both, {"train/original_fraction": "L_o / (L_o + L+)"}, DOCS / "figure7_fraction.png")
     distances = {"gcslnf": "learned p_phi", "gcslnf-simclr_tt": "SimCLR-TT", "gcslnf-successor": "successor"}
     for row in ("four_room", "lidar"):
         plot_curves(loaded, row, distances, {"distance": "final distance"}, DOCS / f"figure9_{row}.png")

@@ -35,7 +35,8 @@ def plot_curves(results: Results, row: str, labels: dict[str, str], keys: dict[s
             drawn = True
         axis.set(title=f"{row}: {axis_label}", xlabel="env steps", ylabel=axis_label)
         axis.grid(alpha=0.3)
-        axis.legend(fontsize=8)
+        if axis.get_legend_handles_labels()[0]:
+            axis.legend(fontsize=8)
     if drawn:
         figure.tight_layout()
         path.parent.mkdir(parents=True, exist_ok=True)
