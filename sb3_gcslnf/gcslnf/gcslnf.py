@@ -155,11 +155,14 @@ class GCSLNF(GoalConditionedAlgorithm):
             raise ValueError(f"policy_delay must be an int >= 1, got {self.policy_delay!r}")
         if not 0.0 < self.tau <= 1.0:
             raise ValueError(f"tau must be in (0, 1], got {self.tau!r}")
-        if not isinstance(self.action_space, spaces.Box):
-            used = [name for name, unset in (("action_noise", self.action_noise is None), ("policy_delay",
-                    self.policy_delay == 1), ("tau", self.tau == 1.0)) if not unset]  # fmt: skip
-            if used:
-                raise ValueError(f"{', '.join(used)}: only for Box actions (the actor of eq. 10-11), not {self.action_space}")
+        box_only = {
+            "action_noise": self.action_noise is not None,
+            "policy_delay": self.policy_delay != 1,
+            "tau": self.tau != 1.0,
+        }
+        used = [name for name, is_set in box_only.items() if is_set]
+        if used and not isinstance(self.action_space, spaces.Box):
+            raise ValueError(f"{', '.join(used)}: only for Box actions (the actor of eq. 10-11), not {self.action_space}")
 
     def _get_torch_save_params(self) -> tuple[list[str], list[str]]:
         state_dicts, variables = super()._get_torch_save_params()
