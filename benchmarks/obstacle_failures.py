@@ -28,6 +28,7 @@ import numpy as np
 import torch as th
 
 from sb3_gcslnf import ALGORITHMS, ENVIRONMENTS, configure_torch_for_small_networks
+from sb3_gcslnf.common.diagnostics import top_two_scores
 from sb3_gcslnf.common.versions import versions_line
 
 ENV = "sb3_gcslnf/PointMassObstacle-v0"
@@ -119,9 +120,7 @@ def saturation(model, pairs: int = 512, seed: int = 30_000) -> dict[str, float]:
         return {}
     env = gym.make(ENV)
     observations = [env.reset(seed=seed + i)[0] for i in range(pairs)]
-    batch, _ = model.policy.obs_to_tensor({key: np.stack([o[key] for o in observations]) for key in observations[0]})
-    with th.no_grad():
-        top = model.policy.action_scores(batch).topk(2, dim=1).values.cpu().numpy()
+    top = top_two_scores(model.policy, {key: np.stack([o[key] for o in observations]) for key in observations[0]})
     return {"greedy_logit": float(np.median(top[:, 0])), "margin": float(np.median(top[:, 0] - top[:, 1])),
             "saturated_share": float(np.mean(top[:, 0] < -5))}  # fmt: skip
 

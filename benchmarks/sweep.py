@@ -18,7 +18,7 @@ import numpy as np
 from speed import TARGETS
 from stable_baselines3.common.noise import NormalActionNoise
 
-from sb3_gcslnf.experiments.curves import plot_curves
+from sb3_gcslnf.experiments.curves import Results, plot_curves
 from sb3_gcslnf.experiments.grid import pending, run_on_ray
 from sb3_gcslnf.experiments.report import METRIC_NAMES, load_results
 from sb3_gcslnf.experiments.runs import RunSpec
@@ -111,8 +111,7 @@ def label_of(algo: str, variant: str) -> str:
     return algo if variant == "default" else f"{algo}-{variant}"
 
 
-def table(algo: str, variants: list[str], rows: list[str], results: Path) -> str:
-    loaded = load_results(results)
+def table(algo: str, variants: list[str], rows: list[str], loaded: Results) -> str:
     lines = ["| variant | settings | " + " | ".join(rows) + " |", "|---|---|" + "---|" * len(rows)]
     for name in variants:
         label = label_of(algo, name)
@@ -137,12 +136,11 @@ def reached(result: dict, metric: str, target: float) -> tuple[int, float] | Non
     return point["steps"], point.get("learn_seconds", point["steps"] / result["steps_per_second"])
 
 
-def time_to_target_table(algo: str, variants: list[str], rows: list[str], results: Path) -> str:
+def time_to_target_table(algo: str, variants: list[str], rows: list[str], loaded: Results) -> str:
     """Mean env steps and training seconds to the row's target of ``speed.py`` (over the seeds that reach it)."""
     rows = [row for row in rows if ROWS[row].env_id in TARGETS]
     if not rows:
         return ""
-    loaded = load_results(results)
     lines = ["| variant | " + " | ".join(f"{row} (<= {TARGETS[ROWS[row].env_id]})" for row in rows) + " |",
              "|---|" + "---|" * len(rows)]  # fmt: skip
     for name in variants:
@@ -150,10 +148,12 @@ def time_to_target_table(algo: str, variants: list[str], rows: list[str], result
         cells = []
         for row, row_runs in runs.items():
             times = [reached(result, ROWS[row].metrics[0], TARGETS[ROWS[row].env_id]) for result in row_runs]
-            times = [time for time in times if time is not None]
-            steps, seconds = np.mean([t[0] for t in times]) if times else 0, np.mean([t[1] for t in times]) if times else 0
-            cells.append(f"{steps:.0f} steps, {seconds:.0f} s ({len(times)}/{len(row_runs)} reached)" if times
-                         else f"not reached (0/{len(row_runs)})")  # fmt: skip
+            times = np.array([time for time in times if time is not None]).reshape(-1, 2)  # (steps, seconds) rows
+            if len(times):
+                steps, seconds = times.mean(axis=0)
+                cells.append(f"{steps:.0f} steps, {seconds:.0f} s ({len(times)}/{len(row_runs)} reached)")
+            else:
+                cells.append(f"not reached (0/{len(row_runs)})")
         lines.append(f"| {name} | " + " | ".join(cells) + " |")
     return "\n\nTime to target (first curve point at or below it; training seconds exclude evaluation):\n\n" + "\n".join(lines)
 
@@ -175,11 +175,12 @@ def main() -> None:
     print(f"{len(todo)} runs to go", flush=True)
     for spec, result in run_on_ray(todo, results, args.address) if todo else []:
         print(f"{spec.name}: {result['final']}", flush=True)
+    loaded = load_results(results)
     text = f"# Sweep of {args.algo} ({Path(__file__).name})\n\nFinal distance (first metric of each row), " \
-           f"mean ± std over seeds (number of runs).\n\n" + table(args.algo, variants, args.rows, results) \
-        + time_to_target_table(args.algo, variants, args.rows, results) + "\n"  # fmt: skip
+           f"mean ± std over seeds (number of runs).\n\n" + table(args.algo, variants, args.rows, loaded) \
+        + time_to_target_table(args.algo, variants, args.rows, loaded) + "\n"  # fmt: skip
     stem = f"{args.algo}__{'_'.join(args.rows)}__{'_'.join(variants)}"
-    loaded, labels = load_results(results), {label_of(args.algo, name): name for name in variants}
+    labels = {label_of(args.algo, name): name for name in variants}
     for row in args.rows:
         metrics = {metric: METRIC_NAMES[metric] for metric in ROWS[row].metrics}
         if plot_curves(loaded, row, labels, metrics, args.results / f"{stem}__{row}.png"):

@@ -84,9 +84,7 @@ class GoalDiagnostics(BaseCallback):
     def _scores(self) -> dict[str, float]:
         if not hasattr(self.model.policy, "action_scores"):
             return {}
-        observation, _ = self.model.policy.obs_to_tensor(self.probes)
-        with th.no_grad():
-            top = self.model.policy.action_scores(observation).topk(2, dim=1).values.cpu().numpy()
+        top = top_two_scores(self.model.policy, self.probes)
         return {"greedy_score": float(np.median(top[:, 0])), "score_margin": float(np.median(top[:, 0] - top[:, 1]))}
 
     def _targets(self, distance: Any) -> dict[str, float]:
@@ -113,6 +111,13 @@ class GoalDiagnostics(BaseCallback):
             proximity = distance.proximity(th.as_tensor(x), th.as_tensor(x_prime)).cpu().numpy()
         correlation = spearmanr(1 - proximity, env.shortest_path_lengths(x, x_prime)).statistic
         return {"distance_rank_correlation": float(correlation)}
+
+
+def top_two_scores(policy: Any, observations: dict[str, np.ndarray]) -> np.ndarray:
+    """The greedy and the runner-up per-action score (``policy.action_scores``) of each observation, shape (n, 2)."""
+    observation, _ = policy.obs_to_tensor(observations)
+    with th.no_grad():
+        return policy.action_scores(observation).topk(2, dim=1).values.cpu().numpy()
 
 
 def _probes(env_id: str, n: int, seed: int) -> dict[str, np.ndarray]:

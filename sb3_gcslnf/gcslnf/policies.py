@@ -107,10 +107,10 @@ class ContinuousGCSLNFPolicy(GCSLNFPolicy):
         if not (isinstance(random_negatives, int) and random_negatives >= 0):
             raise ValueError(f"random_negatives must be an int >= 0, got {random_negatives!r}")
         self.random_negatives = random_negatives
-        self.action_dim = spaces.flatdim(action_space)
+        action_dim = spaces.flatdim(action_space)
         inputs = self.observation_dim + self.goal_dim
-        self.actor = self._mlp(inputs, self.action_dim, squash=True)
-        self.q_net = self._mlp(inputs + self.action_dim, 1)
+        self.actor = self._mlp(inputs, action_dim, squash=True)
+        self.q_net = self._mlp(inputs + action_dim, 1)
         self.actor_target = copy.deepcopy(self.actor).requires_grad_(False)  # a copy: draws no random numbers
         self.q_optimizer = self._make_optimizer(self.q_net, lr_schedule)
         self.actor_optimizer = self._make_optimizer(self.actor, lr_schedule)
