@@ -62,6 +62,9 @@ VARIANTS: dict[str, dict[str, dict]] = {
         "lr3e4": {"learning_rate": 3e-4},
         "logsumexp001": {"logsumexp_coef": 0.01},
         "random_start": {"learning_starts": 10_000},  # 200 random trajectories first, as GCSL and W-GCSL (appendix A)
+        "geometric099": {"future_discount": 0.99},  # goals k steps ahead with weight 0.99^k, as the original CRL
+        "geometric09": {"future_discount": 0.9},  # the same, mean 10 steps ahead: a more local critic
+        "train_freq4": {"train_freq": 4, "gradient_steps": 1},  # GCSL-NF's update rate
     },
 }
 

@@ -101,6 +101,14 @@ def test_representation_size_survives_save_load(discrete, tmp_path):
     assert ContrastiveRL.load(tmp_path / "model").policy.representation_dim == 8
 
 
+def test_discounted_future_goals_are_an_option_that_changes_training():
+    uniform, discounted = (small_model("crl", future_discount=d).learn(150) for d in (None, 0.9))
+    assert discounted.future_discount == 0.9
+    assert any(not th.equal(a, b) for a, b in zip(uniform.policy.parameters(), discounted.policy.parameters(), strict=True))
+    with pytest.raises(ValueError, match="future_discount"):
+        small_model("crl", future_discount=1.0)
+
+
 def test_batch_of_one_is_refused():
     with pytest.raises(ValueError, match="at least 2"):
         small_model("crl", batch_size=1)

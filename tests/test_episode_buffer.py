@@ -189,6 +189,23 @@ def test_triangle_kernel_puts_most_mass_on_the_anchor():
     assert frequencies[5] < 0.02
 
 
+def test_discounted_hindsight_goals_follow_the_truncated_geometric():
+    fill = TaggedFill(EpisodeReplayBuffer(400, OBSERVATION_SPACE, ACTION_SPACE, device="cpu"), [[50]])
+    fill.add(400)
+    np.random.seed(0)
+    batch = as_numpy(fill.buffer.sample_hindsight(20_000, future_discount=0.5))
+    goal_episode, goal_state = _ids_and_steps(batch.goals)
+    episode, step = _ids_and_steps(batch.observations)
+    np.testing.assert_array_equal(goal_episode, episode)
+    offsets = goal_state - step
+    assert offsets.min() == 1 and np.all(goal_state <= 50)
+    far_from_the_end = offsets[step <= 40]  # T - t >= 10: truncation moves under 0.1% of the mass
+    frequencies = np.bincount(far_from_the_end, minlength=4)[1:4] / len(far_from_the_end)
+    np.testing.assert_allclose(frequencies, [0.5, 0.25, 0.125], atol=0.015)
+    last_step = offsets[step == 49]  # one state left: the offset can only be 1
+    assert len(last_step) and np.all(last_step == 1)
+
+
 def test_episode_longer_than_the_buffer_is_refused():
     fill = TaggedFill(EpisodeReplayBuffer(10, OBSERVATION_SPACE, ACTION_SPACE, device="cpu"), [[11]])
     fill.add(10)

@@ -285,9 +285,14 @@ class EpisodeReplayBuffer(DictReplayBuffer):
         """A state uniform over {0..T} of each sampled episode."""
         return (np.random.rand(len(index.position)) * (index.length + 1)).astype(np.int64)
 
-    def _future_states(self, index: EpisodeIndex) -> np.ndarray:
-        """A state i uniform over {t+1..T} of each sampled transition's episode."""
-        return index.step + 1 + (np.random.rand(len(index.position)) * (index.length - index.step)).astype(np.int64)
+    def _future_states(self, index: EpisodeIndex, discount: float | None = None) -> np.ndarray:
+        """A state i > t of each sampled transition's episode: uniform over {t+1..T}, or with ``discount`` d,
+        i - t geometric, P(i - t = k) proportional to d^(k-1) for k in {1..T-t} (the truncated geometric)."""
+        remaining, uniform = index.length - index.step, np.random.rand(len(index.position))
+        if discount is None:
+            return index.step + 1 + (uniform * remaining).astype(np.int64)
+        offsets = np.floor(np.log1p(-uniform * (1 - discount**remaining)) / np.log(discount)).astype(np.int64)
+        return index.step + 1 + np.minimum(offsets, remaining - 1)  # the min only guards float rounding
 
     def _terminated(self, index: EpisodeIndex) -> np.ndarray:
         """Whether the env terminated after each sampled transition (a time limit is no termination)."""
@@ -302,10 +307,13 @@ class EpisodeReplayBuffer(DictReplayBuffer):
         return samples_class(*(self.to_torch(array, copy=False) for array in arrays))
 
     # ------------------------------------------------------------------ samplers
-    def sample_hindsight(self, batch_size: int, env: VecNormalize | None = None) -> HindsightSamples:
-        """Hindsight tuples of eq. 1: the goal is a strictly later achieved goal, i ~ U{1..T-t}."""
+    def sample_hindsight(
+        self, batch_size: int, env: VecNormalize | None = None, future_discount: float | None = None
+    ) -> HindsightSamples:
+        """Hindsight tuples of eq. 1: the goal is a strictly later achieved goal, state i ~ U{t+1..T}, or
+        i - t truncated-geometric with ``future_discount`` (as the original Contrastive RL samples goals)."""
         index = self.sample_transitions(batch_size)
-        future_state = self._future_states(index)
+        future_state = self._future_states(index, future_discount)
         observations, actions = self._observation_and_action(index, env)
         goals = self._goals(self.achieved_goals(index, future_state), env)
         return self._to_samples(HindsightSamples, observations, actions, goals)

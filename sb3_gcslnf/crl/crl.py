@@ -41,6 +41,9 @@ class ContrastiveRL(GoalConditionedAlgorithm):
     :param action_noise: SB3 ``ActionNoise`` added to Box actions during collection.
     :param logsumexp_coef: weight of ``logsumexp_penalty`` added to eq. 20 (0: eq. 20 as written; the
         original CRL code has such a term).
+    :param future_discount: None: hindsight goals uniform over the episode's later states (the paper names no
+        distribution); a discount d in (0, 1): the goal k steps ahead with probability proportional to d^(k-1),
+        as the original CRL samples them.
     :param replay_buffer_class: an ``EpisodeReplayBuffer`` (sub)class (the default).
     :param replay_buffer_kwargs: its keyword arguments.
     :param policy_kwargs: e.g. ``net_arch`` ([400, 300]), ``activation_fn`` (SiLU), ``representation_dim`` (64).
@@ -68,6 +71,7 @@ class ContrastiveRL(GoalConditionedAlgorithm):
         gradient_steps: int = -1,
         action_noise: ActionNoise | None = None,
         logsumexp_coef: float = 0.0,
+        future_discount: float | None = None,
         replay_buffer_class: type[EpisodeReplayBuffer] | None = None,
         replay_buffer_kwargs: dict[str, Any] | None = None,
         policy_kwargs: dict[str, Any] | None = None,
@@ -78,6 +82,8 @@ class ContrastiveRL(GoalConditionedAlgorithm):
         device: th.device | str = "auto",
         _init_setup_model: bool = True,
     ):
+        if future_discount is not None and not 0 < future_discount < 1:
+            raise ValueError(f"future_discount must lie in (0, 1) or be None, got {future_discount}")
         if batch_size < 2:
             raise ValueError(f"binary NCE needs other rows as negatives: batch_size must be at least 2, got {batch_size}")
         super().__init__(
@@ -101,11 +107,12 @@ class ContrastiveRL(GoalConditionedAlgorithm):
             action_noise=action_noise,
         )
         self.logsumexp_coef = logsumexp_coef
+        self.future_discount = future_discount
         if _init_setup_model:
             self._setup_model()
 
     def _gradient_step(self, batch_size: int) -> dict[str, float]:
-        hindsight = self.replay_buffer.sample_hindsight(batch_size, self._vec_normalize_env)
+        hindsight = self.replay_buffer.sample_hindsight(batch_size, self._vec_normalize_env, self.future_discount)
         logits = self.policy.critic_logits(hindsight.observations, hindsight.actions, hindsight.goals)
         critic_loss = binary_nce_loss(logits)
         if self.logsumexp_coef:
