@@ -45,6 +45,10 @@ VARIANTS: dict[str, dict[str, dict]] = {
         "train_freq8": {"train_freq": 8, "gradient_steps": 1},
         "batch128": {"batch_size": 128},
         "distance_every2": {"distance_interval": 2},  # p_phi costs about as much as Q per step
+        # issue 11: the batch split and the hindsight offset, which the paper leaves open
+        "original25": {"original_batch_fraction": 0.25},
+        "original75": {"original_batch_fraction": 0.75},
+        "geometric09": {"future_discount": 0.9},  # hindsight goals i - t ~ 0.9^(i-t-1): mean about 10 steps ahead
     },
     "her_a2c": {  # issue 13: what keeps the softmax from collapsing off-policy
         "default": {},

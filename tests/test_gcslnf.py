@@ -135,3 +135,27 @@ def test_distance_interval_steps_the_distance_once_every_k_steps_of_q():
         assert moved == trains_distance, step
     with pytest.raises(ValueError, match="distance_interval"):
         small_model("gcslnf", distance_interval=0)
+
+
+@pytest.mark.parametrize(("fraction", "n_original"), [(0.5, 5), (0.25, 2)])
+def test_original_batch_fraction_and_future_discount_reach_the_samplers(fraction, n_original):
+    model = small_model("gcslnf", batch_size=10, original_batch_fraction=fraction, future_discount=0.7).learn(100)
+    buffer, calls = model.replay_buffer, {}
+
+    def spy(name):
+        sampler = getattr(buffer, name)
+
+        def recording(size, *args):
+            calls[name] = (size, *args)
+            return sampler(size, *args)
+
+        return recording
+
+    for name in ("sample_hindsight", "sample_original"):
+        setattr(buffer, name, spy(name))
+    model.train(gradient_steps=1, batch_size=model.batch_size)
+    assert calls["sample_original"][0] == n_original
+    assert calls["sample_hindsight"][0] == 10 - n_original and calls["sample_hindsight"][-1] == 0.7
+    for bad in ({"original_batch_fraction": 1.0}, {"future_discount": 0.0}):
+        with pytest.raises(ValueError, match=next(iter(bad))):
+            small_model("gcslnf", **bad)

@@ -35,8 +35,12 @@ class GCSLNF(GoalConditionedAlgorithm):
     :param buffer_size: transitions kept, FIFO over whole episodes.
     :param learning_starts: steps collected before training; 0: greedy from the start, training begins
         once the buffer holds two finished episodes.
-    :param batch_size: rows per network and gradient step: the policy sees half hindsight tuples and half
-        original-goal tuples (at least one of each), the distance ``batch_size`` pairs (a third of each kind).
+    :param batch_size: rows per network and gradient step: the policy sees ``original_batch_fraction`` of them as
+        original-goal tuples and the rest as hindsight tuples (at least one of each), the distance ``batch_size``
+        pairs (a third of each kind).
+    :param original_batch_fraction: share of the policy's rows with the original goal (0.5; the paper gives no split).
+    :param future_discount: how a hindsight goal's offset i - t is drawn: None, uniform over {1..T-t} (eq. 1);
+        a discount d in (0, 1), with probability proportional to d^(i-t-1) (nearer goals more often).
     :param gamma: discount of the L_o weight gamma^(T - t) (0.98 = 1 - 1/T at T = 50).
     :param train_freq: collect this many steps (or ``(n, "episode")``) between updates. The paper states no update
         rate; 4 (one gradient step per 4 env steps) beat one per step on point mass, four-room and the obstacle at a
@@ -95,6 +99,8 @@ class GCSLNF(GoalConditionedAlgorithm):
         distance_class: str | type[GoalDistance] = LearnedDistance,
         distance_kwargs: dict[str, Any] | None = None,
         distance_interval: int = 1,
+        original_batch_fraction: float = 0.5,
+        future_discount: float | None = None,
         compile_mode: str | None = None,
         replay_buffer_class: type[EpisodeReplayBuffer] | None = None,
         replay_buffer_kwargs: dict[str, Any] | None = None,
@@ -134,6 +140,8 @@ class GCSLNF(GoalConditionedAlgorithm):
         self.distance_class = distance_class_of(distance_class)
         self.distance_kwargs = distance_kwargs or {}
         self.distance_interval = distance_interval
+        self.original_batch_fraction = original_batch_fraction
+        self.future_discount = future_discount
         self.compile_mode = compile_mode
         if _init_setup_model:
             self._setup_model()
@@ -153,6 +161,10 @@ class GCSLNF(GoalConditionedAlgorithm):
             raise ValueError(f"distance_interval must be an int >= 1, got {self.distance_interval!r}")
         if not (isinstance(self.policy_delay, int) and self.policy_delay >= 1):
             raise ValueError(f"policy_delay must be an int >= 1, got {self.policy_delay!r}")
+        if not 0.0 < self.original_batch_fraction < 1.0:
+            raise ValueError(f"original_batch_fraction must be in (0, 1), got {self.original_batch_fraction!r}")
+        if self.future_discount is not None and not 0.0 < self.future_discount < 1.0:
+            raise ValueError(f"future_discount must be in (0, 1) or None, got {self.future_discount!r}")
         if not 0.0 < self.tau <= 1.0:
             raise ValueError(f"tau must be in (0, 1], got {self.tau!r}")
         box_only = {
@@ -173,8 +185,10 @@ class GCSLNF(GoalConditionedAlgorithm):
 
     # ------------------------------------------------------------------ training
     def _gradient_step(self, batch_size: int) -> dict[str, float]:
-        n_original = max(batch_size // 2, 1)
-        hindsight = self.replay_buffer.sample_hindsight(max(batch_size - n_original, 1), self._vec_normalize_env)
+        n_original = max(int(batch_size * self.original_batch_fraction), 1)
+        hindsight = self.replay_buffer.sample_hindsight(
+            max(batch_size - n_original, 1), self._vec_normalize_env, self.future_discount
+        )
         original = self.replay_buffer.sample_original(n_original, self._vec_normalize_env)
         logits = self.policy.feedback_logits(hindsight, original)
         plus = loss_plus(logits.hindsight_taken, logits.hindsight_negatives, self.alpha)
