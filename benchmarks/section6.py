@@ -7,7 +7,8 @@ and the distance learned with the policy against one learned from random or scri
 The runs come from the harness: ``python benchmarks/sweep.py --algo gcslnf --rows obstacle --variants default
 positive_only original_only --results benchmarks/results/section6`` (figure 7) and ``... --rows four_room lidar
 --variants default simclr_tt successor --keep-models`` (figures 8, 9). Each picture goes to ``docs/`` and its
-numbers (Spearman's correlation of 1 - p with the shortest path on four-room) to
+numbers (Spearman's correlation of 1 - p with the shortest path on four-room, over random pairs and over local
+pairs) to
 ``benchmarks/results/section6/figures.json``.
 """
 
@@ -43,16 +44,24 @@ FOUR_ROOM, LIDAR = "sb3_gcslnf/FourRoom-v0", "sb3_gcslnf/LidarNav-v0"
 REFERENCES = {FOUR_ROOM: (-0.6, -0.6), LIDAR: (100.0, 90.0)}  # the marked reference state of each heatmap
 
 
-def rank_correlation(distance: object, env_id: str = FOUR_ROOM, pairs: int = 512) -> float:
-    """Spearman's correlation of 1 - p(x, x') with the shortest path over random pairs of states."""
+LOCAL_RADIUS = 0.3  # local pairs: x' within 0.3 of x in each coordinate, 6 moves of 0.05 per axis
+
+
+def rank_correlation(distance: object, local: bool = False, env_id: str = FOUR_ROOM, pairs: int = 512) -> float:
+    """Spearman's correlation of 1 - p(x, x') with the shortest path over random pairs of states (``local``:
+    x' uniform within ``LOCAL_RADIUS`` of x per coordinate, where a local distance is meant to rank)."""
     probes = _probes(env_id, pairs, seed=10_000)
     x, x_prime = probes["achieved_goal"], probes["desired_goal"]
+    if local:
+        space = gym.make(env_id).observation_space["achieved_goal"]
+        offsets = np.random.default_rng(10_000).uniform(-LOCAL_RADIUS, LOCAL_RADIUS, x.shape)
+        x_prime = np.clip(x + offsets, space.low, space.high).astype(np.float32)
     with th.no_grad():
         proximity = distance.proximity(th.as_tensor(x), th.as_tensor(x_prime)).numpy()
     return float(spearmanr(1 - proximity, gym.make(env_id).unwrapped.shortest_path_lengths(x, x_prime)).statistic)
 
 
-def heatmap_grid(panels: list[tuple[str, object, str, object]], path: Path, columns: int) -> dict[str, float]:
+def heatmap_grid(panels: list[tuple[str, object, str, object]], path: Path, columns: int) -> dict[str, dict]:
     """Heatmaps (title, model with a ``distance``, env id, reference) on one figure; their Spearman numbers on four-room."""
     rows = -(-len(panels) // columns)
     figure, axes = plt.subplots(rows, columns, figsize=(4.4 * columns, 4 * rows), squeeze=False)
@@ -60,8 +69,8 @@ def heatmap_grid(panels: list[tuple[str, object, str, object]], path: Path, colu
     for axis, (title, model, env_id, reference) in zip(axes.ravel(), panels, strict=False):
         plot_proximity_map(model, gym.make(env_id).unwrapped, reference, ax=axis, resolution=60, **heading(env_id))
         if env_id == FOUR_ROOM:
-            numbers[title] = rank_correlation(model.distance)
-            title = f"{title}\nSpearman {numbers[title]:.2f}"
+            numbers[title] = {"all pairs": rank_correlation(model.distance), "local": rank_correlation(model.distance, True)}
+            title = f"{title}\nSpearman {numbers[title]['all pairs']:.2f}, local {numbers[title]['local']:.2f}"
         axis.set_title(title, fontsize=9)
     for axis in axes.ravel()[len(panels) :]:
         axis.axis("off")
