@@ -50,14 +50,11 @@ VARIANTS: dict[str, dict[str, dict]] = {
         "original75": {"original_batch_fraction": 0.75},
         "geometric09": {"future_discount": 0.9},  # hindsight goals i - t ~ 0.9^(i-t-1): mean about 10 steps ahead
     },
-    "her_a2c": {  # issue 13: what keeps the softmax from collapsing off-policy
-        "default": {},
+    "her_a2c": {  # issue 13; the first sweep, from eq. 15 as written, is in sweeps/her_a2c_eq15
+        "default": {},  # importance ratios truncated at 1
+        "eq15": {"importance_clip": None},  # eq. 15 as written: the softmax collapses
         "entropy001": {"ent_coef": 0.01},
-        "entropy005": {"ent_coef": 0.05},
-        "importance1": {"importance_clip": 1.0},
         "normalized": {"normalize_advantage": True},
-        "importance1_entropy001": {"importance_clip": 1.0, "ent_coef": 0.01},
-        "importance1_normalized": {"importance_clip": 1.0, "normalize_advantage": True},
     },
     "crl": {  # issue 13: what the paper's appendix A leaves open for Contrastive GCRL
         "default": {},

@@ -17,7 +17,7 @@ sb3_gcslnf/PointMass-v0:
   relabel_fraction: 0.8
   tau: 0.05
   ent_coef: 0.0
-  importance_clip: null
+  importance_clip: 1.0
   normalize_advantage: false
   monitor_kwargs: dict(info_keywords=('is_success', 'distance'))
 
@@ -36,7 +36,7 @@ sb3_gcslnf/PointMassObstacle-v0:
   relabel_fraction: 0.8
   tau: 0.05
   ent_coef: 0.0
-  importance_clip: null
+  importance_clip: 1.0
   normalize_advantage: false
   monitor_kwargs: dict(info_keywords=('is_success', 'distance'))
 
@@ -55,7 +55,7 @@ sb3_gcslnf/FourRoom-v0:
   relabel_fraction: 0.8
   tau: 0.05
   ent_coef: 0.0
-  importance_clip: null
+  importance_clip: 1.0
   normalize_advantage: false
   monitor_kwargs: dict(info_keywords=('is_success', 'distance'))
 
@@ -74,7 +74,7 @@ sb3_gcslnf/LidarNav-v0:
   relabel_fraction: 0.8
   tau: 0.05
   ent_coef: 0.0
-  importance_clip: null
+  importance_clip: 1.0
   normalize_advantage: false
   monitor_kwargs: dict(info_keywords=('is_success', 'distance'))
 
@@ -93,6 +93,6 @@ sb3_gcslnf/Pusher-v0:
   relabel_fraction: 0.8
   tau: 0.05
   ent_coef: 0.0
-  importance_clip: null
+  importance_clip: 1.0
   normalize_advantage: false
   monitor_kwargs: dict(info_keywords=('is_success', 'distance'))

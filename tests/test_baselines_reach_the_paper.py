@@ -2,8 +2,8 @@
 std) at the grid's budget, seed 0, built, trained and evaluated as the experiment harness does a run
 (``build_model``, 30k env steps, 100 greedy episodes with the final evaluation's seeds).
 
-HER A2C and Contrastive GCRL do not reach theirs yet (issue 13): they are expected failures, strict, so that
-the day they pass the marker has to go."""
+Contrastive GCRL does not reach its figure yet (issue 13): an expected failure, strict, so that the day it
+passes the marker has to go."""
 
 from __future__ import annotations
 
@@ -14,7 +14,6 @@ from sb3_gcslnf.experiments.tables import ROWS
 
 POINT_MASS = ROWS["point_mass"]
 NOT_YET = {
-    "her_a2c": "issue 13: 0.873 +- 0.139 over 3 seeds (benchmarks/results/point_mass.md) against the paper's 0.158",
     "crl": "issue 13: 0.185 +- 0.017 over 3 seeds (benchmarks/results/point_mass.md) against the paper's 0.065",
 }
 

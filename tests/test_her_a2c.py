@@ -96,10 +96,9 @@ def test_her_a2c_learns_point_mass():
     model = HerA2C("MultiInputPolicy", POINT_MASS, seed=0).learn(10_000)
     distance = evaluate_final_distance(model, gym.make(POINT_MASS), n_episodes=50)["distance"].mean()
     print(f"HER A2C point mass: final distance {distance:.3f} after {time.perf_counter() - start:.0f} s")
-    # A random policy ends about 1.05 away. HER A2C as eq. 15-16 state it learns little here: its softmax
-    # collapses to one action within a few thousand steps (benchmarks/results/point_mass.md: 0.87 at 30k steps,
-    # the paper 0.158), so this checks only that it moves clearly below the random policy.
-    assert distance < 0.9
+    # A random policy ends about 1.05 away; eq. 15 as written (importance_clip=None) collapses to one action and
+    # ends 0.7-0.95 away at 30k steps, the default (ratios truncated at 1) 0.05-0.12 (benchmarks/results/sweeps/).
+    assert distance < 0.4
 
 
 def test_truncated_importance_ratios_and_normalized_advantages_by_hand():
@@ -129,5 +128,5 @@ def test_the_buffer_records_the_behaviour_log_probabilities_of_the_softmax():
 def test_the_options_change_the_update_and_are_logged(tmp_path):
     row = last_logged_row(small_model(importance_clip=1.0, normalize_advantage=True), 150, tmp_path)
     assert 0 < row["train/importance_ratio"] <= 1.0 and row["train/log_prob"] < 0
-    plain, weighted = small_model().learn(150), small_model(importance_clip=1.0).learn(150)
+    plain, weighted = small_model(importance_clip=None).learn(150), small_model().learn(150)
     assert not th.equal(plain.policy.logits_net[0].weight, weighted.policy.logits_net[0].weight)

@@ -22,6 +22,9 @@ class HerA2C(GoalTDAlgorithm):
     critic TD loss (eq. 16), on replayed transitions whose goal is a future achieved goal of the same
     episode (a fraction ``relabel_fraction``, HER's "future" strategy) or the original desired goal.
     Collection samples actions from the softmax policy; ``predict(deterministic=True)`` takes the argmax.
+    Each replayed row of eq. 15 is weighed by its importance ratio against the policy that took the action,
+    truncated at 1 (the paper's text has no such weight; without it the softmax collapses to one action and
+    point mass ends at 0.86 instead of 0.10, ``benchmarks/results/sweeps/her_a2c_eq15``).
 
     :param policy: ``"MultiInputPolicy"`` or ``HerA2CPolicy``.
     :param env: a goal env with Discrete actions, its id, or None (only for ``load``; training needs the env
@@ -41,7 +44,7 @@ class HerA2C(GoalTDAlgorithm):
     :param ent_coef: weight of an entropy bonus subtracted from eq. 15 (0: the paper's loss; not in the paper,
         as SB3's A2C has it).
     :param importance_clip: weigh each row of eq. 15 by min(clip, pi(a_t) / mu(a_t)), mu the policy that took the
-        action (recorded in the buffer when it was stored); None: eq. 15 as written.
+        action (recorded in the buffer when it was stored); 1.0 by default; None: eq. 15 as written.
     :param normalize_advantage: standardise the advantages over each batch before eq. 15 (False).
     :param train_freq: collect this many steps (or ``(n, "episode")``) between updates.
     :param gradient_steps: gradient steps per update; -1: one per env step collected.
@@ -72,7 +75,7 @@ class HerA2C(GoalTDAlgorithm):
         relabel_fraction: float = 0.8,
         tau: float = 0.05,
         ent_coef: float = 0.0,
-        importance_clip: float | None = None,
+        importance_clip: float | None = 1.0,
         normalize_advantage: bool = False,
         train_freq: int | tuple[int, str] = 1,
         gradient_steps: int = -1,

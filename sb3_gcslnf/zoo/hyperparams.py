@@ -40,7 +40,7 @@ SETTINGS: dict[str, dict[str, Any]] = {
     "wgcsl": {"random_episodes": 200, "gamma": 0.99, "clip_max": 10.0, "max_percentile": 80.0, "low_weight": 0.05,
               "relabel_fraction": 1.0, "tau": 0.05},
     "her_a2c": {"learning_starts": 0, "gamma": 0.99, "reward_type": "inverse_l2", "relabel_fraction": 0.8, "tau": 0.05,
-                "ent_coef": 0.0, "importance_clip": None, "normalize_advantage": False},
+                "ent_coef": 0.0, "importance_clip": 1.0, "normalize_advantage": False},
     "crl": {"learning_starts": 0, "policy_kwargs": "dict(net_arch=[400, 300], activation_fn=nn.SiLU, representation_dim=64)"},
 }  # fmt: skip
 # The HER baselines: T -> the helper's keyword arguments (DDPG's noise object is built for 4 action dimensions;
