@@ -49,6 +49,8 @@ VARIANTS: dict[str, dict[str, dict]] = {
         "original25": {"original_batch_fraction": 0.25},
         "original75": {"original_batch_fraction": 0.75},
         "geometric09": {"future_discount": 0.9},  # hindsight goals i - t ~ 0.9^(i-t-1): mean about 10 steps ahead
+        "pairs768": {"distance_kwargs": {"pairs_per_step": 768}},  # p_phi: 256 anchors x 3 pairs per step
+        "near_weight2": {"distance_kwargs": {"term_weights": (2.0, 1.0, 1.0)}},  # eq. 9's D+ term counts twice
     },
     "her_a2c": {  # issue 13; the first sweep, from eq. 15 as written, is in sweeps/her_a2c_eq15
         "default": {},  # importance ratios truncated at 1

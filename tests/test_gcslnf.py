@@ -159,3 +159,13 @@ def test_original_batch_fraction_and_future_discount_reach_the_samplers(fraction
     for bad in ({"original_batch_fraction": 1.0}, {"future_discount": 0.0}):
         with pytest.raises(ValueError, match=next(iter(bad))):
             small_model("gcslnf", **bad)
+
+
+def test_pairs_per_step_and_term_weights_of_the_learned_distance():
+    model = small_model("gcslnf", distance_kwargs={"pairs_per_step": 30, "term_weights": (1.0, 2.0, 0.5)}).learn(100)
+    assert model.distance.sample(model.replay_buffer, model.batch_size).anchors.shape[0] == 10
+    assert model.distance.term_weights == (1.0, 2.0, 0.5)
+    assert small_model("gcslnf").distance.sample(model.replay_buffer, 12).anchors.shape[0] == 4  # the batch size's
+    for bad in ({"pairs_per_step": 2}, {"term_weights": (1.0, -1.0, 1.0)}):
+        with pytest.raises(ValueError, match=next(iter(bad))):
+            small_model("gcslnf", distance_kwargs=bad)

@@ -56,6 +56,8 @@ def test_contrastive_distance_loss_eq9_masks_missing_far_pairs():
     cross = sum(-math.log(1 - sigmoid(x)) for x in other) / 2
     got = contrastive_distance_loss(th.tensor(near), th.tensor(far), th.tensor(other), th.tensor(mask))
     assert got.item() == pytest.approx(positive + in_episode + cross, rel=1e-6)
+    weighted = contrastive_distance_loss(*(th.tensor(v) for v in (near, far, other, mask)), weights=(2.0, 0.5, 0.0))
+    assert weighted.item() == pytest.approx(2 * positive + 0.5 * in_episode, rel=1e-6)
 
 
 def test_actor_loss_eq11():

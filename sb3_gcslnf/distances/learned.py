@@ -15,8 +15,11 @@ from sb3_gcslnf.common.torch_layers import concat_state_goal, mlp
 from sb3_gcslnf.distances.base import GoalDistance
 
 
-def contrastive_distance_loss(near: th.Tensor, far: th.Tensor, other: th.Tensor, far_mask: th.Tensor) -> th.Tensor:
-    """Eq. 9: -[E_D+ log p + E_D-1 log(1 - p) + E_D-2 log(1 - p)], on logits of p.
+def contrastive_distance_loss(
+    near: th.Tensor, far: th.Tensor, other: th.Tensor, far_mask: th.Tensor, weights: tuple[float, float, float] = (1, 1, 1)
+) -> th.Tensor:
+    """Eq. 9: -[E_D+ log p + E_D-1 log(1 - p) + E_D-2 log(1 - p)], on logits of p, the three terms weighted
+    by ``weights`` (equal in eq. 9).
 
     :param near: logits of the D+ pairs (eq. 6), shape (B,).
     :param far: logits of the D-1 pairs (eq. 7), shape (B,); rows with ``far_mask`` 0 do not count.
@@ -24,7 +27,7 @@ def contrastive_distance_loss(near: th.Tensor, far: th.Tensor, other: th.Tensor,
     :param far_mask: 1 where the anchor has a D-1 partner, else 0, shape (B,).
     """
     in_episode = (F.softplus(far) * far_mask).sum() / far_mask.sum().clamp(min=1.0)
-    return F.softplus(-near).mean() + in_episode + F.softplus(other).mean()
+    return weights[0] * F.softplus(-near).mean() + weights[1] * in_episode + weights[2] * F.softplus(other).mean()
 
 
 class LearnedDistance(GoalDistance):
@@ -34,6 +37,9 @@ class LearnedDistance(GoalDistance):
     :param lr_schedule: learning rate schedule of its optimizer.
     :param threshold: n, the temporal neighbourhood (half-width of the triangle kernel of D+ and the
         minimum step distance of D-1 negatives); 5 in the paper.
+    :param pairs_per_step: pairs per gradient step, a third of each kind (None: the algorithm's batch size; the
+        paper gives no number).
+    :param term_weights: weights of the D+, D-1 and D-2 terms of eq. 9 ((1, 1, 1): eq. 9 as written).
     :param net_arch: hidden layers (the paper's [400, 300]).
     :param activation_fn: activation after each hidden layer (SiLU).
     :param optimizer: ``optimizer_class`` and ``optimizer_kwargs``, as in ``GoalDistance``.
@@ -44,6 +50,8 @@ class LearnedDistance(GoalDistance):
         goal_dim: int,
         lr_schedule: Schedule,
         threshold: int = 5,
+        pairs_per_step: int | None = None,
+        term_weights: tuple[float, float, float] = (1.0, 1.0, 1.0),
         net_arch: list[int] | None = None,
         activation_fn: type[nn.Module] = nn.SiLU,
         **optimizer: Any,
@@ -51,7 +59,13 @@ class LearnedDistance(GoalDistance):
         super().__init__(goal_dim, lr_schedule, **optimizer)
         if int(threshold) < 1:
             raise ValueError(f"threshold n must be a positive number of steps, got {threshold!r}")
+        if pairs_per_step is not None and int(pairs_per_step) < 3:
+            raise ValueError(f"pairs_per_step must be at least 3 (one pair of each kind), got {pairs_per_step!r}")
+        if len(term_weights) != 3 or min(term_weights) < 0:
+            raise ValueError(f"term_weights must be three non-negative weights (D+, D-1, D-2), got {term_weights!r}")
         self.threshold = int(threshold)
+        self.pairs_per_step = pairs_per_step
+        self.term_weights = tuple(float(w) for w in term_weights)
         self.net = mlp(2 * goal_dim, 1, net_arch, activation_fn)
         self._make_optimizer()
 
@@ -63,10 +77,10 @@ class LearnedDistance(GoalDistance):
         return th.sigmoid(self.logits(x, x_prime))
 
     def sample(self, buffer: EpisodeReplayBuffer, batch_size: int, env: VecNormalize | None = None) -> DistancePairs:
-        """``batch_size`` pairs: a third each from D+, D-1 and D-2 around shared anchors."""
-        return buffer.sample_distance_pairs(max(batch_size // 3, 1), self.threshold, env)
+        """``pairs_per_step`` (else ``batch_size``) pairs: a third each from D+, D-1 and D-2 around shared anchors."""
+        return buffer.sample_distance_pairs(max((self.pairs_per_step or batch_size) // 3, 1), self.threshold, env)
 
     def loss(self, batch: DistancePairs) -> th.Tensor:
         partners = th.cat([batch.near, batch.far, batch.other_episode])
         near, far, other = self.logits(th.cat([batch.anchors] * 3), partners).split(len(batch.anchors))
-        return contrastive_distance_loss(near, far, other, batch.has_far_partner.float())
+        return contrastive_distance_loss(near, far, other, batch.has_far_partner.float(), self.term_weights)
