@@ -173,11 +173,15 @@ def test_distance_pairs_respect_the_threshold_and_episode_boundaries(case):
     assert np.all(other_state <= [sampleable[ep] for ep in other_episode])
 
 
-def test_triangle_kernel_puts_most_mass_on_the_anchor():
+def _eight_episodes_of_50() -> EpisodeReplayBuffer:
     fill = TaggedFill(EpisodeReplayBuffer(400, OBSERVATION_SPACE, ACTION_SPACE, device="cpu"), [[50]])
     fill.add(400)
     np.random.seed(0)
-    pairs = as_numpy(fill.buffer.sample_distance_pairs(20_000, threshold=5))
+    return fill.buffer
+
+
+def test_triangle_kernel_puts_most_mass_on_the_anchor():
+    pairs = as_numpy(_eight_episodes_of_50().sample_distance_pairs(20_000, threshold=5))
     _, anchor = _ids_and_steps(pairs.anchors)
     _, near = _ids_and_steps(pairs.near)
     inner = (anchor >= 5) & (anchor <= 45)  # no clipping at the episode's ends
@@ -190,10 +194,7 @@ def test_triangle_kernel_puts_most_mass_on_the_anchor():
 
 
 def test_discounted_hindsight_goals_follow_the_truncated_geometric():
-    fill = TaggedFill(EpisodeReplayBuffer(400, OBSERVATION_SPACE, ACTION_SPACE, device="cpu"), [[50]])
-    fill.add(400)
-    np.random.seed(0)
-    batch = as_numpy(fill.buffer.sample_hindsight(20_000, future_discount=0.5))
+    batch = as_numpy(_eight_episodes_of_50().sample_hindsight(20_000, future_discount=0.5))
     goal_episode, goal_state = _ids_and_steps(batch.goals)
     episode, step = _ids_and_steps(batch.observations)
     np.testing.assert_array_equal(goal_episode, episode)
