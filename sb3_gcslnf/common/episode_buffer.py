@@ -105,6 +105,12 @@ class StateTransitions(NamedTuple):
 RewardFunction = Callable[[np.ndarray, np.ndarray], np.ndarray]
 
 
+def check_future_discount(discount: float | None) -> None:
+    """A hindsight goal's offset discount is None (uniform offsets) or lies in (0, 1)."""
+    if discount is not None and not 0.0 < discount < 1.0:
+        raise ValueError(f"future_discount must be in (0, 1) or None, got {discount!r}")
+
+
 class EpisodeReplayBuffer(DictReplayBuffer):
     """Dict replay buffer with episode bookkeeping per env column and vectorised samplers.
 

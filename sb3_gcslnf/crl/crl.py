@@ -8,7 +8,7 @@ import torch as th
 from stable_baselines3.common.noise import ActionNoise
 from stable_baselines3.common.type_aliases import GymEnv, Schedule
 
-from sb3_gcslnf.common.episode_buffer import EpisodeReplayBuffer
+from sb3_gcslnf.common.episode_buffer import EpisodeReplayBuffer, check_future_discount
 from sb3_gcslnf.common.goal_algorithm import GoalConditionedAlgorithm
 from sb3_gcslnf.common.torch_layers import minimise
 from sb3_gcslnf.crl.losses import binary_nce_loss, logits_accuracy, logsumexp_penalty
@@ -82,8 +82,7 @@ class ContrastiveRL(GoalConditionedAlgorithm):
         device: th.device | str = "auto",
         _init_setup_model: bool = True,
     ):
-        if future_discount is not None and not 0 < future_discount < 1:
-            raise ValueError(f"future_discount must lie in (0, 1) or be None, got {future_discount}")
+        check_future_discount(future_discount)
         if batch_size < 2:
             raise ValueError(f"binary NCE needs other rows as negatives: batch_size must be at least 2, got {batch_size}")
         super().__init__(

@@ -11,7 +11,7 @@ from stable_baselines3.common.noise import ActionNoise
 from stable_baselines3.common.type_aliases import GymEnv, Schedule
 from torch import nn
 
-from sb3_gcslnf.common.episode_buffer import EpisodeReplayBuffer
+from sb3_gcslnf.common.episode_buffer import EpisodeReplayBuffer, check_future_discount
 from sb3_gcslnf.common.goal_algorithm import GoalConditionedAlgorithm
 from sb3_gcslnf.common.torch_layers import minimise
 from sb3_gcslnf.distances import GoalDistance, LearnedDistance, distance_class_of
@@ -37,7 +37,7 @@ class GCSLNF(GoalConditionedAlgorithm):
         once the buffer holds two finished episodes.
     :param batch_size: rows per network and gradient step: the policy sees ``original_batch_fraction`` of them as
         original-goal tuples and the rest as hindsight tuples (at least one of each), the distance ``batch_size``
-        pairs (a third of each kind).
+        pairs (a third of each kind) unless its ``pairs_per_step`` says otherwise.
     :param original_batch_fraction: share of the policy's rows with the original goal (0.5; the paper gives no split).
     :param future_discount: how a hindsight goal's offset i - t is drawn: None, uniform over {1..T-t} (eq. 1);
         a discount d in (0, 1), with probability proportional to d^(i-t-1) (nearer goals more often).
@@ -163,8 +163,7 @@ class GCSLNF(GoalConditionedAlgorithm):
             raise ValueError(f"policy_delay must be an int >= 1, got {self.policy_delay!r}")
         if not 0.0 < self.original_batch_fraction < 1.0:
             raise ValueError(f"original_batch_fraction must be in (0, 1), got {self.original_batch_fraction!r}")
-        if self.future_discount is not None and not 0.0 < self.future_discount < 1.0:
-            raise ValueError(f"future_discount must be in (0, 1) or None, got {self.future_discount!r}")
+        check_future_discount(self.future_discount)
         if not 0.0 < self.tau <= 1.0:
             raise ValueError(f"tau must be in (0, 1], got {self.tau!r}")
         box_only = {
