@@ -39,8 +39,8 @@ def table_row(label: str, summary: dict[str, float]) -> str:
 
 def puck_displacements(buffer: EpisodeReplayBuffer, since: int) -> np.ndarray:
     """How far the puck ended from its start, per finished episode that began at buffer position >= ``since``."""
-    positions = np.arange(since, buffer.pos)
-    starts = positions[(buffer.episode_start[positions, 0] == positions) & (buffer.episode_length[positions, 0] > 0)]
+    firsts = buffer.episode_firsts()  # flat index = position, one env column
+    starts = firsts[firsts >= since]
     ends = starts + buffer.episode_length[starts, 0] - 1
     start_puck = buffer.observations["observation"][starts, 0, 2:]
     return np.linalg.norm(buffer.next_observations["observation"][ends, 0, 2:] - start_puck, axis=1)

@@ -47,18 +47,22 @@ REFERENCES = {FOUR_ROOM: (-0.6, -0.6), LIDAR: (100.0, 90.0)}  # the marked refer
 LOCAL_RADIUS = 0.3  # local pairs: x' within 0.3 of x in each coordinate, 6 moves of 0.05 per axis
 
 
-def rank_correlation(distance: object, local: bool = False, env_id: str = FOUR_ROOM, pairs: int = 512) -> float:
-    """Spearman's correlation of 1 - p(x, x') with the shortest path over random pairs of states (``local``:
-    x' uniform within ``LOCAL_RADIUS`` of x per coordinate, where a local distance is meant to rank)."""
+def rank_correlations(distance: object, env_id: str = FOUR_ROOM, pairs: int = 512) -> dict[str, float]:
+    """Spearman's correlation of 1 - p(x, x') with the shortest path over random pairs of states ("all pairs"),
+    and over pairs whose x' is uniform within ``LOCAL_RADIUS`` of x per coordinate ("local"), where a local
+    distance is meant to rank."""
+    env = gym.make(env_id)
     probes = _probes(env_id, pairs, seed=10_000)
-    x, x_prime = probes["achieved_goal"], probes["desired_goal"]
-    if local:
-        space = gym.make(env_id).observation_space["achieved_goal"]
-        offsets = np.random.default_rng(10_000).uniform(-LOCAL_RADIUS, LOCAL_RADIUS, x.shape)
-        x_prime = np.clip(x + offsets, space.low, space.high).astype(np.float32)
-    with th.no_grad():
-        proximity = distance.proximity(th.as_tensor(x), th.as_tensor(x_prime)).numpy()
-    return float(spearmanr(1 - proximity, gym.make(env_id).unwrapped.shortest_path_lengths(x, x_prime)).statistic)
+    x = probes["achieved_goal"]
+    space = env.observation_space["achieved_goal"]
+    offsets = np.random.default_rng(10_000).uniform(-LOCAL_RADIUS, LOCAL_RADIUS, x.shape)
+    partners = {"all pairs": probes["desired_goal"], "local": np.clip(x + offsets, space.low, space.high).astype(np.float32)}
+    numbers = {}
+    for name, x_prime in partners.items():
+        with th.no_grad():
+            proximity = distance.proximity(th.as_tensor(x), th.as_tensor(x_prime)).numpy()
+        numbers[name] = float(spearmanr(1 - proximity, env.unwrapped.shortest_path_lengths(x, x_prime)).statistic)
+    return numbers
 
 
 def heatmap_grid(panels: list[tuple[str, object, str, object]], path: Path, columns: int) -> dict[str, dict]:
@@ -69,7 +73,7 @@ def heatmap_grid(panels: list[tuple[str, object, str, object]], path: Path, colu
     for axis, (title, model, env_id, reference) in zip(axes.ravel(), panels, strict=False):
         plot_proximity_map(model, gym.make(env_id).unwrapped, reference, ax=axis, resolution=60, **heading(env_id))
         if env_id == FOUR_ROOM:
-            numbers[title] = {"all pairs": rank_correlation(model.distance), "local": rank_correlation(model.distance, True)}
+            numbers[title] = rank_correlations(model.distance)
             title = f"{title}\nSpearman {numbers[title]['all pairs']:.2f}, local {numbers[title]['local']:.2f}"
         axis.set_title(title, fontsize=9)
     for axis in axes.ravel()[len(panels) :]:
