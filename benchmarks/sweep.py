@@ -68,6 +68,16 @@ VARIANTS: dict[str, dict[str, dict]] = {
         "geometric099": {"future_discount": 0.99},  # goals k steps ahead with weight 0.99^k, as the original CRL
         "geometric09": {"future_discount": 0.9},  # the same, mean 10 steps ahead: a more local critic
         "train_freq4": {"train_freq": 4, "gradient_steps": 1},  # GCSL-NF's update rate
+        "softmax1": {"policy_kwargs": {"sampling_temperature": 1.0}},  # collect with a ~ softmax(f(s, ., g))
+        # the three best single changes together, without and with softmax collection
+        "tuned": {"learning_rate": 3e-4, "future_discount": 0.9, "train_freq": 4, "gradient_steps": 1},
+        "tuned_softmax1": {
+            "learning_rate": 3e-4,
+            "future_discount": 0.9,
+            "train_freq": 4,
+            "gradient_steps": 1,
+            "policy_kwargs": {"sampling_temperature": 1.0},
+        },
     },
 }
 

@@ -13,7 +13,7 @@ from stable_baselines3.common.env_util import make_vec_env
 from sb3_gcslnf import evaluate_final_distance
 from sb3_gcslnf.crl import ContinuousContrastivePolicy, ContrastiveRL, DiscreteContrastivePolicy
 from sb3_gcslnf.crl.losses import actor_loss, binary_nce_loss, logits_accuracy, logsumexp_penalty
-from tests.algorithm_checks import POINT_MASS, last_logged_row, observations, small_model
+from tests.algorithm_checks import POINT_MASS, action_scores, last_logged_row, observations, small_model
 
 
 def as_tensors(obs: dict[str, np.ndarray]) -> dict[str, th.Tensor]:
@@ -107,6 +107,21 @@ def test_discounted_future_goals_are_an_option_that_changes_training():
     assert any(not th.equal(a, b) for a, b in zip(uniform.policy.parameters(), discounted.policy.parameters(), strict=True))
     with pytest.raises(ValueError, match="future_discount"):
         small_model("crl", future_discount=1.0)
+
+
+def test_sampling_temperature_samples_softmax_of_the_critic_when_collecting(tmp_path):
+    model = small_model("crl", policy_kwargs={"sampling_temperature": 0.5}).learn(250)
+    obs = {key: np.repeat(value[:1], 4000, axis=0) for key, value in observations(1).items()}
+    scores = action_scores(model, {key: value[:1] for key, value in obs.items()})[0]
+    expected = np.exp((scores - scores.max()) / 0.5)
+    th.manual_seed(0)
+    sampled = model.predict(obs, deterministic=False)[0]
+    np.testing.assert_allclose(np.bincount(sampled, minlength=5) / 4000, expected / expected.sum(), atol=0.03)
+    np.testing.assert_array_equal(model.predict(obs, deterministic=True)[0], scores.argmax())
+    model.save(tmp_path / "model")
+    assert ContrastiveRL.load(tmp_path / "model").policy.sampling_temperature == 0.5
+    with pytest.raises(ValueError, match="sampling_temperature"):
+        small_model("crl", policy_kwargs={"sampling_temperature": 0.0})
 
 
 def test_batch_of_one_is_refused():

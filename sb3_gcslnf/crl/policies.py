@@ -96,14 +96,28 @@ class ContrastivePolicy(GoalConditionedPolicy):
 
 
 class DiscreteContrastivePolicy(ContrastivePolicy):
-    """phi(s) has one head per action; acts greedily, argmax_a f(s, a, g).
+    """phi(s) has one head per action; acts greedily, argmax_a f(s, a, g) (eq. 21).
 
     :param observation_space, action_space, lr_schedule: as in ``GoalConditionedPolicy``.
+    :param sampling_temperature: None: greedy also when collecting (the paper's reading). A temperature T > 0:
+        ``predict(deterministic=False)``, which collection calls, samples a ~ softmax(f(s, ., g) / T); since
+        f = log p(g | s, a) / p(g) at the optimum, T = 1 picks each action with the probability that it leads to g.
+        Evaluation (``deterministic=True``) stays greedy.
     :param kwargs: ``representation_dim`` and those of ``GoalConditionedPolicy``.
     """
 
-    def __init__(self, observation_space: spaces.Dict, action_space: spaces.Discrete, lr_schedule: Schedule, **kwargs):
+    def __init__(
+        self,
+        observation_space: spaces.Dict,
+        action_space: spaces.Discrete,
+        lr_schedule: Schedule,
+        sampling_temperature: float | None = None,
+        **kwargs,
+    ):
+        if sampling_temperature is not None and not sampling_temperature > 0:
+            raise ValueError(f"sampling_temperature must be None or > 0, got {sampling_temperature!r}")
         super().__init__(observation_space, action_space, lr_schedule, n_heads=int(action_space.n), **kwargs)
+        self.sampling_temperature = sampling_temperature
 
     def state_action_representation(self, observation: th.Tensor, action: th.Tensor) -> th.Tensor:
         heads = self.critic.state_action(observation.flatten(1).float())
@@ -116,7 +130,13 @@ class DiscreteContrastivePolicy(ContrastivePolicy):
         return th.einsum("bad,bd->ba", heads, self.critic.goal(observation["desired_goal"]))
 
     def _predict(self, observation: PyTorchObs, deterministic: bool = True) -> th.Tensor:
-        return self.action_scores(observation).argmax(dim=1)
+        scores = self.action_scores(observation)
+        if deterministic or self.sampling_temperature is None:
+            return scores.argmax(dim=1)
+        return th.distributions.Categorical(logits=scores / self.sampling_temperature).sample()
+
+    def _get_constructor_parameters(self):
+        return {**super()._get_constructor_parameters(), "sampling_temperature": self.sampling_temperature}
 
 
 class ContinuousContrastivePolicy(ContrastivePolicy):
