@@ -48,7 +48,8 @@ VARIANTS: dict[str, dict[str, dict]] = {
         # issue 11: the batch split and the hindsight offset, which the paper leaves open
         "original25": {"original_batch_fraction": 0.25},
         "original75": {"original_batch_fraction": 0.75},
-        "geometric09": {"future_discount": 0.9},  # hindsight goals i - t ~ 0.9^(i-t-1): mean about 10 steps ahead
+        # hindsight goals i - t uniform (the default before sweeps/gcslnf_uniform_offsets; now 0.9^(i-t-1))
+        "uniform": {"future_discount": None},
         "pairs768": {"distance_kwargs": {"pairs_per_step": 768}},  # p_phi: 256 anchors x 3 pairs per step
         "near_weight2": {"distance_kwargs": {"term_weights": (2.0, 1.0, 1.0)}},  # eq. 9's D+ term counts twice
     },

@@ -39,8 +39,10 @@ class GCSLNF(GoalConditionedAlgorithm):
         original-goal tuples and the rest as hindsight tuples (at least one of each), the distance ``batch_size``
         pairs (a third of each kind) unless its ``pairs_per_step`` says otherwise.
     :param original_batch_fraction: share of the policy's rows with the original goal (0.5; the paper gives no split).
-    :param future_discount: how a hindsight goal's offset i - t is drawn: None, uniform over {1..T-t} (eq. 1);
-        a discount d in (0, 1), with probability proportional to d^(i-t-1) (nearer goals more often).
+    :param future_discount: how a hindsight goal's offset i - t is drawn from eq. 1's {1..T-t}, which the paper
+        does not weight: a discount d in (0, 1), with probability proportional to d^(i-t-1) (nearer goals more
+        often); None: uniform. 0.9 (mean offset about 10 steps) beat uniform on four-room (0.560 +- 0.069 against
+        0.644 +- 0.089, 5 seeds) and point mass at no cost (``benchmarks/results/sweeps/gcslnf_uniform_offsets``).
     :param gamma: discount of the L_o weight gamma^(T - t) (0.98 = 1 - 1/T at T = 50).
     :param train_freq: collect this many steps (or ``(n, "episode")``) between updates. The paper states no update
         rate; 4 (one gradient step per 4 env steps) beat one per step on point mass, four-room and the obstacle at a
@@ -100,7 +102,7 @@ class GCSLNF(GoalConditionedAlgorithm):
         distance_kwargs: dict[str, Any] | None = None,
         distance_interval: int = 1,
         original_batch_fraction: float = 0.5,
-        future_discount: float | None = None,
+        future_discount: float | None = 0.9,
         compile_mode: str | None = None,
         replay_buffer_class: type[EpisodeReplayBuffer] | None = None,
         replay_buffer_kwargs: dict[str, Any] | None = None,
