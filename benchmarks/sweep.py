@@ -70,6 +70,10 @@ VARIANTS: dict[str, dict[str, dict]] = {
         "geometric09": {"future_discount": 0.9},  # the same, mean 10 steps ahead: a more local critic
         "train_freq4": {"train_freq": 4, "gradient_steps": 1},  # GCSL-NF's update rate
         "softmax1": {"policy_kwargs": {"sampling_temperature": 1.0}},  # collect with a ~ softmax(f(s, ., g))
+        # the greedy action flips between evaluations (curves jump by 0.05-0.1): slower and more local critics
+        "lr1e4": {"learning_rate": 1e-4},
+        "lr3e4_geometric09": {"learning_rate": 3e-4, "future_discount": 0.9},
+        "lr3e4_geometric05": {"learning_rate": 3e-4, "future_discount": 0.5},
         # the three best single changes together, without and with softmax collection
         "tuned": {"learning_rate": 3e-4, "future_discount": 0.9, "train_freq": 4, "gradient_steps": 1},
         "tuned_softmax1": {
