@@ -74,6 +74,7 @@ VARIANTS: dict[str, dict[str, dict]] = {
         "lr1e4": {"learning_rate": 1e-4},
         "lr3e4_geometric09": {"learning_rate": 3e-4, "future_discount": 0.9},
         "lr3e4_geometric05": {"learning_rate": 3e-4, "future_discount": 0.5},
+        "geometric05": {"future_discount": 0.5},
         # the three best single changes together, without and with softmax collection
         "tuned": {"learning_rate": 3e-4, "future_discount": 0.9, "train_freq": 4, "gradient_steps": 1},
         "tuned_softmax1": {
