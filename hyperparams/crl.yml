@@ -5,107 +5,116 @@
 sb3_gcslnf/PointMass-v0:
   n_timesteps: 30000
   policy: MultiInputPolicy
-  learning_rate: 0.001
+  learning_rate: 0.0003
   batch_size: 256
   buffer_size: 1000000
   train_freq: 1
   gradient_steps: -1
   policy_kwargs: dict(net_arch=[400, 300], activation_fn=nn.SiLU, representation_dim=64)
   learning_starts: 0
+  future_discount: 0.5
   monitor_kwargs: dict(info_keywords=('is_success', 'distance'))
 
 sb3_gcslnf/PointMassObstacle-v0:
   n_timesteps: 30000
   policy: MultiInputPolicy
-  learning_rate: 0.001
+  learning_rate: 0.0003
   batch_size: 256
   buffer_size: 1000000
   train_freq: 1
   gradient_steps: -1
   policy_kwargs: dict(net_arch=[400, 300], activation_fn=nn.SiLU, representation_dim=64)
   learning_starts: 0
+  future_discount: 0.5
   monitor_kwargs: dict(info_keywords=('is_success', 'distance'))
 
 sb3_gcslnf/FourRoom-v0:
   n_timesteps: 30000
   policy: MultiInputPolicy
-  learning_rate: 0.001
+  learning_rate: 0.0003
   batch_size: 256
   buffer_size: 1000000
   train_freq: 1
   gradient_steps: -1
   policy_kwargs: dict(net_arch=[400, 300], activation_fn=nn.SiLU, representation_dim=64)
   learning_starts: 0
+  future_discount: 0.5
   monitor_kwargs: dict(info_keywords=('is_success', 'distance'))
 
 sb3_gcslnf/LidarNav-v0:
   n_timesteps: 50000
   policy: MultiInputPolicy
-  learning_rate: 0.001
+  learning_rate: 0.0003
   batch_size: 256
   buffer_size: 1000000
   train_freq: 1
   gradient_steps: -1
   policy_kwargs: dict(net_arch=[400, 300], activation_fn=nn.SiLU, representation_dim=64)
   learning_starts: 0
+  future_discount: 0.5
   monitor_kwargs: dict(info_keywords=('is_success', 'distance'))
 
 sb3_gcslnf/Pusher-v0:
   n_timesteps: 50000
   policy: MultiInputPolicy
-  learning_rate: 0.001
+  learning_rate: 0.0003
   batch_size: 256
   buffer_size: 1000000
   train_freq: 1
   gradient_steps: -1
   policy_kwargs: dict(net_arch=[400, 300], activation_fn=nn.SiLU, representation_dim=64)
   learning_starts: 0
+  future_discount: 0.5
   monitor_kwargs: dict(info_keywords=('is_success', 'distance'))
 
 sb3_gcslnf/CarPointMass-v0:
   n_timesteps: 50000
   policy: MultiInputPolicy
-  learning_rate: 0.001
+  learning_rate: 0.0003
   batch_size: 256
   buffer_size: 1000000
   train_freq: 1
   gradient_steps: -1
   policy_kwargs: dict(net_arch=[400, 300], activation_fn=nn.SiLU, representation_dim=64)
   learning_starts: 0
+  future_discount: 0.5
   monitor_kwargs: dict(info_keywords=('is_success', 'distance'))
 
 sb3_gcslnf/CarFourRoom-v0:
   n_timesteps: 50000
   policy: MultiInputPolicy
-  learning_rate: 0.001
+  learning_rate: 0.0003
   batch_size: 256
   buffer_size: 1000000
   train_freq: 1
   gradient_steps: -1
   policy_kwargs: dict(net_arch=[400, 300], activation_fn=nn.SiLU, representation_dim=64)
   learning_starts: 0
+  future_discount: 0.5
   monitor_kwargs: dict(info_keywords=('is_success', 'distance'))
 
 sb3_gcslnf/FetchReach-v0:
   n_timesteps: 50000
   policy: MultiInputPolicy
-  learning_rate: 0.001
+  learning_rate: 0.0003
   batch_size: 256
   buffer_size: 1000000
   train_freq: 1
   gradient_steps: -1
   policy_kwargs: dict(net_arch=[400, 300], activation_fn=nn.SiLU, representation_dim=64)
   learning_starts: 0
+  future_discount: 0.5
   monitor_kwargs: dict(info_keywords=('is_success', 'distance'))
 
 sb3_gcslnf/FetchPush-v0:
   n_timesteps: 50000
   policy: MultiInputPolicy
-  learning_rate: 0.001
+  learning_rate: 0.0003
   batch_size: 256
   buffer_size: 1000000
   train_freq: 1
   gradient_steps: -1
   policy_kwargs: dict(net_arch=[400, 300], activation_fn=nn.SiLU, representation_dim=64)
   learning_starts: 0
+  future_discount: 0.5
   monitor_kwargs: dict(info_keywords=('is_success', 'distance'))

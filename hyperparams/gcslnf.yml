@@ -12,6 +12,7 @@ sb3_gcslnf/PointMass-v0:
   gradient_steps: 1
   policy_kwargs: dict(net_arch=[400, 300], activation_fn=nn.SiLU)
   learning_starts: 0
+  future_discount: 0.9
   gamma: 0.98
   alpha: 0.2
   beta_plus: 1.0
@@ -31,6 +32,7 @@ sb3_gcslnf/PointMassObstacle-v0:
   gradient_steps: 1
   policy_kwargs: dict(net_arch=[400, 300], activation_fn=nn.SiLU)
   learning_starts: 0
+  future_discount: 0.9
   gamma: 0.98
   alpha: 0.2
   beta_plus: 1.0
@@ -50,6 +52,7 @@ sb3_gcslnf/FourRoom-v0:
   gradient_steps: 1
   policy_kwargs: dict(net_arch=[400, 300], activation_fn=nn.SiLU)
   learning_starts: 0
+  future_discount: 0.9
   gamma: 0.98
   alpha: 0.2
   beta_plus: 1.0
@@ -69,6 +72,7 @@ sb3_gcslnf/LidarNav-v0:
   gradient_steps: 1
   policy_kwargs: dict(net_arch=[400, 300], activation_fn=nn.SiLU)
   learning_starts: 0
+  future_discount: 0.9
   gamma: 0.98
   alpha: 0.2
   beta_plus: 1.0
@@ -88,6 +92,7 @@ sb3_gcslnf/Pusher-v0:
   gradient_steps: 1
   policy_kwargs: dict(net_arch=[400, 300], activation_fn=nn.SiLU)
   learning_starts: 0
+  future_discount: 0.9
   gamma: 0.98
   alpha: 0.2
   beta_plus: 1.0
@@ -107,6 +112,7 @@ sb3_gcslnf/CarPointMass-v0:
   gradient_steps: 1
   policy_kwargs: dict(net_arch=[400, 300], activation_fn=nn.SiLU)
   learning_starts: 0
+  future_discount: 0.9
   gamma: 0.98
   alpha: 0.2
   beta_plus: 1.0
@@ -126,6 +132,7 @@ sb3_gcslnf/CarFourRoom-v0:
   gradient_steps: 1
   policy_kwargs: dict(net_arch=[400, 300], activation_fn=nn.SiLU)
   learning_starts: 0
+  future_discount: 0.9
   gamma: 0.98
   alpha: 0.2
   beta_plus: 1.0
@@ -145,6 +152,7 @@ sb3_gcslnf/FetchReach-v0:
   gradient_steps: 1
   policy_kwargs: dict(net_arch=[400, 300], activation_fn=nn.SiLU)
   learning_starts: 0
+  future_discount: 0.9
   gamma: 0.98
   alpha: 0.2
   beta_plus: 1.0
@@ -164,6 +172,7 @@ sb3_gcslnf/FetchPush-v0:
   gradient_steps: 1
   policy_kwargs: dict(net_arch=[400, 300], activation_fn=nn.SiLU)
   learning_starts: 0
+  future_discount: 0.9
   gamma: 0.98
   alpha: 0.2
   beta_plus: 1.0

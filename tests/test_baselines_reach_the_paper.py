@@ -1,9 +1,6 @@
 """Slow learning checks: every discrete algorithm reaches its point-mass figure of the paper's Table 3 (mean +
 std) at the grid's budget, seed 0, built, trained and evaluated as the experiment harness does a run
-(``build_model``, 30k env steps, 100 greedy episodes with the final evaluation's seeds).
-
-Contrastive GCRL does not reach its figure yet (issue 13): an expected failure, strict, so that the day it
-passes the marker has to go."""
+(``build_model``, 30k env steps, 100 greedy episodes with the final evaluation's seeds)."""
 
 from __future__ import annotations
 
@@ -13,17 +10,10 @@ from sb3_gcslnf.experiments.runs import FINAL_SEED, RunSpec, build_model, evalua
 from sb3_gcslnf.experiments.tables import ROWS
 
 POINT_MASS = ROWS["point_mass"]
-NOT_YET = {
-    "crl": "issue 13: 0.185 +- 0.017 over 3 seeds (benchmarks/results/point_mass.md) against the paper's 0.065",
-}
-
-
-def marked(algo: str):
-    return pytest.param(algo, marks=pytest.mark.xfail(strict=True, reason=NOT_YET[algo])) if algo in NOT_YET else algo
 
 
 @pytest.mark.slow
-@pytest.mark.parametrize("algo", [marked(algo) for algo in POINT_MASS.paper["distance"]])
+@pytest.mark.parametrize("algo", list(POINT_MASS.paper["distance"]))
 def test_point_mass_reaches_the_papers_figure(algo):
     spec = RunSpec(algo, POINT_MASS.name, seed=0, steps=POINT_MASS.steps)
     model = build_model(spec).learn(spec.steps)

@@ -32,7 +32,9 @@ class ContrastiveRL(GoalConditionedAlgorithm):
         ``ContinuousContrastivePolicy``).
     :param env: a goal env (Dict observation with ``observation``, ``achieved_goal``, ``desired_goal``), its
         id, or None (only for ``load``).
-    :param learning_rate: Adam learning rate of critic and actor (1e-3, the paper's appendix B value), or a schedule.
+    :param learning_rate: Adam learning rate of critic and actor, or a schedule. The paper gives its 1e-3 for
+        GCSL-NF only; 3e-4 is the original CRL's and, with ``future_discount=0.5``, reaches the paper's point-mass
+        figure (``benchmarks/results/sweeps/crl__point_mass__*.md``).
     :param buffer_size: transitions kept, FIFO over whole episodes.
     :param learning_starts: steps taken with uniformly random actions before the policy acts (0).
     :param batch_size: rows of the logits matrix (and of the actor batch); at least 2.
@@ -41,9 +43,10 @@ class ContrastiveRL(GoalConditionedAlgorithm):
     :param action_noise: SB3 ``ActionNoise`` added to Box actions during collection.
     :param logsumexp_coef: weight of ``logsumexp_penalty`` added to eq. 20 (0: eq. 20 as written; the
         original CRL code has such a term).
-    :param future_discount: None: hindsight goals uniform over the episode's later states (the paper names no
-        distribution); a discount d in (0, 1): the goal k steps ahead with probability proportional to d^(k-1),
-        as the original CRL samples them.
+    :param future_discount: the paper names no distribution of the positive goals: a discount d in (0, 1) takes
+        the goal k steps ahead with probability proportional to d^(k-1), as the original CRL samples them (0.5:
+        a local critic, whose argmax over one step's actions is not drowned by far futures); None: uniform over
+        the episode's later states.
     :param replay_buffer_class: an ``EpisodeReplayBuffer`` (sub)class (the default).
     :param replay_buffer_kwargs: its keyword arguments.
     :param policy_kwargs: e.g. ``net_arch`` ([400, 300]), ``activation_fn`` (SiLU), ``representation_dim`` (64).
@@ -63,7 +66,7 @@ class ContrastiveRL(GoalConditionedAlgorithm):
         self,
         policy: str | type[DiscreteContrastivePolicy | ContinuousContrastivePolicy],
         env: GymEnv | str | None,
-        learning_rate: float | Schedule = 1e-3,
+        learning_rate: float | Schedule = 3e-4,
         buffer_size: int = 1_000_000,
         learning_starts: int = 0,
         batch_size: int = 256,
@@ -71,7 +74,7 @@ class ContrastiveRL(GoalConditionedAlgorithm):
         gradient_steps: int = -1,
         action_noise: ActionNoise | None = None,
         logsumexp_coef: float = 0.0,
-        future_discount: float | None = None,
+        future_discount: float | None = 0.5,
         replay_buffer_class: type[EpisodeReplayBuffer] | None = None,
         replay_buffer_kwargs: dict[str, Any] | None = None,
         policy_kwargs: dict[str, Any] | None = None,
@@ -92,7 +95,7 @@ class ContrastiveRL(GoalConditionedAlgorithm):
             buffer_size=buffer_size,
             learning_starts=learning_starts,
             batch_size=batch_size,
-            gamma=0.99,  # unused: hindsight goals are uniform future states, not geometric ones
+            gamma=0.99,  # unused: the goals' discount is future_discount
             train_freq=train_freq,
             gradient_steps=gradient_steps,
             replay_buffer_class=replay_buffer_class,

@@ -33,15 +33,16 @@ COMMON = {"policy": "MultiInputPolicy", "learning_rate": 0.001, "batch_size": 25
           "train_freq": 1, "gradient_steps": -1, "policy_kwargs": PAPER_NETWORKS}  # fmt: skip
 # Each algorithm's settings beyond COMMON (paper appendix A; DESIGN.md where the paper is silent).
 SETTINGS: dict[str, dict[str, Any]] = {
-    "gcslnf": {"learning_starts": 0, "train_freq": 4, "gradient_steps": 1, "gamma": 0.98, "alpha": 0.2,
-               "beta_plus": 1.0, "beta_original": 1.0,
+    "gcslnf": {"learning_starts": 0, "train_freq": 4, "gradient_steps": 1, "future_discount": 0.9, "gamma": 0.98,
+               "alpha": 0.2, "beta_plus": 1.0, "beta_original": 1.0,
                "distance_class": "learned", "distance_kwargs": {"threshold": 5}},
     "gcsl": {"random_episodes": 200},
     "wgcsl": {"random_episodes": 200, "gamma": 0.99, "clip_max": 10.0, "max_percentile": 80.0, "low_weight": 0.05,
               "relabel_fraction": 1.0, "tau": 0.05},
     "her_a2c": {"learning_starts": 0, "gamma": 0.99, "reward_type": "inverse_l2", "relabel_fraction": 0.8, "tau": 0.05,
                 "ent_coef": 0.0, "importance_clip": 1.0, "normalize_advantage": False},
-    "crl": {"learning_starts": 0, "policy_kwargs": "dict(net_arch=[400, 300], activation_fn=nn.SiLU, representation_dim=64)"},
+    "crl": {"learning_starts": 0, "learning_rate": 3e-4, "future_discount": 0.5,
+            "policy_kwargs": "dict(net_arch=[400, 300], activation_fn=nn.SiLU, representation_dim=64)"},
 }  # fmt: skip
 # The HER baselines: T -> the helper's keyword arguments (DDPG's noise object is built for 4 action dimensions;
 # rl-zoo3 rebuilds it for the env's from noise_type and noise_std).
