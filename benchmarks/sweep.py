@@ -59,8 +59,8 @@ VARIANTS: dict[str, dict[str, dict]] = {
         "entropy001": {"ent_coef": 0.01},
         "normalized": {"normalize_advantage": True},
     },
-    "crl": {  # issue 13: what the paper's appendix A leaves open for Contrastive GCRL
-        "default": {},
+    "crl": {  # issue 13: what the paper's appendix A leaves open; the first sweep is in sweeps/crl_lr1e3_uniform
+        "default": {},  # Adam 3e-4, goals weighted 0.5^(k-1); the other variants were run from Adam 1e-3, uniform goals
         "repr16": {"policy_kwargs": {"representation_dim": 16}},
         "repr256": {"policy_kwargs": {"representation_dim": 256}},
         "lr3e4": {"learning_rate": 3e-4},
