@@ -101,7 +101,7 @@ class DiscreteContrastivePolicy(ContrastivePolicy):
     :param observation_space, action_space, lr_schedule: as in ``GoalConditionedPolicy``.
     :param sampling_temperature: None: greedy also when collecting (the paper's reading). A temperature T > 0:
         ``predict(deterministic=False)``, which collection calls, samples a ~ softmax(f(s, ., g) / T); since
-        f = log p(g | s, a) / p(g) at the optimum, T = 1 picks each action with the probability that it leads to g.
+        f = log p(g | s, a) / p(g) at the optimum, T = 1 picks each action in proportion to the probability that it leads to g.
         Evaluation (``deterministic=True``) stays greedy.
     :param kwargs: ``representation_dim`` and those of ``GoalConditionedPolicy``.
     """

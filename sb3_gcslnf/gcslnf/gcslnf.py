@@ -41,8 +41,8 @@ class GCSLNF(GoalConditionedAlgorithm):
     :param original_batch_fraction: share of the policy's rows with the original goal (0.5; the paper gives no split).
     :param future_discount: how a hindsight goal's offset i - t is drawn from eq. 1's {1..T-t}, which the paper
         does not weight: a discount d in (0, 1), with probability proportional to d^(i-t-1) (nearer goals more
-        often); None: uniform. 0.9 (mean offset about 10 steps) beat uniform on four-room (0.560 +- 0.069 against
-        0.644 +- 0.089, 5 seeds) and point mass at no cost (``benchmarks/results/sweeps/gcslnf_uniform_offsets``).
+        often); None: uniform. 0.9 (mean offset about 10 steps) beat uniform over 5 seeds on four-room (0.560 +- 0.069
+        against 0.644 +- 0.089), the obstacle and point mass (``benchmarks/results/sweeps/gcslnf_uniform_offsets``).
     :param gamma: discount of the L_o weight gamma^(T - t) (0.98 = 1 - 1/T at T = 50).
     :param train_freq: collect this many steps (or ``(n, "episode")``) between updates. The paper states no update
         rate; 4 (one gradient step per 4 env steps) beat one per step on point mass, four-room and the obstacle at a
