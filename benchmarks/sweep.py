@@ -99,7 +99,7 @@ NAMED_ONLY: dict[str, dict[str, dict]] = {
         "delay2": {"policy_delay": 2},
         "tau005": {"tau": 0.005},
         "negatives4": {"policy_kwargs": {"random_negatives": 4}},
-        "noise01": {"action_noise": NormalActionNoise(np.zeros(2), np.full(2, 0.1))},  # the cars' 2-D actions
+        "noise01": {"action_noise": NormalActionNoise(np.zeros(4), np.full(4, 0.1))},  # the cars' 4-D actions (gas, brake)
     },
 }
 

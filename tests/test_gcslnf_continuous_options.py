@@ -28,6 +28,12 @@ def test_the_box_only_options_are_refused_for_discrete_actions(option):
         small_model("gcslnf", **option)
 
 
+@pytest.mark.parametrize("algo", ["gcslnf", "crl"])
+def test_action_noise_of_another_shape_than_the_actions_is_refused(algo):
+    with pytest.raises(ValueError, match=r"action_noise has shape \(4,\), the actions \(2,\)"):
+        small_model(algo, "box", action_noise=NormalActionNoise(np.zeros(4), np.ones(4)))
+
+
 @pytest.mark.parametrize("option", [{"policy_delay": 0}, {"tau": 0.0}, {"tau": 1.5}])
 def test_out_of_range_options_are_refused(option):
     with pytest.raises(ValueError, match=next(iter(option))):

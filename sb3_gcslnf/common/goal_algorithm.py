@@ -16,7 +16,7 @@ from stable_baselines3.common.policies import BasePolicy
 from stable_baselines3.common.type_aliases import GymEnv, MaybeCallback, Schedule
 
 from sb3_gcslnf.common.episode_buffer import EpisodeReplayBuffer
-from sb3_gcslnf.common.goal_env_checks import check_goal_env
+from sb3_gcslnf.common.goal_env_checks import check_action_noise, check_goal_env
 from sb3_gcslnf.common.policies import ActionSpaceSelector, GoalConditionedPolicy
 
 SelfGoalAlgorithm = TypeVar("SelfGoalAlgorithm", bound="GoalConditionedAlgorithm")
@@ -90,6 +90,7 @@ class GoalConditionedAlgorithm(OffPolicyAlgorithm):
         self.last_train_means: dict[str, float] = {}  # the logged means of the latest ``train`` call
         if self.env is not None:
             check_goal_env(self.env, self.supported_action_spaces(), type(self).__name__)
+            check_action_noise(self.action_noise, self.action_space)
             self._check_buffer_holds_enough_episodes()
 
     def _check_buffer_holds_enough_episodes(self) -> None:

@@ -49,6 +49,14 @@ def check_action_space(action_space: spaces.Space, supported: Iterable[type[spac
         raise ValueError(f"{algorithm} needs Discrete actions starting at 0; got start={action_space.start}")
 
 
+def check_action_noise(action_noise: object, action_space: spaces.Space) -> None:
+    """Refuse an SB3 action noise whose mean has another shape than the Box actions (read from its ``_mu``, which
+    SB3's normal and Ornstein-Uhlenbeck noises keep; drawing a sample would move the noise's random state)."""
+    mean = getattr(action_noise, "_mu", None)
+    if mean is not None and isinstance(action_space, spaces.Box) and np.shape(mean) != action_space.shape:
+        raise ValueError(f"action_noise has shape {np.shape(mean)}, the actions {action_space.shape}: build it for those")
+
+
 def check_compute_reward(env: VecEnv, batch_size: int = 3) -> None:
     """``compute_reward`` must exist and map (batch, goal_dim) goals to (batch,) rewards in one call."""
     if not env.has_attr("compute_reward"):
