@@ -26,6 +26,7 @@ import gymnasium as gym
 import numpy as np
 import torch as th
 import torch.nn.functional as F
+from envs_bounds import run_episodes
 
 from sb3_gcslnf import configure_torch_for_small_networks
 from sb3_gcslnf.common.torch_layers import DEFAULT_NET_ARCH, mlp
@@ -81,23 +82,14 @@ def train_classifier(x: np.ndarray, y: np.ndarray, steps: int, seed: int) -> th.
 
 
 def drive(net: th.nn.Module | None, inputs: str, episodes: int = 100) -> dict[str, float]:
-    """Final position / orientation distance of the greedy classifier (None: the scripted policy)."""
-    env = gym.make(ENV)
-    finals: dict[str, list[float]] = {"position_distance": [], "orientation_distance": []}
-    for episode in range(episodes):
-        obs, _ = env.reset(seed=EVAL_SEED + episode)
-        done, info = False, {}
-        while not done:
-            if net is None:
-                action = lidar_straight_line(env.unwrapped, obs)
-            else:
-                with th.no_grad():
-                    action = int(net(th.as_tensor(features(env.unwrapped, obs, inputs), dtype=th.float32)[None]).argmax())
-            obs, _, terminated, truncated, info = env.step(action)
-            done = terminated or truncated
-        for key in finals:
-            finals[key].append(info[key])
-    return {key: float(np.mean(value)) for key, value in finals.items()}
+    """Mean final position / orientation distance of the greedy classifier (None: the scripted policy)."""
+
+    def classifier(env: LidarNavEnv, obs: dict[str, np.ndarray]) -> int:
+        with th.no_grad():
+            return int(net(th.as_tensor(features(env, obs, inputs), dtype=th.float32)[None]).argmax())
+
+    finals = run_episodes(ENV, lidar_straight_line if net is None else classifier, episodes, EVAL_SEED)
+    return {key: float(finals[key].mean()) for key in ("position_distance", "orientation_distance")}
 
 
 def main() -> None:

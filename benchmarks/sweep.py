@@ -25,6 +25,7 @@ from sb3_gcslnf.experiments.runs import RunSpec
 from sb3_gcslnf.experiments.tables import ROWS
 
 RESULTS = Path(__file__).parent / "results" / "sweeps"
+CRL_TUNED = {"learning_rate": 3e-4, "future_discount": 0.9, "train_freq": 4, "gradient_steps": 1}
 # algorithm -> variant -> constructor arguments; "default" is the package's defaults
 VARIANTS: dict[str, dict[str, dict]] = {
     "gcslnf": {
@@ -76,14 +77,8 @@ VARIANTS: dict[str, dict[str, dict]] = {
         "lr3e4_geometric05": {"learning_rate": 3e-4, "future_discount": 0.5},
         "geometric05": {"future_discount": 0.5},
         # the three best single changes together, without and with softmax collection
-        "tuned": {"learning_rate": 3e-4, "future_discount": 0.9, "train_freq": 4, "gradient_steps": 1},
-        "tuned_softmax1": {
-            "learning_rate": 3e-4,
-            "future_discount": 0.9,
-            "train_freq": 4,
-            "gradient_steps": 1,
-            "policy_kwargs": {"sampling_temperature": 1.0},
-        },
+        "tuned": CRL_TUNED,
+        "tuned_softmax1": {**CRL_TUNED, "policy_kwargs": {"sampling_temperature": 1.0}},
     },
 }
 
