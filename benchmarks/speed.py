@@ -3,12 +3,14 @@
 One run prints and writes:
 - time-to-target: env steps and training wall time until the greedy final distance (50 episodes, fixed
   seeds, every ``--eval-every`` steps) is <= 0.10 on point mass and <= 0.60 on four-room (capped at 60k steps),
-  for GCSL-NF with its defaults and DQN + HER with the paper's settings;
+  for GCSL-NF with its defaults and DQN + HER with the paper's settings, on each of ``--seeds``; the ratio is
+  of the medians over seeds, a seed that never reaches the target counting with its time at the cap;
 - env steps/s of both at one gradient step per env step (otherwise their defaults);
 - GCSL-NF's gradient step against a pure-torch loop doing the same network work on preallocated tensors;
-- the cost of GCSL-NF's sampler calls with 1e4 and 1e6 transitions stored, and the bytes per stored transition.
+- the cost of GCSL-NF's sampler calls with 1e4 and 1e6 transitions stored, beside SB3's own
+  ``DictReplayBuffer.sample(256)`` on the same buffers, and the bytes per stored transition.
 
-    python benchmarks/speed.py [--seed 0] [--skip-time-to-target]
+    python benchmarks/speed.py [--seed 0] [--seeds 0 1 2] [--skip-time-to-target]
 
 Each part runs alone on one torch thread (``configure_torch_for_small_networks``); run it on an idle machine.
 Writes benchmarks/results/speed.{md,json}.
@@ -25,6 +27,7 @@ import gymnasium as gym
 import numpy as np
 import torch as th
 import torch.nn.functional as F
+from stable_baselines3.common.buffers import DictReplayBuffer
 from stable_baselines3.common.env_util import make_vec_env
 
 from sb3_gcslnf import ALGORITHMS, GCSLNF, configure_torch_for_small_networks, evaluate_final_distance
@@ -54,8 +57,8 @@ def time_to_target(algo: str, env_id: str, seed: int, every: int, cap: int = 60_
         seconds += time.perf_counter() - started
         distance = float(evaluate_final_distance(model, make_vec_env(env_id, n_envs=1, seed=10_000), 50)["distance"].mean())
     reached = distance <= TARGETS[env_id]
-    return {"algo": algo, "env_id": env_id, "reached": reached, "steps": model.num_timesteps, "seconds": seconds,
-            "final_distance": distance}  # fmt: skip
+    return {"algo": algo, "env_id": env_id, "seed": seed, "reached": reached, "steps": model.num_timesteps,
+            "seconds": seconds, "final_distance": distance}  # fmt: skip
 
 
 def steps_per_second(algo: str, seed: int, steps: int = 4_000, warmup: int = 1_000) -> float:
@@ -121,14 +124,7 @@ def filled_buffer(transitions: int, columns: int = 100) -> EpisodeReplayBuffer:
     return buffer
 
 
-def sampler_milliseconds(buffer: EpisodeReplayBuffer, repeats: int = 300) -> float:
-    """One GCSL-NF step's sampler calls: 128 hindsight, 128 original-goal tuples and 85 distance anchors."""
-
-    def calls() -> None:
-        buffer.sample_hindsight(128)
-        buffer.sample_original(128)
-        buffer.sample_distance_pairs(85, 5)
-
+def milliseconds(calls, repeats: int = 1000) -> float:
     calls()
     started = time.perf_counter()
     for _ in range(repeats):
@@ -136,15 +132,32 @@ def sampler_milliseconds(buffer: EpisodeReplayBuffer, repeats: int = 300) -> flo
     return 1000 * (time.perf_counter() - started) / repeats
 
 
+def sampler_milliseconds(buffer: EpisodeReplayBuffer) -> float:
+    """One GCSL-NF step's sampler calls: 128 hindsight, 128 original-goal tuples and 85 distance anchors."""
+
+    def calls() -> None:
+        buffer.sample_hindsight(128)
+        buffer.sample_original(128)
+        buffer.sample_distance_pairs(85, 5)
+
+    return milliseconds(calls)
+
+
+def sb3_sampler_milliseconds(buffer: EpisodeReplayBuffer) -> float:
+    """SB3's own uniform ``DictReplayBuffer.sample`` of 256 transitions from the same storage, for reference."""
+    return milliseconds(lambda: DictReplayBuffer.sample(buffer, 256), 300)
+
+
 def bytes_per_transition(buffer: EpisodeReplayBuffer) -> float:
     arrays = [*buffer.observations.values(), *buffer.next_observations.values(), buffer.actions, buffer.rewards,
-              buffer.dones, buffer.timeouts, buffer.episode_start, buffer.episode_length]  # fmt: skip
+              buffer.dones, buffer.timeouts, buffer.episode_bounds, buffer.behaviour_log_probs]  # fmt: skip
     return sum(array.nbytes for array in arrays) / (buffer.buffer_size * buffer.n_envs)
 
 
 def main() -> None:
     parser = argparse.ArgumentParser(description=__doc__.splitlines()[0])
-    parser.add_argument("--seed", type=int, default=0)
+    parser.add_argument("--seed", type=int, default=0, help="seed of the per-step figures")
+    parser.add_argument("--seeds", type=int, nargs="+", default=[0, 1, 2], help="seeds of the time-to-target runs")
     parser.add_argument("--eval-every", type=int, default=2_500)
     parser.add_argument("--skip-time-to-target", action="store_true")
     args = parser.parse_args()
@@ -153,6 +166,7 @@ def main() -> None:
 
     small, large = filled_buffer(10_000), filled_buffer(1_000_000)
     figures["sampler_ms"] = {"1e4": sampler_milliseconds(small), "1e6": sampler_milliseconds(large)}
+    figures["sb3_sampler_ms"] = {"1e4": sb3_sampler_milliseconds(small), "1e6": sb3_sampler_milliseconds(large)}
     figures["bytes_per_transition"] = bytes_per_transition(small)
     print(f"sampler: {figures['sampler_ms']} ms, {figures['bytes_per_transition']:.0f} bytes/transition", flush=True)
 
@@ -168,8 +182,9 @@ def main() -> None:
         figures["time_to_target"] = []
         for env_id in TARGETS:
             for algo in CONTENDERS:
-                figures["time_to_target"].append(time_to_target(algo, env_id, args.seed, args.eval_every))
-                print(figures["time_to_target"][-1], flush=True)
+                for seed in args.seeds:
+                    figures["time_to_target"].append(time_to_target(algo, env_id, seed, args.eval_every))
+                    print(figures["time_to_target"][-1], flush=True)
     text = report(figures)
     print(text)
     RESULTS.parent.mkdir(parents=True, exist_ok=True)
@@ -178,16 +193,18 @@ def main() -> None:
 
 
 def report(figures: dict) -> str:
-    sampler, speed = figures["sampler_ms"], figures["steps_per_second"]
+    sampler, sb3_sampler, speed = figures["sampler_ms"], figures["sb3_sampler_ms"], figures["steps_per_second"]
     lines = [
         f"# Speed of GCSL-NF beside DQN + HER ({Path(__file__).name})",
         "",
-        f"Seed {figures['seed']}, one torch thread, one part at a time; {versions_line()}.",
+        f"Per-step figures on seed {figures['seed']}; one torch thread, one part at a time; {versions_line()}.",
         "",
         "| figure | value |",
         "|---|---|",
         f"| sampler calls of one step, 1e4 stored | {sampler['1e4']:.3f} ms |",
         f"| sampler calls of one step, 1e6 stored | {sampler['1e6']:.3f} ms ({sampler['1e6'] / sampler['1e4']:.2f}x) |",
+        f"| SB3 DictReplayBuffer.sample(256), 1e4 / 1e6 stored | {sb3_sampler['1e4']:.3f} / {sb3_sampler['1e6']:.3f} ms "
+        f"({sb3_sampler['1e6'] / sb3_sampler['1e4']:.2f}x) |",
         f"| bytes per stored transition (point mass) | {figures['bytes_per_transition']:.0f} |",
         f"| GCSL-NF gradient step | {figures['gradient_step_ms']:.2f} ms |",
         f"| pure-torch floor of that step | {figures['torch_floor_ms']:.2f} ms "
@@ -195,13 +212,37 @@ def report(figures: dict) -> str:
         f"| env steps/s, GCSL-NF / DQN + HER (1 update per step) | {speed['gcslnf']:.0f} / {speed['her_dqn']:.0f} "
         f"({speed['gcslnf'] / speed['her_dqn']:.2f}x) |",
     ]
-    for row in figures.get("time_to_target", []):
-        status = "reached" if row["reached"] else "not reached by"
-        lines.append(
-            f"| time to target, {ALGORITHMS[row['algo']].paper_name} on {row['env_id'].split('/')[1]} | "
-            f"{status} {row['steps']} steps, {row['seconds']:.0f} s (final distance {row['final_distance']:.3f}) |"
-        )
+    runs = figures.get("time_to_target", [])
+    if runs:
+        lines += ["", "Time to target per seed (training seconds, evaluation excluded):", ""]
+        lines += [
+            "| env | algorithm | seed | reached | env steps | seconds | final distance |",
+            "|---|---|---|---|---|---|---|",
+        ]
+        lines += [
+            f"| {run['env_id'].split('/')[1]} | {ALGORITHMS[run['algo']].paper_name} | {run['seed']} | "
+            f"{'yes' if run['reached'] else 'no'} | {run['steps']} | {run['seconds']:.0f} | {run['final_distance']:.3f} |"
+            for run in runs
+        ]
+        lines += [
+            "",
+            "| env | GCSL-NF median seconds (reached) | DQN + HER median seconds (reached) | ratio |",
+            "|---|---|---|---|",
+        ]
+        for env_id in TARGETS:
+            medians = {algo: median_seconds(runs, env_id, algo) for algo in CONTENDERS}
+            cells = [f"{seconds:.0f} ({reached})" for seconds, reached in medians.values()]
+            lines.append(
+                f"| {env_id.split('/')[1]} | {' | '.join(cells)} | {medians['gcslnf'][0] / medians['her_dqn'][0]:.2f} |"
+            )
     return "\n".join(lines) + "\n"
+
+
+def median_seconds(runs: list[dict], env_id: str, algo: str) -> tuple[float, str]:
+    """Median training seconds to the target over seeds (an unreached seed counts with its time at the cap)
+    and how many seeds reached it, as "k/n"."""
+    mine = [run for run in runs if run["env_id"] == env_id and run["algo"] == algo]
+    return float(np.median([run["seconds"] for run in mine])), f"{sum(run['reached'] for run in mine)}/{len(mine)}"
 
 
 if __name__ == "__main__":

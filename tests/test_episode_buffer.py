@@ -7,6 +7,8 @@ sampled value therefore says which episode and which step it came from.
 
 from __future__ import annotations
 
+import pickle
+
 import numpy as np
 import pytest
 import torch as th
@@ -205,6 +207,25 @@ def test_discounted_hindsight_goals_follow_the_truncated_geometric():
     np.testing.assert_allclose(frequencies, [0.5, 0.25, 0.125], atol=0.015)
     last_step = offsets[step == 49]  # one state left: the offset can only be 1
     assert len(last_step) and np.all(last_step == 1)
+
+
+def test_buffer_pickled_with_separate_start_and_length_arrays_loads_and_samples_the_same():
+    buffer = _eight_episodes_of_50()
+    old_layout = dict(buffer.__dict__)  # the layout before start and length shared one record
+    bounds = old_layout.pop("episode_bounds")
+    old_layout["episode_start"], old_layout["episode_length"] = (
+        bounds[..., 0].astype(np.int64),
+        bounds[..., 1].astype(np.int64),
+    )
+    loaded = EpisodeReplayBuffer.__new__(EpisodeReplayBuffer)
+    loaded.__setstate__(pickle.loads(pickle.dumps(old_layout)))
+    np.testing.assert_array_equal(loaded.episode_bounds, bounds)
+    batches = []
+    for sampled in (buffer, loaded):
+        np.random.seed(3)
+        batches.append(as_numpy(sampled.sample_distance_pairs(64, threshold=5)))
+    for expected, got in zip(*batches, strict=True):
+        np.testing.assert_array_equal(expected, got)
 
 
 def test_episode_longer_than_the_buffer_is_refused():

@@ -2,8 +2,9 @@
 
 Transitions are stored as in SB3's ``DictReplayBuffer`` (one column per env).
 On top of that every position carries the start and the length of the episode
-it belongs to, set only once that episode has finished; an unfinished or an
-overwritten episode has length 0 and is never sampled.
+it belongs to, side by side in one int32 record so that a sampled position costs
+one memory access for both; they are set only once that episode has finished, and
+an unfinished or overwritten episode has length 0 and is never sampled.
 
 Inside an episode of length T, state k (0 <= k <= T) is the observation at
 transition k for k < T and the last next-observation for k = T, so an episode
@@ -141,8 +142,9 @@ class EpisodeReplayBuffer(DictReplayBuffer):
         if optimize_memory_usage:
             raise ValueError("EpisodeReplayBuffer stores next observations explicitly; optimize_memory_usage is not supported")
         super().__init__(buffer_size, observation_space, action_space, device, n_envs, False, handle_timeout_termination)
-        self.episode_start = np.zeros((self.buffer_size, self.n_envs), dtype=np.int64)
-        self.episode_length = np.zeros((self.buffer_size, self.n_envs), dtype=np.int64)
+        if self.buffer_size >= 2**31:
+            raise ValueError(f"buffer_size per env column must be below 2**31, got {self.buffer_size}")
+        self.episode_bounds = np.zeros((self.buffer_size, self.n_envs, 2), dtype=np.int32)  # (start, length)
         self.behaviour_log_probs = np.zeros((self.buffer_size, self.n_envs), dtype=np.float32)
         self._current_start = np.zeros(self.n_envs, dtype=np.int64)
         self._current_length = np.zeros(self.n_envs, dtype=np.int64)
@@ -151,6 +153,22 @@ class EpisodeReplayBuffer(DictReplayBuffer):
         self.n_closed_episodes = 0  # finished episodes ever stored, overwritten ones included
         self._episode_firsts: set[int] = set()  # flat index (position * n_envs + env) of each finished episode's start
         self._firsts_cache: np.ndarray | None = None  # the same, sorted; rebuilt after an episode finishes or goes
+
+    @property
+    def episode_start(self) -> np.ndarray:
+        """Start position of the finished episode at each (position, env), a writable view."""
+        return self.episode_bounds[..., 0]
+
+    @property
+    def episode_length(self) -> np.ndarray:
+        """Length of the finished episode at each (position, env), 0 where none is, a writable view."""
+        return self.episode_bounds[..., 1]
+
+    def __setstate__(self, state: dict[str, Any]) -> None:
+        """Buffers pickled before start and length shared one record load into it."""
+        if "episode_start" in state:
+            state["episode_bounds"] = np.stack([state.pop("episode_start"), state.pop("episode_length")], -1).astype(np.int32)
+        self.__dict__.update(state)
 
     # ------------------------------------------------------------------ storage
     def add(
@@ -221,7 +239,7 @@ class EpisodeReplayBuffer(DictReplayBuffer):
 
     def reset(self) -> None:
         super().reset()
-        if hasattr(self, "episode_length"):
+        if hasattr(self, "episode_bounds"):
             self.episode_length[:] = 0
             self._n_episodes = self._n_finished_transitions = 0
             self._episode_firsts.clear()
@@ -254,7 +272,7 @@ class EpisodeReplayBuffer(DictReplayBuffer):
         if self._n_episodes == 0:
             raise RuntimeError("the buffer holds no finished episode yet")
         filled = (self.buffer_size if self.full else self.pos) * self.n_envs
-        lengths = self.episode_length.reshape(-1)  # a view, flat index = position * n_envs + env
+        lengths = self.episode_bounds.reshape(-1, 2)[:, 1]  # a view, flat index = position * n_envs + env
         accepted = np.empty(0, dtype=np.int64)
         while len(accepted) < batch_size:
             draws = int(1.2 * (batch_size - len(accepted)) * filled / self._n_finished_transitions) + 8
@@ -267,7 +285,7 @@ class EpisodeReplayBuffer(DictReplayBuffer):
 
     def _index_of(self, flat: np.ndarray) -> EpisodeIndex:
         position, env = np.divmod(flat, self.n_envs)
-        start, length = self.episode_start[position, env], self.episode_length[position, env]
+        start, length = self.episode_bounds.reshape(-1, 2)[flat].T.astype(np.int64)
         return EpisodeIndex(position, env, start, length, (position - start) % self.buffer_size)
 
     def _at_step(self, index: EpisodeIndex, step: np.ndarray) -> np.ndarray:
