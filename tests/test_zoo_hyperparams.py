@@ -5,6 +5,7 @@ from __future__ import annotations
 
 import argparse
 import functools
+import inspect
 from pathlib import Path
 
 import numpy as np
@@ -19,7 +20,7 @@ from stable_baselines3.common.env_util import make_vec_env
 from sb3_gcslnf import ALGORITHMS, ENVIRONMENTS
 from sb3_gcslnf.her import her_ddpg_kwargs, her_dqn_kwargs, her_dqn_tuned_kwargs, her_tqc_kwargs
 from sb3_gcslnf.zoo import register_with_zoo
-from sb3_gcslnf.zoo.hyperparams import HER_SETTINGS, file_text
+from sb3_gcslnf.zoo.hyperparams import COMMON, HER_SETTINGS, SETTINGS, file_text
 from sb3_gcslnf.zoo.launcher import HYPERPARAMS
 from sb3_gcslnf.zoo.objective import FinalDistanceTrialEvalCallback
 from sb3_gcslnf.zoo.samplers import CONVERTERS, SAMPLERS
@@ -75,6 +76,16 @@ def test_every_entry_builds_its_model_in_rl_zoo3(name, env_id, tmp_path):
     if helper:
         assert isinstance(model.replay_buffer, HerReplayBuffer) and model.replay_buffer.n_sampled_goal == 4
     model.env.close()
+
+
+@pytest.mark.parametrize("name", SETTINGS)
+def test_the_zoo_settings_are_the_constructors_defaults(name):
+    """The zoo lists each algorithm's settings by hand: a default changed in the constructor must change here."""
+    parameters = inspect.signature(ALGORITHMS[name].model_class.__init__).parameters
+    structured = {"policy", "policy_kwargs", "distance_class", "distance_kwargs"}  # rl-zoo3 text or a registry name
+    listed = {key: value for key, value in {**COMMON, **SETTINGS[name]}.items() if key not in structured}
+    assert set(listed) <= set(parameters)
+    assert listed == {key: parameters[key].default for key in listed}
 
 
 def test_every_her_baseline_has_its_helpers_settings_and_the_papers_reward():
