@@ -35,9 +35,9 @@ from sb3_gcslnf.envs.registry import ScriptedPolicy
 RESULTS = Path(__file__).parent / "results" / "envs_bounds.md"
 
 
-def run_episodes(env_id: str, policy: ScriptedPolicy | None, episodes: int, seed: int) -> dict[str, np.ndarray]:
+def run_episodes(env_id: str, policy: ScriptedPolicy | None, episodes: int, seed: int, **env_kwargs) -> dict[str, np.ndarray]:
     """Final-step distances (``distance`` and every ``*_distance`` info key) of each episode."""
-    env = gym.make(env_id)
+    env = gym.make(env_id, **env_kwargs)
     env.action_space.seed(seed)
     finals: dict[str, list[float]] = {}
     for episode in range(episodes):

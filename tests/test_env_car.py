@@ -45,6 +45,21 @@ def test_acceleration_rule_and_action_clipping():
     np.testing.assert_allclose(env.acceleration([3, 0, -3, 0]), [2.0, 0.0])
 
 
+def test_the_stopping_brake_slows_towards_rest_without_reversing():
+    env = start(velocity=(0.5, -0.03), brake="stop")
+    env.step(np.array([0.0, 0.0, 1.0, 1.0]))  # no gas, full brake: 0.1 off each axis's speed, y stops at 0
+    np.testing.assert_allclose(env.velocity, [0.4, 0.0])
+    env.step(np.array([-1.0, 1.0, -1.0, -1.0]))  # signed gas, brake released
+    np.testing.assert_allclose(env.velocity, [0.3, 0.1])
+    env.step(np.array([0.0, 0.0, -1.0, 0.0]))  # the zero gas coasts in x; half brake takes 0.05 off y
+    np.testing.assert_allclose(env.velocity, [0.3, 0.05])
+
+
+def test_an_unknown_brake_is_refused():
+    with pytest.raises(ValueError, match="brake must be one of"):
+        CarPointMassEnv(brake="abs")
+
+
 def test_speed_is_clipped_and_the_car_stays_on_the_map():
     env = start(position=(-0.9, -0.9))
     for _ in range(60):

@@ -4,7 +4,12 @@ State (x, y, vx, vy) with the position in ``[-bound, bound]^2``. The action is
 4-d in [-1, 1]: (gas_x, gas_y, brake_x, brake_y). Each entry maps to a pedal
 level (a + 1) / 2 in [0, 1]; gas accelerates towards +x / +y, the brake
 towards -x / -y, so the acceleration is ``max_accel * (gas - brake) / 2`` per
-axis and the zero action coasts. Semi-implicit Euler with time step ``dt``:
+axis and the zero action coasts (``brake="reverse"``, the default). The paper
+says only "gas usage and braking force in the x and y directions"; with
+``brake="stop"`` the gas entry is a signed acceleration ``max_accel * gas`` and
+the brake pedal (b + 1) / 2 takes up to ``max_accel * dt`` per step off that
+axis's speed without reversing it, so a car stops by braking rather than by
+cancelling its velocity exactly. Semi-implicit Euler with time step ``dt``:
 ``v <- clip(v + acceleration * dt, -max_speed, max_speed)`` per axis, then
 ``p <- p + v * dt``; at the map border the position is clipped and that
 velocity component set to 0. A move refused by ``is_move_allowed`` (walls,
@@ -33,7 +38,10 @@ class CarPointMassEnv(GoalEnv):
     """:param dt: integration time step.
     :param max_accel: acceleration at full gas with no brake (and vice versa).
     :param max_speed: bound on each velocity component.
+    :param brake: ``"reverse"``: the brake accelerates towards -x / -y; ``"stop"``: it slows the car towards rest.
     """
+
+    BRAKES = ("reverse", "stop")
 
     def __init__(
         self,
@@ -44,9 +52,12 @@ class CarPointMassEnv(GoalEnv):
         reward_type: str = "sparse",
         distance_threshold: float = 0.05,
         render_mode: str | None = None,
+        brake: str = "reverse",
     ):
         super().__init__(reward_type=reward_type, distance_threshold=distance_threshold, render_mode=render_mode)
-        self.bound, self.dt, self.max_accel, self.max_speed = bound, dt, max_accel, max_speed
+        if brake not in self.BRAKES:
+            raise ValueError(f"brake must be one of {self.BRAKES}, got {brake!r}")
+        self.bound, self.dt, self.max_accel, self.max_speed, self.brake = bound, dt, max_accel, max_speed, brake
         high = np.array([bound, bound, max_speed, max_speed], dtype=np.float32)
         box = spaces.Box(-high, high, dtype=np.float32)
         self.observation_space = spaces.Dict({"observation": box, "achieved_goal": box, "desired_goal": box})
@@ -58,9 +69,19 @@ class CarPointMassEnv(GoalEnv):
         return True
 
     def acceleration(self, action: np.ndarray) -> np.ndarray:
+        """The pedals' acceleration per axis (with ``brake="stop"``: the gas alone)."""
         action = np.clip(np.asarray(action, dtype=float), -1.0, 1.0)
+        if self.brake == "stop":
+            return self.max_accel * action[:2]
         gas, brake = (action[:2] + 1) / 2, (action[2:] + 1) / 2
         return self.max_accel * (gas - brake)
+
+    def next_velocity(self, action: np.ndarray) -> np.ndarray:
+        velocity = self.velocity + self.acceleration(action) * self.dt
+        if self.brake == "stop":
+            slowing = self.max_accel * (np.clip(action[2:], -1.0, 1.0) + 1) / 2 * self.dt
+            velocity = np.sign(velocity) * np.maximum(np.abs(velocity) - slowing, 0.0)
+        return np.clip(velocity, -self.max_speed, self.max_speed)
 
     def _observation(self) -> dict[str, np.ndarray]:
         state = np.concatenate([self.position, self.velocity]).astype(np.float32)
@@ -81,9 +102,7 @@ class CarPointMassEnv(GoalEnv):
         return self._reset_result()
 
     def step(self, action):
-        velocity = np.clip(
-            self.velocity + self.acceleration(self._checked_action(action)) * self.dt, -self.max_speed, self.max_speed
-        )
+        velocity = self.next_velocity(np.asarray(self._checked_action(action), dtype=float))
         unclipped = self.position + velocity * self.dt
         target = np.clip(unclipped, -self.bound, self.bound)
         velocity[target != unclipped] = 0.0
@@ -107,11 +126,13 @@ class CarPointMassEnv(GoalEnv):
 
 
 def car_pd(env: CarPointMassEnv, obs: dict[str, np.ndarray], kp: float = 4.0, kd: float = 4.0) -> np.ndarray:
-    """Scripted policy: acceleration kp * (goal - position) - kd * velocity, as gas (+) and brake (-) pedals."""
+    """Scripted policy: acceleration kp * (goal - position) - kd * velocity, as gas (+) and brake (-) pedals
+    (with ``brake="stop"``: as signed gas, brake released)."""
     state, goal = obs["observation"], obs["desired_goal"]
     accel = kp * (goal[:2] - state[:2]) - kd * state[2:]
     u = np.clip(accel / env.max_accel, -1.0, 1.0)
-    return np.concatenate([u, -u]).astype(np.float32)  # max_accel * (gas - brake) / 2 = accel
+    brake = -np.ones(2) if env.brake == "stop" else -u  # "reverse": max_accel * (gas - brake) / 2 = accel
+    return np.concatenate([u, brake]).astype(np.float32)
 
 
 CAR_POINT_MASS_ENTRY = EnvEntry(

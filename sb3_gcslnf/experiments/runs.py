@@ -124,9 +124,11 @@ def _plain(value: Any) -> Any:
     return getattr(value, "__name__", repr(value))
 
 
-def evaluate(model: BaseAlgorithm, env_id: str, episodes: int, seed: int) -> dict[str, float]:
+def evaluate(
+    model: BaseAlgorithm, env_id: str, episodes: int, seed: int, env_kwargs: dict[str, Any] | None = None
+) -> dict[str, float]:
     """Mean final ``distance``, every ``*_distance`` and the success rate over ``episodes`` greedy episodes."""
-    env = make_vec_env(env_id, n_envs=1, seed=seed)
+    env = make_vec_env(env_id, n_envs=1, seed=seed, env_kwargs=env_kwargs)
     try:
         finals = evaluate_final_distance(model, env, n_episodes=episodes)
     finally:

@@ -1,0 +1,84 @@
+"""Which reading of the car's brake do the paper's Table 4 figures fit?
+
+The paper gives the car's action as "gas usage and braking force in the x and y directions" and no more. Our
+default (``brake="reverse"``) treats the brake as gas towards -x / -y, so the car stops only by cancelling its
+velocity; ``brake="stop"`` makes the gas a signed acceleration and the brake a force that slows the car towards
+rest without reversing it. This prints the random and PD-controller final distances of both readings (the
+policies of ``envs_bounds.py``) and, with ``--train-seeds``, trains GCSL-NF with its defaults on ``brake="stop"``
+at the row's budget, evaluated as the experiment harness does (100 greedy episodes, fixed seeds).
+
+    python benchmarks/car_brake.py [--episodes 100] [--train-seeds 0 1 2] [--steps 50000]
+
+Writes benchmarks/results/car_brake.md, and one JSON per trained seed to benchmarks/results/car_brake/.
+"""
+
+from __future__ import annotations
+
+import argparse
+import json
+import time
+from pathlib import Path
+
+import gymnasium as gym
+from envs_bounds import run_episodes
+
+from sb3_gcslnf import ALGORITHMS, configure_torch_for_small_networks
+from sb3_gcslnf.common.versions import versions, versions_line
+from sb3_gcslnf.envs import ENVIRONMENTS
+from sb3_gcslnf.envs.car import CarPointMassEnv
+from sb3_gcslnf.experiments.runs import FINAL_SEED, evaluate
+
+ENV_ID = "sb3_gcslnf/CarPointMass-v0"
+RESULTS = Path(__file__).parent / "results"
+
+
+def train(seed: int, steps: int) -> dict:
+    """GCSL-NF with its defaults on the car with ``brake="stop"``; the final evaluation of the harness."""
+    model = ALGORITHMS["gcslnf"].make(gym.make(ENV_ID, brake="stop"), seed=seed)
+    started = time.perf_counter()
+    model.learn(steps)
+    final = evaluate(model, ENV_ID, 100, FINAL_SEED, env_kwargs={"brake": "stop"})
+    return {
+        "seed": seed,
+        "steps": steps,
+        "final": final,
+        "learn_seconds": time.perf_counter() - started,
+        "versions": versions(),
+    }
+
+
+def main() -> None:
+    parser = argparse.ArgumentParser(description=__doc__.splitlines()[0])
+    parser.add_argument("--episodes", type=int, default=100)
+    parser.add_argument("--train-seeds", type=int, nargs="*", default=[])
+    parser.add_argument("--steps", type=int, default=50_000)
+    args = parser.parse_args()
+    configure_torch_for_small_networks(1)
+    folder = RESULTS / "car_brake"
+    for seed in args.train_seeds:
+        result = train(seed, args.steps)
+        folder.mkdir(parents=True, exist_ok=True)
+        (folder / f"gcslnf_stop__seed{seed}.json").write_text(json.dumps(result, indent=2))
+        print(seed, result["final"], flush=True)
+    lines = [f"# The car's brake, two readings ({Path(__file__).name})", "",
+             f"{args.episodes} episodes each; {versions_line()}.", "",
+             "| brake | policy | final position | final velocity |", "|---|---|---|---|"]  # fmt: skip
+    for brake in CarPointMassEnv.BRAKES:
+        for name, policy in (("random", None), ("PD controller", ENVIRONMENTS[ENV_ID].scripted_policy)):
+            finals = run_episodes(ENV_ID, policy, args.episodes, 0, brake=brake)
+            lines.append(
+                f"| {brake} | {name} | {finals['position_distance'].mean():.3f} | {finals['velocity_distance'].mean():.3f} |"
+            )
+    trained = [json.loads(path.read_text())["final"] for path in sorted(folder.glob("gcslnf_stop__seed*.json"))]
+    if trained:
+        position = [run["position_distance"] for run in trained]
+        velocity = [run["velocity_distance"] for run in trained]
+        lines.append(f"| stop | GCSL-NF, {args.steps} steps, {len(trained)} seeds (mean) | "
+                     f"{sum(position) / len(position):.3f} | {sum(velocity) / len(velocity):.3f} |")  # fmt: skip
+    text = "\n".join(lines) + "\n"
+    print(text)
+    (RESULTS / "car_brake.md").write_text(text)
+
+
+if __name__ == "__main__":
+    main()
