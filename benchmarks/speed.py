@@ -13,6 +13,8 @@ One run prints and writes:
     python benchmarks/speed.py [--seed 0] [--seeds 0 1 2] [--skip-time-to-target]
 
 Each part runs alone on one torch thread (``configure_torch_for_small_networks``); run it on an idle machine.
+Per-step figures that are compared (sampler sizes, gradient step and its floor) are timed in turns, the median of
+7 rounds, so that the drift of a shared machine hits both sides alike.
 Writes benchmarks/results/speed.{md,json}.
 """
 
@@ -21,6 +23,7 @@ from __future__ import annotations
 import argparse
 import json
 import time
+from collections.abc import Callable
 from pathlib import Path
 
 import gymnasium as gym
@@ -70,17 +73,18 @@ def steps_per_second(algo: str, seed: int, steps: int = 4_000, warmup: int = 1_0
     return steps / (time.perf_counter() - started)
 
 
-def gradient_step_seconds(model: GCSLNF, repeats: int) -> float:
-    """Mean wall time of one GCSL-NF gradient step (sampling, losses, both updates, logging)."""
-    model.train(gradient_steps=20, batch_size=model.batch_size)  # warm-up
-    started = time.perf_counter()
-    model.train(gradient_steps=repeats, batch_size=model.batch_size)
-    return (time.perf_counter() - started) / repeats
+STEPS_PER_CALL = 10
 
 
-def torch_floor_seconds(model: GCSLNF, repeats: int) -> float:
-    """The same network work as a GCSL-NF (Discrete) gradient step on preallocated tensors: Q forward/backward on
-    batch rows, p_phi forward on the L_o targets and forward/backward on its pairs, one Adam step each."""
+def gradient_steps(model: GCSLNF) -> Callable[[], None]:
+    """``STEPS_PER_CALL`` GCSL-NF gradient steps (sampling, losses, both updates, logging)."""
+    return lambda: model.train(gradient_steps=STEPS_PER_CALL, batch_size=model.batch_size)
+
+
+def torch_floor(model: GCSLNF) -> Callable[[], None]:
+    """The same network work as ``STEPS_PER_CALL`` GCSL-NF (Discrete) gradient steps on preallocated tensors: Q
+    forward/backward on batch rows, p_phi forward on the L_o targets and forward/backward on its pairs, one Adam
+    step each."""
     batch, pairs = model.batch_size, 3 * max(model.batch_size // 3, 1)
     observation_dim, goal_dim = model.policy.observation_dim, model.policy.goal_dim
     q_net = mlp(observation_dim + goal_dim, int(model.action_space.n), model.policy.net_arch)
@@ -104,12 +108,26 @@ def torch_floor_seconds(model: GCSLNF, repeats: int) -> float:
         for optimizer in optimizers:
             optimizer.step()
 
-    for _ in range(20):
-        step()
-    started = time.perf_counter()
-    for _ in range(repeats):
-        step()
-    return (time.perf_counter() - started) / repeats
+    def steps() -> None:
+        for _ in range(STEPS_PER_CALL):
+            step()
+
+    return steps
+
+
+def interleaved_milliseconds(calls: dict[str, Callable[[], None]], repeats: int, rounds: int = 7) -> dict[str, float]:
+    """Milliseconds per call of each, timed in turns (``rounds`` rounds of ``repeats`` calls of each) so that
+    the drift of a shared machine hits all alike: the median over rounds."""
+    for call in calls.values():
+        call()
+    times: dict[str, list[float]] = {name: [] for name in calls}
+    for _ in range(rounds):
+        for name, call in calls.items():
+            started = time.perf_counter()
+            for _ in range(repeats):
+                call()
+            times[name].append(1000 * (time.perf_counter() - started) / repeats)
+    return {name: float(np.median(values)) for name, values in times.items()}
 
 
 def filled_buffer(transitions: int, columns: int = 100) -> EpisodeReplayBuffer:
@@ -124,15 +142,7 @@ def filled_buffer(transitions: int, columns: int = 100) -> EpisodeReplayBuffer:
     return buffer
 
 
-def milliseconds(calls, repeats: int = 1000) -> float:
-    calls()
-    started = time.perf_counter()
-    for _ in range(repeats):
-        calls()
-    return 1000 * (time.perf_counter() - started) / repeats
-
-
-def sampler_milliseconds(buffer: EpisodeReplayBuffer) -> float:
+def sampler_calls(buffer: EpisodeReplayBuffer) -> Callable[[], None]:
     """One GCSL-NF step's sampler calls: 128 hindsight, 128 original-goal tuples and 85 distance anchors."""
 
     def calls() -> None:
@@ -140,12 +150,12 @@ def sampler_milliseconds(buffer: EpisodeReplayBuffer) -> float:
         buffer.sample_original(128)
         buffer.sample_distance_pairs(85, 5)
 
-    return milliseconds(calls)
+    return calls
 
 
-def sb3_sampler_milliseconds(buffer: EpisodeReplayBuffer) -> float:
+def sb3_sampler_call(buffer: EpisodeReplayBuffer) -> Callable[[], None]:
     """SB3's own uniform ``DictReplayBuffer.sample`` of 256 transitions from the same storage, for reference."""
-    return milliseconds(lambda: DictReplayBuffer.sample(buffer, 256), 300)
+    return lambda: DictReplayBuffer.sample(buffer, 256)
 
 
 def bytes_per_transition(buffer: EpisodeReplayBuffer) -> float:
@@ -165,15 +175,18 @@ def main() -> None:
     figures: dict = {"versions": versions(), "seed": args.seed}
 
     small, large = filled_buffer(10_000), filled_buffer(1_000_000)
-    figures["sampler_ms"] = {"1e4": sampler_milliseconds(small), "1e6": sampler_milliseconds(large)}
-    figures["sb3_sampler_ms"] = {"1e4": sb3_sampler_milliseconds(small), "1e6": sb3_sampler_milliseconds(large)}
+    samplers = {"1e4": sampler_calls(small), "1e6": sampler_calls(large)}
+    times = interleaved_milliseconds({**samplers, "sb3 1e4": sb3_sampler_call(small), "sb3 1e6": sb3_sampler_call(large)}, 500)
+    figures["sampler_ms"] = {size: times[size] for size in ("1e4", "1e6")}
+    figures["sb3_sampler_ms"] = {size: times[f"sb3 {size}"] for size in ("1e4", "1e6")}
     figures["bytes_per_transition"] = bytes_per_transition(small)
     print(f"sampler: {figures['sampler_ms']} ms, {figures['bytes_per_transition']:.0f} bytes/transition", flush=True)
 
     model = build("gcslnf", "sb3_gcslnf/PointMass-v0", args.seed).learn(2_000)
-    step, floor = gradient_step_seconds(model, 300), torch_floor_seconds(model, 300)
-    figures["gradient_step_ms"], figures["torch_floor_ms"] = 1000 * step, 1000 * floor
-    print(f"gradient step {1000 * step:.2f} ms, pure-torch floor {1000 * floor:.2f} ms, ratio {step / floor:.2f}", flush=True)
+    times = interleaved_milliseconds({"step": gradient_steps(model), "floor": torch_floor(model)}, 5)
+    step, floor = times["step"] / STEPS_PER_CALL, times["floor"] / STEPS_PER_CALL
+    figures["gradient_step_ms"], figures["torch_floor_ms"] = step, floor
+    print(f"gradient step {step:.2f} ms, pure-torch floor {floor:.2f} ms, ratio {step / floor:.2f}", flush=True)
 
     figures["steps_per_second"] = {algo: steps_per_second(algo, args.seed) for algo in CONTENDERS}
     print(f"env steps/s: {figures['steps_per_second']}", flush=True)

@@ -1,0 +1,94 @@
+"""Why GCSL-NF's car ends with speed left: does it arrive and keep moving, and do its goals ever stand still?
+
+Trains GCSL-NF with its defaults on the car point mass, then reports:
+- over the states stored in its replay buffer (the pool hindsight goals are drawn from, eq. 1), the share
+  whose speed is below 0.02 and 0.05, beside the desired goals' speed, always 0;
+- over greedy episodes (fixed seeds), the mean distance to the goal position and the speed every 10 steps, and
+  the share of episodes that end within 0.1 of the goal but faster than 0.05 (arrived, still moving);
+- the same rollouts for the PD controller of ``envs_bounds.py``.
+
+    python benchmarks/car_stopping.py [--steps 50000] [--seed 0] [--episodes 100]
+
+Writes benchmarks/results/car_stopping.md.
+"""
+
+from __future__ import annotations
+
+import argparse
+from pathlib import Path
+
+import gymnasium as gym
+import numpy as np
+
+from sb3_gcslnf import ALGORITHMS, configure_torch_for_small_networks
+from sb3_gcslnf.common.versions import versions_line
+from sb3_gcslnf.envs import ENVIRONMENTS
+from sb3_gcslnf.experiments.runs import FINAL_SEED
+
+ENV_ID = "sb3_gcslnf/CarPointMass-v0"
+RESULTS = Path(__file__).parent / "results" / "car_stopping.md"
+
+
+def rollouts(act, episodes: int) -> tuple[np.ndarray, np.ndarray]:
+    """Distance to the goal position and speed after each step, (episodes, T) each."""
+    env = gym.make(ENV_ID)
+    distances, speeds = [], []
+    for episode in range(episodes):
+        obs, _ = env.reset(seed=FINAL_SEED + episode)
+        info, episode_distances, episode_speeds, done = {}, [], [], False
+        while not done:
+            obs, _, terminated, truncated, info = env.step(act(env.unwrapped, obs))
+            episode_distances.append(info["position_distance"])
+            episode_speeds.append(info["velocity_distance"])
+            done = terminated or truncated
+        distances.append(episode_distances)
+        speeds.append(episode_speeds)
+    return np.array(distances), np.array(speeds)
+
+
+def rollout_rows(name: str, distances: np.ndarray, speeds: np.ndarray) -> list[str]:
+    every = range(9, distances.shape[1], 10)
+    arrived_moving = np.mean((distances[:, -1] < 0.1) & (speeds[:, -1] > 0.05))
+    return [f"| {name} | " + " | ".join(f"{distances[:, t].mean():.3f} / {speeds[:, t].mean():.3f}" for t in every)
+            + f" | {arrived_moving:.2f} |"]  # fmt: skip
+
+
+def main() -> None:
+    parser = argparse.ArgumentParser(description=__doc__.splitlines()[0])
+    parser.add_argument("--steps", type=int, default=50_000)
+    parser.add_argument("--seed", type=int, default=0)
+    parser.add_argument("--episodes", type=int, default=100)
+    args = parser.parse_args()
+    configure_torch_for_small_networks(1)
+    model = ALGORITHMS["gcslnf"].make(gym.make(ENV_ID), seed=args.seed).learn(args.steps)
+    buffer = model.replay_buffer
+    stored = buffer.next_observations["achieved_goal"][: buffer.pos if not buffer.full else None, 0]
+    stored_speed = np.linalg.norm(stored[:, 2:], axis=1)
+    gcslnf = rollouts(lambda env, obs: model.predict(obs, deterministic=True)[0], args.episodes)
+    scripted = rollouts(ENVIRONMENTS[ENV_ID].scripted_policy, args.episodes)
+    steps = " | ".join(f"t = {t + 1}" for t in range(9, gcslnf[0].shape[1], 10))
+    lines = [
+        f"# Does GCSL-NF's car stop? ({Path(__file__).name})",
+        "",
+        f"`python benchmarks/car_stopping.py --steps {args.steps} --seed {args.seed} --episodes {args.episodes}`; "
+        f"{versions_line()}.",
+        "",
+        f"Stored states (hindsight goals' pool, {len(stored)}): speed < 0.02 in {np.mean(stored_speed < 0.02):.3f}, "
+        f"< 0.05 in {np.mean(stored_speed < 0.05):.3f}; median speed {np.median(stored_speed):.3f}. "
+        "Every desired goal has speed 0.",
+        "",
+        "Greedy episodes, mean distance to the goal position / speed after t steps, and the share that ends within 0.1"
+        " of the goal but faster than 0.05:",
+        "",
+        f"| policy | {steps} | arrived, moving |",
+        "|---|" + "---|" * (gcslnf[0].shape[1] // 10) + "---|",
+        *rollout_rows(f"GCSL-NF, {args.steps} steps, seed {args.seed}", *gcslnf),
+        *rollout_rows("PD controller", *scripted),
+    ]
+    text = "\n".join(lines) + "\n"
+    print(text)
+    RESULTS.write_text(text)
+
+
+if __name__ == "__main__":
+    main()
