@@ -77,6 +77,7 @@ class CarPointMassEnv(GoalEnv):
         return self.max_accel * (gas - brake)
 
     def next_velocity(self, action: np.ndarray) -> np.ndarray:
+        """The velocity after one step of ``action``, before the border and the walls."""
         velocity = self.velocity + self.acceleration(action) * self.dt
         if self.brake == "stop":
             slowing = self.max_accel * (np.clip(action[2:], -1.0, 1.0) + 1) / 2 * self.dt
