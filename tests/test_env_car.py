@@ -4,6 +4,7 @@ import numpy as np
 import pytest
 
 from sb3_gcslnf.envs import CarFourRoomEnv, CarPointMassEnv
+from sb3_gcslnf.envs.car import car_pd
 
 GAS_X = np.array([1.0, 0.0, -1.0, 0.0])  # full gas in x, no brake in x; y pedals half each
 BRAKE_X = np.array([-1.0, 0.0, 1.0, 0.0])
@@ -94,3 +95,13 @@ def test_goal_has_zero_velocity_and_info_splits_the_distance():
     assert info["position_distance"] == pytest.approx(0.5)
     assert info["velocity_distance"] == pytest.approx(0.4)
     assert info["distance"] == pytest.approx(np.sqrt(0.25 + 0.16), rel=1e-6)
+
+
+@pytest.mark.parametrize("brake", CarPointMassEnv.BRAKES)
+def test_the_pd_controller_parks_at_the_goal_under_either_brake(brake):
+    env = CarPointMassEnv(brake=brake)
+    for episode in range(5):
+        obs, _ = env.reset(seed=episode)
+        for _ in range(50):
+            obs, _, _, _, info = env.step(car_pd(env, obs))
+        assert info["position_distance"] < 0.02 and info["velocity_distance"] < 0.02
