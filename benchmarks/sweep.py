@@ -129,17 +129,21 @@ def label_of(algo: str, variant: str) -> str:
 
 
 def table(algo: str, variants: list[str], rows: list[str], loaded: Results) -> str:
-    lines = ["| variant | settings | " + " | ".join(rows) + " |", "|---|---|" + "---|" * len(rows)]
+    """Final distances per variant and row; a row of several metrics (LiDAR, pusher, cars) shows each, split by /."""
+    headers = [f"{row} ({' / '.join(METRIC_NAMES[metric] for metric in ROWS[row].metrics)})" for row in rows]
+    lines = ["| variant | settings | " + " | ".join(headers) + " |", "|---|---|" + "---|" * len(rows)]
     for name in variants:
         label = label_of(algo, name)
         cells = []
         for row in rows:
-            metric = ROWS[row].metrics[0]
-            values = np.array([result["final"][metric] for result in loaded.get((row, label), [])])
-            cells.append(f"{values.mean():.3f} ± {values.std():.3f} ({len(values)})" if len(values) else "missing")
+            runs = loaded.get((row, label), [])
+            values = [np.array([result["final"][metric] for result in runs]) for metric in ROWS[row].metrics]
+            cells.append(
+                " / ".join(f"{v.mean():.3f} ± {v.std():.3f}" for v in values) + f" ({len(runs)})" if runs else "missing"
+            )
         lines.append(f"| {name} | `{settings(algo)[name] or 'defaults'}` | " + " | ".join(cells) + " |")
-    paper = [f"{ROWS[row].paper[ROWS[row].metrics[0]][algo].mean:.3f} ± {ROWS[row].paper[ROWS[row].metrics[0]][algo].std:.3f}"
-             for row in rows]  # fmt: skip
+    paper = [" / ".join(f"{ROWS[row].paper[metric][algo].mean:.3f} ± {ROWS[row].paper[metric][algo].std:.3f}"
+                        for metric in ROWS[row].metrics) for row in rows]  # fmt: skip
     lines.append("| paper | | " + " | ".join(paper) + " |")
     return "\n".join(lines)
 
@@ -193,7 +197,7 @@ def main() -> None:
     for spec, result in run_on_ray(todo, results, args.address) if todo else []:
         print(f"{spec.name}: {result['final']}", flush=True)
     loaded = load_results(results)
-    text = f"# Sweep of {args.algo} ({Path(__file__).name})\n\nFinal distance (first metric of each row), " \
+    text = f"# Sweep of {args.algo} ({Path(__file__).name})\n\nFinal distance of each metric of the row, " \
            f"mean ± std over seeds (number of runs).\n\n" + table(args.algo, variants, args.rows, loaded) \
         + time_to_target_table(args.algo, variants, args.rows, loaded) + "\n"  # fmt: skip
     stem = f"{args.algo}__{'_'.join(args.rows)}__{'_'.join(variants)}"
