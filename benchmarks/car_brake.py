@@ -1,4 +1,4 @@
-"""Which reading of the car's brake do the paper's Table 4 figures fit?
+"""The car's brake read two ways: the random and scripted levels, and GCSL-NF under the other reading.
 
 The paper gives the car's action as "gas usage and braking force in the x and y directions" and no more. Our
 default (``brake="reverse"``) treats the brake as gas towards -x / -y, so the car stops only by cancelling its
