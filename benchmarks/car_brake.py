@@ -20,6 +20,7 @@ import time
 from pathlib import Path
 
 import gymnasium as gym
+import numpy as np
 from envs_bounds import run_episodes
 
 from sb3_gcslnf import ALGORITHMS, configure_torch_for_small_networks
@@ -69,12 +70,12 @@ def main() -> None:
             lines.append(
                 f"| {brake} | {name} | {finals['position_distance'].mean():.3f} | {finals['velocity_distance'].mean():.3f} |"
             )
-    trained = [json.loads(path.read_text())["final"] for path in sorted(folder.glob("gcslnf_stop__seed*.json"))]
+    trained = [json.loads(path.read_text()) for path in sorted(folder.glob("gcslnf_stop__seed*.json"))]
     if trained:
-        position = [run["position_distance"] for run in trained]
-        velocity = [run["velocity_distance"] for run in trained]
-        lines.append(f"| stop | GCSL-NF, {args.steps} steps, {len(trained)} seeds (mean) | "
-                     f"{sum(position) / len(position):.3f} | {sum(velocity) / len(velocity):.3f} |")  # fmt: skip
+        position, velocity = ([run["final"][key] for run in trained] for key in ("position_distance", "velocity_distance"))
+        cells = [f"{np.mean(values):.3f} ± {np.std(values):.3f}" for values in (position, velocity)]
+        seeds = [run["seed"] for run in trained]
+        lines.append(f"| stop | GCSL-NF, {trained[0]['steps']} steps, seeds {seeds} (mean ± std) | {' | '.join(cells)} |")
     text = "\n".join(lines) + "\n"
     print(text)
     (RESULTS / "car_brake.md").write_text(text)
