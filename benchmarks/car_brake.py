@@ -4,10 +4,11 @@ The paper gives the car's action as "gas usage and braking force in the x and y 
 default (``brake="reverse"``) treats the brake as gas towards -x / -y, so the car stops only by cancelling its
 velocity; ``brake="stop"`` makes the gas a signed acceleration and the brake a force that slows the car towards
 rest without reversing it. This prints the random and PD-controller final distances of both readings (the
-policies of ``envs_bounds.py``) and, with ``--train-seeds``, trains GCSL-NF with its defaults on ``brake="stop"``
-at the row's budget, evaluated as the experiment harness does (100 greedy episodes, fixed seeds).
+policies of ``envs_bounds.py``) and, with ``--train-seeds``, trains each of ``--algos`` (default GCSL-NF) with its
+defaults on ``brake="stop"`` at the row's budget, evaluated as the experiment harness does (100 greedy episodes,
+fixed seeds). Seeds already trained are not trained again.
 
-    python benchmarks/car_brake.py [--episodes 100] [--train-seeds 0 1 2] [--steps 50000]
+    python benchmarks/car_brake.py [--episodes 100] [--train-seeds 0 1 2] [--algos gcslnf her_ddpg] [--steps 50000]
 
 Writes benchmarks/results/car_brake.md, and one JSON per trained seed to benchmarks/results/car_brake/.
 """
@@ -30,16 +31,19 @@ from sb3_gcslnf.envs.car import CarPointMassEnv
 from sb3_gcslnf.experiments.runs import FINAL_SEED, evaluate
 
 ENV_ID = "sb3_gcslnf/CarPointMass-v0"
+BOX = gym.spaces.Box(-1.0, 1.0, (4,))
 RESULTS = Path(__file__).parent / "results"
 
 
-def train(seed: int, steps: int) -> dict:
-    """GCSL-NF with its defaults on the car with ``brake="stop"``; the final evaluation of the harness."""
-    model = ALGORITHMS["gcslnf"].make(gym.make(ENV_ID, brake="stop"), seed=seed)
+def train(algo: str, seed: int, steps: int) -> dict:
+    """``algo`` with its defaults on the car with ``brake="stop"``; the final evaluation of the harness."""
+    entry = ALGORITHMS[algo]
+    model = entry.make(gym.make(ENV_ID, brake="stop", **entry.env_kwargs), seed=seed)
     started = time.perf_counter()
     model.learn(steps)
     final = evaluate(model, ENV_ID, 100, FINAL_SEED, env_kwargs={"brake": "stop"})
     return {
+        "algo": algo,
         "seed": seed,
         "steps": steps,
         "final": final,
@@ -52,15 +56,21 @@ def main() -> None:
     parser = argparse.ArgumentParser(description=__doc__.splitlines()[0])
     parser.add_argument("--episodes", type=int, default=100)
     parser.add_argument("--train-seeds", type=int, nargs="*", default=[])
+    parser.add_argument(
+        "--algos", nargs="+", default=["gcslnf"], choices=[name for name, entry in ALGORITHMS.items() if entry.supports(BOX)]
+    )
     parser.add_argument("--steps", type=int, default=50_000)
     args = parser.parse_args()
     configure_torch_for_small_networks(1)
     folder = RESULTS / "car_brake"
-    for seed in args.train_seeds:
-        result = train(seed, args.steps)
-        folder.mkdir(parents=True, exist_ok=True)
-        (folder / f"gcslnf_stop__seed{seed}.json").write_text(json.dumps(result, indent=2))
-        print(seed, result["final"], flush=True)
+    for algo in args.algos:
+        for seed in args.train_seeds:
+            path = folder / f"{algo}_stop__seed{seed}.json"
+            if not path.exists():
+                result = train(algo, seed, args.steps)
+                folder.mkdir(parents=True, exist_ok=True)
+                path.write_text(json.dumps(result, indent=2))
+                print(algo, seed, result["final"], flush=True)
     lines = [f"# The car's brake, two readings ({Path(__file__).name})", "",
              f"{args.episodes} episodes each; {versions_line()}.", "",
              "| brake | policy | final position | final velocity |", "|---|---|---|---|"]  # fmt: skip
@@ -70,12 +80,16 @@ def main() -> None:
             lines.append(
                 f"| {brake} | {name} | {finals['position_distance'].mean():.3f} | {finals['velocity_distance'].mean():.3f} |"
             )
-    trained = [json.loads(path.read_text()) for path in sorted(folder.glob("gcslnf_stop__seed*.json"))]
-    if trained:
-        position, velocity = ([run["final"][key] for run in trained] for key in ("position_distance", "velocity_distance"))
-        cells = [f"{np.mean(values):.3f} ± {np.std(values):.3f}" for values in (position, velocity)]
-        seeds = [run["seed"] for run in trained]
-        lines.append(f"| stop | GCSL-NF, {trained[0]['steps']} steps, seeds {seeds} (mean ± std) | {' | '.join(cells)} |")
+    for algo, entry in ALGORITHMS.items():
+        runs = [json.loads(path.read_text()) for path in sorted(folder.glob(f"{algo}_stop__seed*.json"))]
+        trained = [run for run in runs if run["steps"] == args.steps]  # the table is of one budget, --steps
+        if trained:
+            position, velocity = ([run["final"][key] for run in trained] for key in ("position_distance", "velocity_distance"))
+            cells = [f"{np.mean(values):.3f} ± {np.std(values):.3f}" for values in (position, velocity)]
+            seeds = [run["seed"] for run in trained]
+            lines.append(
+                f"| stop | {entry.paper_name}, {trained[0]['steps']} steps, seeds {seeds} (mean ± std) | {' | '.join(cells)} |"
+            )
     text = "\n".join(lines) + "\n"
     print(text)
     (RESULTS / "car_brake.md").write_text(text)
