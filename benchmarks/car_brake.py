@@ -32,16 +32,17 @@ from sb3_gcslnf.experiments.runs import FINAL_SEED, evaluate
 
 ENV_ID = "sb3_gcslnf/CarPointMass-v0"
 BOX = gym.spaces.Box(-1.0, 1.0, (4,))
+STOP = {"brake": "stop"}  # the other reading, trained on and evaluated on
 RESULTS = Path(__file__).parent / "results"
 
 
 def train(algo: str, seed: int, steps: int) -> dict:
     """``algo`` with its defaults on the car with ``brake="stop"``; the final evaluation of the harness."""
     entry = ALGORITHMS[algo]
-    model = entry.make(gym.make(ENV_ID, brake="stop", **entry.env_kwargs), seed=seed)
+    model = entry.make(gym.make(ENV_ID, **STOP, **entry.env_kwargs), seed=seed)
     started = time.perf_counter()
     model.learn(steps)
-    final = evaluate(model, ENV_ID, 100, FINAL_SEED, env_kwargs={"brake": "stop"})
+    final = evaluate(model, ENV_ID, 100, FINAL_SEED, env_kwargs=STOP)
     return {
         "algo": algo,
         "seed": seed,

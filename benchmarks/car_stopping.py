@@ -46,8 +46,13 @@ def rollouts(act, episodes: int) -> tuple[np.ndarray, np.ndarray]:
     return np.array(distances), np.array(speeds)
 
 
+def reported_steps(horizon: int) -> range:
+    """The step indices of the table's columns: after 10, 20, ... steps."""
+    return range(9, horizon, 10)
+
+
 def rollout_rows(name: str, distances: np.ndarray, speeds: np.ndarray) -> list[str]:
-    every = range(9, distances.shape[1], 10)
+    every = reported_steps(distances.shape[1])
     arrived_moving = np.mean((distances[:, -1] < 0.1) & (speeds[:, -1] > 0.05))
     return [f"| {name} | " + " | ".join(f"{distances[:, t].mean():.3f} / {speeds[:, t].mean():.3f}" for t in every)
             + f" | {arrived_moving:.2f} |"]  # fmt: skip
@@ -66,7 +71,7 @@ def main() -> None:
     stored_speed = np.linalg.norm(stored[:, 2:], axis=1)
     gcslnf = rollouts(lambda env, obs: model.predict(obs, deterministic=True)[0], args.episodes)
     scripted = rollouts(ENVIRONMENTS[ENV_ID].scripted_policy, args.episodes)
-    steps = " | ".join(f"t = {t + 1}" for t in range(9, gcslnf[0].shape[1], 10))
+    steps = " | ".join(f"t = {t + 1}" for t in reported_steps(gcslnf[0].shape[1]))
     lines = [
         f"# Does GCSL-NF's car stop? ({Path(__file__).name})",
         "",
@@ -81,7 +86,7 @@ def main() -> None:
         " of the goal but faster than 0.05:",
         "",
         f"| policy | {steps} | arrived, moving |",
-        "|---|" + "---|" * (gcslnf[0].shape[1] // 10) + "---|",
+        "|---|" + "---|" * len(reported_steps(gcslnf[0].shape[1])) + "---|",
         *rollout_rows(f"GCSL-NF, {args.steps} steps, seed {args.seed}", *gcslnf),
         *rollout_rows("PD controller", *scripted),
     ]
