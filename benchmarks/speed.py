@@ -7,7 +7,8 @@ One run prints and writes:
   of the medians over seeds, a seed that never reaches the target counting with its time at the cap;
 - env steps/s of both at one gradient step per env step (otherwise their defaults);
 - GCSL-NF's gradient step against a pure-torch loop doing the same network work on preallocated tensors;
-- the cost of GCSL-NF's sampler calls with 1e4 and 1e6 transitions stored, beside SB3's own
+- the cost of GCSL-NF's sampler calls with 1e4 and 1e6 transitions stored, beside the floor of their memory
+  reads (as many random row gathers from the same arrays, with no other work) and SB3's own
   ``DictReplayBuffer.sample(256)`` on the same buffers, and the bytes per stored transition.
 
     python benchmarks/speed.py [--seed 0] [--seeds 0 1 2] [--skip-time-to-target]
@@ -25,6 +26,7 @@ import json
 import time
 from collections.abc import Callable
 from pathlib import Path
+from typing import Any
 
 import gymnasium as gym
 import numpy as np
@@ -115,12 +117,12 @@ def torch_floor(model: GCSLNF) -> Callable[[], None]:
     return steps
 
 
-def interleaved_milliseconds(calls: dict[str, Callable[[], None]], repeats: int, rounds: int = 7) -> dict[str, float]:
+def interleaved_milliseconds(calls: dict[Any, Callable[[], None]], repeats: int, rounds: int = 7) -> dict[Any, float]:
     """Milliseconds per call of each, timed in turns (``rounds`` rounds of ``repeats`` calls of each) so that
     the drift of a shared machine hits all alike: the median over rounds."""
     for call in calls.values():
         call()
-    times: dict[str, list[float]] = {name: [] for name in calls}
+    times: dict[Any, list[float]] = {name: [] for name in calls}
     for _ in range(rounds):
         for name, call in calls.items():
             started = time.perf_counter()
@@ -142,13 +144,39 @@ def filled_buffer(transitions: int, columns: int = 100) -> EpisodeReplayBuffer:
     return buffer
 
 
+HINDSIGHT_ROWS, ORIGINAL_ROWS, ANCHORS = 128, 128, 85  # one GCSL-NF step's batches at its defaults
+
+
 def sampler_calls(buffer: EpisodeReplayBuffer) -> Callable[[], None]:
-    """One GCSL-NF step's sampler calls: 128 hindsight, 128 original-goal tuples and 85 distance anchors."""
+    """One GCSL-NF step's sampler calls: hindsight and original-goal tuples, and distance anchors (n = 5)."""
 
     def calls() -> None:
-        buffer.sample_hindsight(128)
-        buffer.sample_original(128)
-        buffer.sample_distance_pairs(85, 5)
+        buffer.sample_hindsight(HINDSIGHT_ROWS)
+        buffer.sample_original(ORIGINAL_ROWS)
+        buffer.sample_distance_pairs(ANCHORS, 5)
+
+    return calls
+
+
+def gather_floor(buffer: EpisodeReplayBuffer) -> Callable[[], None]:
+    """The memory reads of ``sampler_calls`` and nothing else: as many random row gathers from the same arrays
+    as the samplers make, counted from their code. Per hindsight row: its episode record, observation, action
+    and a future achieved goal; per original-goal row the same and its desired goal; per anchor: its episode
+    record, three achieved goals of its episode, another episode's record and one of its achieved goals."""
+    bounds, observations, actions, achieved, desired = (
+        array.reshape(buffer.buffer_size * buffer.n_envs, -1)
+        for array in (buffer.episode_bounds, buffer.observations["observation"], buffer.actions,
+                      buffer.next_observations["achieved_goal"], buffer.observations["desired_goal"])
+    )  # fmt: skip
+    reads = [
+        *((array, HINDSIGHT_ROWS) for array in (bounds, observations, actions, achieved)),
+        *((array, ORIGINAL_ROWS) for array in (bounds, observations, actions, achieved, desired)),
+        *((array, ANCHORS) for array in (bounds, achieved, achieved, achieved, bounds, achieved)),
+    ]
+
+    def calls() -> None:
+        for array, rows in reads:
+            array[np.random.randint(len(array), size=rows)]
 
     return calls
 
@@ -175,10 +203,12 @@ def main() -> None:
     figures: dict = {"versions": versions(), "seed": args.seed}
 
     small, large = filled_buffer(10_000), filled_buffer(1_000_000)
-    samplers = {"1e4": sampler_calls(small), "1e6": sampler_calls(large)}
-    times = interleaved_milliseconds({**samplers, "sb3 1e4": sb3_sampler_call(small), "sb3 1e6": sb3_sampler_call(large)}, 500)
-    figures["sampler_ms"] = {size: times[size] for size in ("1e4", "1e6")}
-    figures["sb3_sampler_ms"] = {size: times[f"sb3 {size}"] for size in ("1e4", "1e6")}
+    calls = {"sampler_ms": sampler_calls, "gather_floor_ms": gather_floor, "sb3_sampler_ms": sb3_sampler_call}
+    buffers = {"1e4": small, "1e6": large}
+    timed = {(name, size): make(buffer) for name, make in calls.items() for size, buffer in buffers.items()}
+    times = interleaved_milliseconds(timed, 500)
+    for name in calls:
+        figures[name] = {size: times[name, size] for size in buffers}
     figures["bytes_per_transition"] = bytes_per_transition(small)
     print(f"sampler: {figures['sampler_ms']} ms, {figures['bytes_per_transition']:.0f} bytes/transition", flush=True)
 
@@ -206,7 +236,8 @@ def main() -> None:
 
 
 def report(figures: dict) -> str:
-    sampler, sb3_sampler, speed = figures["sampler_ms"], figures["sb3_sampler_ms"], figures["steps_per_second"]
+    sampler, floor, sb3_sampler = figures["sampler_ms"], figures["gather_floor_ms"], figures["sb3_sampler_ms"]
+    speed = figures["steps_per_second"]
     lines = [
         f"# Speed of GCSL-NF beside DQN + HER ({Path(__file__).name})",
         "",
@@ -216,6 +247,10 @@ def report(figures: dict) -> str:
         "|---|---|",
         f"| sampler calls of one step, 1e4 stored | {sampler['1e4']:.3f} ms |",
         f"| sampler calls of one step, 1e6 stored | {sampler['1e6']:.3f} ms ({sampler['1e6'] / sampler['1e4']:.2f}x) |",
+        f"| their row reads alone (gather floor), 1e4 / 1e6 stored | {floor['1e4']:.3f} / {floor['1e6']:.3f} ms "
+        f"({floor['1e6'] / floor['1e4']:.2f}x) |",
+        f"| growth from 1e4 to 1e6, sampler / gather floor | {1000 * (sampler['1e6'] - sampler['1e4']):.0f} / "
+        f"{1000 * (floor['1e6'] - floor['1e4']):.0f} µs |",
         f"| SB3 DictReplayBuffer.sample(256), 1e4 / 1e6 stored | {sb3_sampler['1e4']:.3f} / {sb3_sampler['1e6']:.3f} ms "
         f"({sb3_sampler['1e6'] / sb3_sampler['1e4']:.2f}x) |",
         f"| bytes per stored transition (point mass) | {figures['bytes_per_transition']:.0f} |",
