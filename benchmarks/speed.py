@@ -5,7 +5,7 @@ One run prints and writes:
   seeds, every ``--eval-every`` steps) is <= 0.10 on point mass and <= 0.60 on four-room (capped at 60k steps),
   for GCSL-NF with its defaults and DQN + HER with the paper's settings, on each of ``--seeds``; the ratio is
   of the medians over seeds, a seed that never reaches the target counting with its time at the cap;
-- env steps/s of both at one gradient step per env step (otherwise their defaults);
+- env steps/s of both at one gradient step per env step (otherwise their defaults), timed in turns;
 - GCSL-NF's gradient step against a pure-torch loop doing the same network work on preallocated tensors;
 - the cost of GCSL-NF's sampler calls with 1e4 and 1e6 transitions stored, beside the floor of their memory
   reads (as many random row gathers from the same arrays, with no other work) and SB3's own
@@ -14,7 +14,7 @@ One run prints and writes:
     python benchmarks/speed.py [--seed 0] [--seeds 0 1 2] [--skip-time-to-target]
 
 Each part runs alone on one torch thread (``configure_torch_for_small_networks``); run it on an idle machine.
-Per-step figures that are compared (sampler sizes, gradient step and its floor) are timed in turns, the median of
+Per-step figures that are compared (sampler sizes, gradient step and its floor, env steps/s) are timed in turns, the median of
 7 rounds, so that the drift of a shared machine hits both sides alike.
 Writes benchmarks/results/speed.{md,json}.
 """
@@ -25,6 +25,7 @@ import argparse
 import json
 import time
 from collections.abc import Callable
+from functools import partial
 from pathlib import Path
 from typing import Any
 
@@ -66,13 +67,12 @@ def time_to_target(algo: str, env_id: str, seed: int, every: int, cap: int = 60_
             "seconds": seconds, "final_distance": distance}  # fmt: skip
 
 
-def steps_per_second(algo: str, seed: int, steps: int = 4_000, warmup: int = 1_000) -> float:
-    """Env steps/s on point mass with one gradient step per env step (the rest of each algorithm's defaults)."""
-    model = build(algo, "sb3_gcslnf/PointMass-v0", seed, **EQUAL_UPDATES)
-    model.learn(warmup)
-    started = time.perf_counter()
-    model.learn(steps, reset_num_timesteps=False)
-    return steps / (time.perf_counter() - started)
+def steps_per_second(seed: int, chunk: int = 500, warmup: int = 1_000) -> dict[str, float]:
+    """Env steps/s of each contender on point mass at one gradient step per env step (the rest of each
+    algorithm's defaults), timed in turns of ``chunk`` env steps after ``warmup``."""
+    models = {algo: build(algo, "sb3_gcslnf/PointMass-v0", seed, **EQUAL_UPDATES).learn(warmup) for algo in CONTENDERS}
+    learn = {algo: partial(model.learn, chunk, reset_num_timesteps=False) for algo, model in models.items()}
+    return {algo: 1000 * chunk / milliseconds for algo, milliseconds in interleaved_milliseconds(learn, 1).items()}
 
 
 STEPS_PER_CALL = 10
@@ -218,7 +218,7 @@ def main() -> None:
     figures["gradient_step_ms"], figures["torch_floor_ms"] = step, floor
     print(f"gradient step {step:.2f} ms, pure-torch floor {floor:.2f} ms, ratio {step / floor:.2f}", flush=True)
 
-    figures["steps_per_second"] = {algo: steps_per_second(algo, args.seed) for algo in CONTENDERS}
+    figures["steps_per_second"] = steps_per_second(args.seed)
     print(f"env steps/s: {figures['steps_per_second']}", flush=True)
 
     if not args.skip_time_to_target:
