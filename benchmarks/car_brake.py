@@ -89,7 +89,7 @@ def main() -> None:
             cells = [f"{np.mean(values):.3f} ± {np.std(values):.3f}" for values in (position, velocity)]
             seeds = [run["seed"] for run in trained]
             lines.append(
-                f"| stop | {entry.paper_name}, {trained[0]['steps']} steps, seeds {seeds} (mean ± std) | {' | '.join(cells)} |"
+                f"| stop | {entry.paper_name}, {args.steps} steps, seeds {seeds} (mean ± std) | {' | '.join(cells)} |"
             )
     text = "\n".join(lines) + "\n"
     print(text)

@@ -14,8 +14,8 @@ One run prints and writes:
     python benchmarks/speed.py [--seed 0] [--seeds 0 1 2] [--skip-time-to-target]
 
 Each part runs alone on one torch thread (``configure_torch_for_small_networks``); run it on an idle machine.
-Per-step figures that are compared (sampler sizes, gradient step and its floor, env steps/s) are timed in turns, the median of
-7 rounds, so that the drift of a shared machine hits both sides alike.
+Per-step figures that are compared (sampler sizes, gradient step and its floor, env steps/s) are timed in turns,
+the median of 7 rounds, so that the drift of a shared machine hits both sides alike.
 Writes benchmarks/results/speed.{md,json}.
 """
 
@@ -144,16 +144,16 @@ def filled_buffer(transitions: int, columns: int = 100) -> EpisodeReplayBuffer:
     return buffer
 
 
-HINDSIGHT_ROWS, ORIGINAL_ROWS, ANCHORS = 128, 128, 85  # one GCSL-NF step's batches at its defaults
+HINDSIGHT_ROWS, ORIGINAL_ROWS, ANCHORS, THRESHOLD = 128, 128, 85, 5  # one GCSL-NF step's batches at its defaults
 
 
 def sampler_calls(buffer: EpisodeReplayBuffer) -> Callable[[], None]:
-    """One GCSL-NF step's sampler calls: hindsight and original-goal tuples, and distance anchors (n = 5)."""
+    """One GCSL-NF step's sampler calls: hindsight and original-goal tuples, and distance anchors."""
 
     def calls() -> None:
         buffer.sample_hindsight(HINDSIGHT_ROWS)
         buffer.sample_original(ORIGINAL_ROWS)
-        buffer.sample_distance_pairs(ANCHORS, 5)
+        buffer.sample_distance_pairs(ANCHORS, THRESHOLD)
 
     return calls
 
