@@ -6,11 +6,12 @@ velocity; ``brake="stop"`` makes the gas a signed acceleration and the brake a f
 rest without reversing it. This prints the random and PD-controller final distances of both readings (the
 policies of ``envs_bounds.py``) and, with ``--train-seeds``, trains each of ``--algos`` (default GCSL-NF) with its
 defaults on ``brake="stop"`` at the row's budget, evaluated as the experiment harness does (100 greedy episodes,
-fixed seeds). Seeds already trained are not trained again.
+fixed seeds), on each of ``--rows`` (default the car point mass). Seeds already trained are not trained again.
 
-    python benchmarks/car_brake.py [--episodes 100] [--train-seeds 0 1 2] [--algos gcslnf her_ddpg] [--steps 50000]
+    python benchmarks/car_brake.py [--rows car_point_mass car_four_room] [--train-seeds 0 1 2] [--algos gcslnf her_ddpg]
 
-Writes benchmarks/results/car_brake.md, and one JSON per trained seed to benchmarks/results/car_brake/.
+Writes benchmarks/results/car_brake.md (every row trained so far), and one JSON per trained seed to
+benchmarks/results/car_brake/<row>/.
 """
 
 from __future__ import annotations
@@ -30,19 +31,19 @@ from sb3_gcslnf.envs import ENVIRONMENTS
 from sb3_gcslnf.envs.car import CarPointMassEnv
 from sb3_gcslnf.experiments.runs import FINAL_SEED, evaluate
 
-ENV_ID = "sb3_gcslnf/CarPointMass-v0"
+ROWS = {"car_point_mass": "sb3_gcslnf/CarPointMass-v0", "car_four_room": "sb3_gcslnf/CarFourRoom-v0"}
 BOX = gym.spaces.Box(-1.0, 1.0, (4,))
 STOP = {"brake": "stop"}  # the other reading, trained on and evaluated on
 RESULTS = Path(__file__).parent / "results"
 
 
-def train(algo: str, seed: int, steps: int) -> dict:
-    """``algo`` with its defaults on the car with ``brake="stop"``; the final evaluation of the harness."""
+def train(env_id: str, algo: str, seed: int, steps: int) -> dict:
+    """``algo`` with its defaults on the car env ``env_id`` with ``brake="stop"``; the final evaluation of the harness."""
     entry = ALGORITHMS[algo]
-    model = entry.make(gym.make(ENV_ID, **STOP, **entry.env_kwargs), seed=seed)
+    model = entry.make(gym.make(env_id, **STOP, **entry.env_kwargs), seed=seed)
     started = time.perf_counter()
     model.learn(steps)
-    final = evaluate(model, ENV_ID, 100, FINAL_SEED, env_kwargs=STOP)
+    final = evaluate(model, env_id, 100, FINAL_SEED, env_kwargs=STOP)
     return {
         "algo": algo,
         "seed": seed,
@@ -56,6 +57,7 @@ def train(algo: str, seed: int, steps: int) -> dict:
 def main() -> None:
     parser = argparse.ArgumentParser(description=__doc__.splitlines()[0])
     parser.add_argument("--episodes", type=int, default=100)
+    parser.add_argument("--rows", nargs="+", default=["car_point_mass"], choices=list(ROWS))
     parser.add_argument("--train-seeds", type=int, nargs="*", default=[])
     parser.add_argument(
         "--algos", nargs="+", default=["gcslnf"], choices=[name for name, entry in ALGORITHMS.items() if entry.supports(BOX)]
@@ -63,34 +65,40 @@ def main() -> None:
     parser.add_argument("--steps", type=int, default=50_000)
     args = parser.parse_args()
     configure_torch_for_small_networks(1)
-    folder = RESULTS / "car_brake"
-    for algo in args.algos:
-        for seed in args.train_seeds:
-            path = folder / f"{algo}_stop__seed{seed}.json"
-            if not path.exists():
-                result = train(algo, seed, args.steps)
-                folder.mkdir(parents=True, exist_ok=True)
-                path.write_text(json.dumps(result, indent=2))
-                print(algo, seed, result["final"], flush=True)
+    for row in args.rows:
+        for algo in args.algos:
+            for seed in args.train_seeds:
+                path = RESULTS / "car_brake" / row / f"{algo}_stop__seed{seed}.json"
+                if not path.exists():
+                    result = train(ROWS[row], algo, seed, args.steps)
+                    path.parent.mkdir(parents=True, exist_ok=True)
+                    path.write_text(json.dumps(result, indent=2))
+                    print(row, algo, seed, result["final"], flush=True)
     lines = [f"# The car's brake, two readings ({Path(__file__).name})", "",
              f"{args.episodes} episodes each; {versions_line()}.", "",
-             "| brake | policy | final position | final velocity |", "|---|---|---|---|"]  # fmt: skip
-    for brake in CarPointMassEnv.BRAKES:
-        for name, policy in (("random", None), ("PD controller", ENVIRONMENTS[ENV_ID].scripted_policy)):
-            finals = run_episodes(ENV_ID, policy, args.episodes, 0, brake=brake)
-            lines.append(
-                f"| {brake} | {name} | {finals['position_distance'].mean():.3f} | {finals['velocity_distance'].mean():.3f} |"
-            )
-    for algo, entry in ALGORITHMS.items():
-        runs = [json.loads(path.read_text()) for path in sorted(folder.glob(f"{algo}_stop__seed*.json"))]
-        trained = [run for run in runs if run["steps"] == args.steps]  # the table is of one budget, --steps
-        if trained:
-            position, velocity = ([run["final"][key] for run in trained] for key in ("position_distance", "velocity_distance"))
-            cells = [f"{np.mean(values):.3f} ± {np.std(values):.3f}" for values in (position, velocity)]
-            seeds = [run["seed"] for run in trained]
-            lines.append(
-                f"| stop | {entry.paper_name}, {args.steps} steps, seeds {seeds} (mean ± std) | {' | '.join(cells)} |"
-            )
+             "| row | brake | policy | final position | final velocity |", "|---|---|---|---|---|"]  # fmt: skip
+    for row, env_id in ROWS.items():
+        folder = RESULTS / "car_brake" / row
+        if row not in args.rows and not folder.exists():
+            continue
+        for brake in CarPointMassEnv.BRAKES:
+            for name, policy in (("random", None), ("PD controller", ENVIRONMENTS[env_id].scripted_policy)):
+                finals = run_episodes(env_id, policy, args.episodes, 0, brake=brake)
+                lines.append(
+                    f"| {row} | {brake} | {name} | {finals['position_distance'].mean():.3f} | "
+                    f"{finals['velocity_distance'].mean():.3f} |"
+                )
+        for algo, entry in ALGORITHMS.items():
+            runs = [json.loads(path.read_text()) for path in sorted(folder.glob(f"{algo}_stop__seed*.json"))]
+            trained = [run for run in runs if run["steps"] == args.steps]  # the table is of one budget, --steps
+            if trained:
+                position, velocity = (
+                    [run["final"][key] for run in trained] for key in ("position_distance", "velocity_distance")
+                )
+                cells = [f"{np.mean(values):.3f} ± {np.std(values):.3f}" for values in (position, velocity)]
+                seeds = [run["seed"] for run in trained]
+                label = f"{entry.paper_name}, {args.steps} steps, seeds {seeds} (mean ± std)"
+                lines.append(f"| {row} | stop | {label} | {' | '.join(cells)} |")
     text = "\n".join(lines) + "\n"
     print(text)
     (RESULTS / "car_brake.md").write_text(text)
