@@ -60,6 +60,10 @@ VARIANTS: dict[str, dict[str, dict]] = {
         "entropy001": {"ent_coef": 0.01},
         "normalized": {"normalize_advantage": True},
     },
+    "wgcsl": {  # appendix A states the exception "except Point Mass Navigation with Initial Bias" for GCSL only
+        "default": {},  # 200 random trajectories first, in every row (appendix A's W-GCSL paragraph)
+        "no_random_start": {"random_episodes": 0},  # GCSL's exception on the initial-bias row applied to W-GCSL too
+    },
     "crl": {  # issue 13: what the paper's appendix A leaves open; the first sweep is in sweeps/crl_lr1e3_uniform
         "default": {},  # Adam 3e-4, goals weighted 0.5^(k-1); the other variants were run from Adam 1e-3, uniform goals
         "repr16": {"policy_kwargs": {"representation_dim": 16}},
