@@ -183,6 +183,27 @@ def time_to_target_table(algo: str, variants: list[str], rows: list[str], loaded
     return "\n\nTime to target (first curve point at or below it; training seconds exclude evaluation):\n\n" + "\n".join(lines)
 
 
+def windowed_curve_table(algo: str, variants: list[str], rows: list[str], loaded: Results, window: int = 10_000) -> str:
+    """Where each curve flattens: the row's first metric at the curve's evaluations, mean over seeds and over
+    each ``window`` env steps."""
+    cells: dict[tuple[str, str], dict[int, float]] = {}
+    for name in variants:
+        for row in rows:
+            runs = loaded.get((row, label_of(algo, name)), [])
+            points = np.array([(point["steps"], point[ROWS[row].metrics[0]]) for run in runs for point in run["curve"]])
+            if len(points):
+                window_ends = np.ceil(points[:, 0] / window).astype(int) * window  # window (end - window, end]
+                cells[name, row] = {end: points[window_ends == end, 1].mean() for end in np.unique(window_ends)}
+    if not cells:
+        return ""
+    ends = sorted({end for means in cells.values() for end in means})
+    lines = ["| variant | row | " + " | ".join(f"{end // 1000}k" for end in ends) + " |", "|---|---|" + "---|" * len(ends)]
+    for (name, row), means in cells.items():
+        lines.append(f"| {name} | {row} | " + " | ".join(f"{means[end]:.3f}" if end in means else "" for end in ends) + " |")
+    return (f"\n\nThe curves by {window // 1000}k env steps (first metric; mean over seeds and over the evaluations of "
+            f"each window, {window // 1000}k = the window ending there):\n\n" + "\n".join(lines))  # fmt: skip
+
+
 def main() -> None:
     parser = argparse.ArgumentParser(description=__doc__.splitlines()[0])
     parser.add_argument("--algo", default="gcslnf", choices=list(VARIANTS))
@@ -203,7 +224,8 @@ def main() -> None:
     loaded = load_results(results)
     text = f"# Sweep of {args.algo} ({Path(__file__).name})\n\nFinal distance of each metric of the row, " \
            f"mean ± std over seeds (number of runs).\n\n" + table(args.algo, variants, args.rows, loaded) \
-        + time_to_target_table(args.algo, variants, args.rows, loaded) + "\n"  # fmt: skip
+        + time_to_target_table(args.algo, variants, args.rows, loaded) \
+        + windowed_curve_table(args.algo, variants, args.rows, loaded) + "\n"  # fmt: skip
     stem = f"{args.algo}__{'_'.join(args.rows)}__{'_'.join(variants)}"
     labels = {label_of(args.algo, name): name for name in variants}
     for row in args.rows:
