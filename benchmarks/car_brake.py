@@ -30,8 +30,9 @@ from sb3_gcslnf.common.versions import versions, versions_line
 from sb3_gcslnf.envs import ENVIRONMENTS
 from sb3_gcslnf.envs.car import CarPointMassEnv
 from sb3_gcslnf.experiments.runs import FINAL_SEED, evaluate
+from sb3_gcslnf.experiments.tables import ROWS
 
-ROWS = {"car_point_mass": "sb3_gcslnf/CarPointMass-v0", "car_four_room": "sb3_gcslnf/CarFourRoom-v0"}
+CAR_ROWS = ("car_point_mass", "car_four_room")  # the harness rows of the car env, whose env ids ROWS holds
 BOX = gym.spaces.Box(-1.0, 1.0, (4,))
 STOP = {"brake": "stop"}  # the other reading, trained on and evaluated on
 RESULTS = Path(__file__).parent / "results"
@@ -57,7 +58,7 @@ def train(env_id: str, algo: str, seed: int, steps: int) -> dict:
 def main() -> None:
     parser = argparse.ArgumentParser(description=__doc__.splitlines()[0])
     parser.add_argument("--episodes", type=int, default=100)
-    parser.add_argument("--rows", nargs="+", default=["car_point_mass"], choices=list(ROWS))
+    parser.add_argument("--rows", nargs="+", default=["car_point_mass"], choices=CAR_ROWS)
     parser.add_argument("--train-seeds", type=int, nargs="*", default=[])
     parser.add_argument(
         "--algos", nargs="+", default=["gcslnf"], choices=[name for name, entry in ALGORITHMS.items() if entry.supports(BOX)]
@@ -70,15 +71,15 @@ def main() -> None:
             for seed in args.train_seeds:
                 path = RESULTS / "car_brake" / row / f"{algo}_stop__seed{seed}.json"
                 if not path.exists():
-                    result = train(ROWS[row], algo, seed, args.steps)
+                    result = train(ROWS[row].env_id, algo, seed, args.steps)
                     path.parent.mkdir(parents=True, exist_ok=True)
                     path.write_text(json.dumps(result, indent=2))
                     print(row, algo, seed, result["final"], flush=True)
     lines = [f"# The car's brake, two readings ({Path(__file__).name})", "",
              f"{args.episodes} episodes each; {versions_line()}.", "",
              "| row | brake | policy | final position | final velocity |", "|---|---|---|---|---|"]  # fmt: skip
-    for row, env_id in ROWS.items():
-        folder = RESULTS / "car_brake" / row
+    for row in CAR_ROWS:
+        env_id, folder = ROWS[row].env_id, RESULTS / "car_brake" / row
         if row not in args.rows and not folder.exists():
             continue
         for brake in CarPointMassEnv.BRAKES:
