@@ -150,6 +150,18 @@ def test_the_aggregate_is_the_interquartile_mean_of_bound_normalised_scores(tmp_
     assert "No aggregate yet" in text  # Table 4 has no runs
 
 
+def test_the_aggregate_intervals_repeat_and_leave_numpy_global_random_state_alone(tmp_path):
+    for algo, distances in zip(TABLE_3, [[0.1, 0.2, 0.35, 0.6, 0.9], *[[0.5, 0.3, 0.7, 0.2, 0.4]] * 5], strict=True):
+        fabricate(tmp_path, "point_mass", algo, distances)
+    bounds = {"sb3_gcslnf/PointMass-v0": {"random": {"distance": 1.0}, "scripted": {"distance": 0.0}}}
+    np.random.seed(7)
+    before = np.random.get_state()[1].copy()
+    first = aggregate(TABLE_3, load_results(tmp_path), bounds, "Table 3", reps=50)
+    np.testing.assert_array_equal(np.random.get_state()[1], before)
+    np.random.seed(8)  # a different global state before the second call gives the same intervals
+    assert aggregate(TABLE_3, load_results(tmp_path), bounds, "Table 3", reps=50) == first
+
+
 def test_the_initial_bias_row_biases_every_model_and_starts_gcsl_without_random_trajectories():
     model = runs.build_model(RunSpec("gcsl", "initial_bias", 0, steps=100))
     assert model.random_episodes == 0 and model.learning_starts == 0

@@ -6,6 +6,8 @@ from __future__ import annotations
 
 import json
 from collections import defaultdict
+from collections.abc import Iterator
+from contextlib import contextmanager
 from pathlib import Path
 
 import numpy as np
@@ -121,6 +123,18 @@ def normalised_scores(
     return scores, [f"{row.name}/{METRIC_NAMES[metric]}" for row, metric in tasks]
 
 
+@contextmanager
+def _numpy_global_seed(seed: int) -> Iterator[None]:
+    """Seeds numpy's global random state for the block and restores it after: rliable's ``StratifiedBootstrap``
+    draws its resamples with ``np.random.choice``, and its ``random_state`` argument does not reach them."""
+    state = np.random.get_state()
+    np.random.seed(seed)
+    try:
+        yield
+    finally:
+        np.random.set_state(state)
+
+
 def aggregate(columns: tuple[str, ...], results: Results, bounds: dict, title: str, reps: int = 2000) -> str:
     """The interquartile mean of the normalised scores with 95% stratified bootstrap intervals (rliable), one line
     per algorithm that ``normalised_scores`` scores."""
@@ -130,7 +144,8 @@ def aggregate(columns: tuple[str, ...], results: Results, bounds: dict, title: s
     scores, tasks = normalised_scores(columns, results, bounds)
     if not tasks:
         return f"### {title}\n\nNo aggregate yet: no row has runs of every algorithm of the paper's columns."
-    means, intervals = rly.get_interval_estimates(scores, lambda x: np.array([metrics.aggregate_iqm(x)]), reps=reps)
+    with _numpy_global_seed(0):  # the same results give the same intervals
+        means, intervals = rly.get_interval_estimates(scores, lambda x: np.array([metrics.aggregate_iqm(x)]), reps=reps)
     seeds = len(next(iter(scores.values())))
     lines = [f"### {title}", "", f"IQM of the normalised score over {len(tasks)} tasks ({', '.join(tasks)}), {seeds} "
              "seeds each; 1 = the scripted policy, 0 = random (`benchmarks/results/envs_bounds.json`).", "",
