@@ -8,9 +8,13 @@ of steps that do not move while away from the goal (stuck, staying), and the clo
 (state, goal) pairs: the median greedy logit of Q and its median gap to the runner-up (Q's sigmoids saturate
 at 0 where logits fall far below it, and BCE's gradient, sigmoid(x) - y, vanishes there).
 
-    python benchmarks/obstacle_failures.py --variants straight_line default her_dqn --steps 15000 --seed 0
+    python benchmarks/obstacle_failures.py --steps 15000 --seed 0
 
-Variants: ``straight_line`` (the env's scripted policy), ``her_dqn`` (the paper's HER DQN), ``default``
+Blocked episodes are also split by whether a monotone path exists: with the four moves every path that never steps
+away from the goal is as short as the L1 distance, and such a path misses the disc unless both axis-first
+paths (x then y, y then x) cross it; only then does the shortest path need a detour.
+
+Variants: ``straight_line`` (the env's scripted policy), ``her_dqn`` (the paper's HER DQN), ``gcsl``, ``default``
 (GCSL-NF's defaults), GCSL-NF with ``threshold25`` (n = 25), ``adamw`` (AdamW, weight decay 0.01),
 and two probes that are not package options, patched onto one model here: ``target_floor`` (L_o targets
 max(p, 0.05)) and ``epsilon`` (5% uniform random actions while collecting). Writes
@@ -49,6 +53,13 @@ def blocked(start: np.ndarray, goal: np.ndarray, radius: float = 0.4) -> bool:
     return bool(np.linalg.norm(start + closest * direction) < radius)
 
 
+def needs_detour(start: np.ndarray, goal: np.ndarray) -> bool:
+    """Whether both axis-first paths (all of x then all of y, and y then x) cross the disc: only then is the
+    shortest path of the four moves longer than the L1 distance."""
+    corners = (np.array([goal[0], start[1]]), np.array([start[0], goal[1]]))
+    return all(blocked(start, corner) or blocked(corner, goal) for corner in corners)
+
+
 def with_target_floor(model, floor: float = 0.05):
     """Probe: the L_o targets become max(p(s_T, g), floor) (a finite optimum for the failing actions' logits)."""
     inner = model.distance.loss_and_proximity
@@ -80,7 +91,7 @@ def train(variant: str, steps: int, seed: int):
     """The trained model of a variant, or None for the scripted straight line."""
     if variant == "straight_line":
         return None
-    algo = "her_dqn" if variant == "her_dqn" else "gcslnf"
+    algo = variant if variant in ("her_dqn", "gcsl") else "gcslnf"
     entry = ALGORITHMS[algo]
     model = entry.make(gym.make(ENV, **entry.env_kwargs), seed=seed, **GCSLNF_VARIANTS.get(variant, {}))
     model = {"target_floor": with_target_floor, "epsilon": with_epsilon}.get(variant, lambda m: m)(model)
@@ -104,9 +115,11 @@ def play(model, episodes: int = 200, seed: int = 20_000) -> dict[str, dict[str, 
             still += np.linalg.norm(obs["achieved_goal"] - before) < 0.02 and away > 0.1  # moves are 0.05 (+ noise)
             closest = min(closest, away)
         end = obs["achieved_goal"]
-        rows.append((blocked(start, goal), np.linalg.norm(end - goal), np.linalg.norm(end) < 0.43, still / steps, closest))
+        rows.append((blocked(start, goal), np.linalg.norm(end - goal), np.linalg.norm(end) < 0.43, still / steps, closest,
+                     needs_detour(start, goal)))  # fmt: skip
     table = np.array(rows, dtype=float)
-    groups = {"free": table[:, 0] == 0, "blocked": table[:, 0] == 1}
+    groups = {"free": table[:, 0] == 0, "blocked": table[:, 0] == 1, "around": (table[:, 0] == 1) & (table[:, 5] == 0),
+              "detour": table[:, 5] == 1}  # fmt: skip
     return {
         name: {"episodes": int(mask.sum()), "final_distance": float(table[mask, 1].mean()),
                "ends_at_disc": float(table[mask, 2].mean()), "still_steps": float(table[mask, 3].mean()),
@@ -126,17 +139,21 @@ def saturation(model, pairs: int = 512, seed: int = 30_000) -> dict[str, float]:
 
 
 def report(results: dict) -> str:
+    groups = next(iter(results["variants"].values()))
     lines = [
         f"# Where GCSL-NF loses on the obstacle ({Path(__file__).name})",
         "",
         f"One model per variant, seed {results['seed']}, {results['steps']} env steps; 200 greedy episodes (reset seeds "
         f"20000..20199); {versions_line()}. Blocked: the straight start-goal segment crosses the disc. Still steps: "
         "steps that move less than 0.02 while more than 0.1 from the goal (pushing into the disc or a wall, staying). "
+        f"Of the {groups['blocked']['episodes']} blocked episodes, {groups['around']['episodes']} have a monotone path "
+        f"around the disc and {groups['detour']['episodes']} need a detour. "
         "Logits over 512 random (state, goal) pairs (medians; saturated: greedy logit < -5).",
         "",
         "| variant | free: final | blocked: final | blocked: ends at disc | still steps free / blocked "
-        "| closest free / blocked | greedy logit | margin to runner-up | saturated |",
-        "|---|---|---|---|---|---|---|---|---|",
+        "| closest free / blocked | blocked, monotone path: final | detour needed: final | greedy logit | margin to runner-up "
+        "| saturated |",
+        "|---|---|---|---|---|---|---|---|---|---|---|",
     ]
     for name, row in results["variants"].items():
         free, blocked_ = row["free"], row["blocked"]
@@ -145,14 +162,14 @@ def report(results: dict) -> str:
         lines.append(
             f"| {name} | {free['final_distance']:.3f} | {blocked_['final_distance']:.3f} | {blocked_['ends_at_disc']:.2f} "
             f"| {free['still_steps']:.2f} / {blocked_['still_steps']:.2f} | {free['closest']:.3f} / {blocked_['closest']:.3f} "
-            f"| {logits} |"
+            f"| {row['around']['final_distance']:.3f} | {row['detour']['final_distance']:.3f} | {logits} |"
         )
     return "\n".join(lines) + "\n"
 
 
 def main() -> None:
     parser = argparse.ArgumentParser(description=__doc__.splitlines()[0])
-    parser.add_argument("--variants", nargs="+", default=["straight_line", "her_dqn", *GCSLNF_VARIANTS])
+    parser.add_argument("--variants", nargs="+", default=["straight_line", "her_dqn", "gcsl", *GCSLNF_VARIANTS])
     parser.add_argument("--steps", type=int, default=15_000)
     parser.add_argument("--seed", type=int, default=0)
     args = parser.parse_args()
