@@ -2,8 +2,6 @@
 
 import dataclasses
 import importlib
-import importlib.util
-from pathlib import Path
 
 import gymnasium as gym
 import pytest
@@ -11,8 +9,8 @@ import pytest
 import sb3_gcslnf  # noqa: F401  (registers the envs)
 from sb3_gcslnf.envs import CORE_ENVIRONMENTS, ENVIRONMENTS, EnvEntry
 from sb3_gcslnf.envs.point_mass import RIGHT
+from tests.benchmark_scripts import load_benchmark
 
-ENVS_BOUNDS = Path(__file__).parents[1] / "benchmarks" / "envs_bounds.py"
 ENTRIES = list(ENVIRONMENTS.values())
 SCRIPTED = [entry for entry in ENTRIES if entry.scripted_policy is not None]
 PAPER_TABLE_METRICS = {  # the final-step info keys of the paper's table 3 / 4 rows, in its order
@@ -34,11 +32,7 @@ def entry_name(entry: EnvEntry) -> str:
 
 @pytest.fixture(scope="module")
 def envs_bounds():
-    """``benchmarks/envs_bounds.py``, imported from its path (``benchmarks`` is no package)."""
-    spec = importlib.util.spec_from_file_location("envs_bounds", ENVS_BOUNDS)
-    module = importlib.util.module_from_spec(spec)
-    spec.loader.exec_module(module)
-    return module
+    return load_benchmark("envs_bounds")
 
 
 @pytest.fixture

@@ -3,22 +3,15 @@ among the blocked ones whether an axis-first path misses the disc or only a deto
 
 from __future__ import annotations
 
-import importlib.util
-from pathlib import Path
-
 import numpy as np
 import pytest
 
-PROBE = Path(__file__).parents[1] / "benchmarks" / "obstacle_failures.py"
+from tests.benchmark_scripts import load_benchmark
 
 
 @pytest.fixture(scope="module")
 def probe():
-    """The script, imported from its path (``benchmarks`` is no package)."""
-    spec = importlib.util.spec_from_file_location("obstacle_failures", PROBE)
-    module = importlib.util.module_from_spec(spec)
-    spec.loader.exec_module(module)
-    return module
+    return load_benchmark("obstacle_failures")
 
 
 @pytest.mark.parametrize(
