@@ -3,12 +3,17 @@ of the final distances.
 
     python benchmarks/before_after.py [--seeds 0 1 2]
 
-It trains nothing: it reads the committed result files of GCSL-NF's runs with the defaults of three times,
-where a row has them. The issue's start (one update per env step, hindsight offsets uniform):
-``sweeps/train_freq1``, run on point mass, obstacle and four-room only. One update per 4 env steps, offsets
-still uniform: ``sweeps/gcslnf_uniform_offsets`` (the same three rows) and the ``uniform`` variant of
-``sweeps/gcslnf`` (LiDAR, pusher, the cars). Today's defaults (geometric offsets): the grid's ``runs``. Each
-line's legend is read from its runs' configurations. Writes benchmarks/results/before_after/<row>.png and
+It trains nothing: it reads the committed result files of GCSL-NF's runs under three sets of defaults, where
+a row has them:
+
+- one update per env step, uniform hindsight offsets (the issue's start): ``sweeps/train_freq1``, on point
+  mass, obstacle and four-room only;
+- one update per 4 env steps, uniform offsets: ``sweeps/gcslnf_uniform_offsets`` (the same three rows) and the
+  ``uniform`` variant of ``sweeps/gcslnf`` (LiDAR, pusher, the cars); today's default with Box actions;
+- one update per 4 env steps, geometric offsets (0.9): the grid's ``runs``, today's default with Discrete
+  actions; for the cars, the runs of ``sweeps/gcslnf`` made while it was their default too.
+
+Each line's legend is read from its runs' configurations. Writes benchmarks/results/before_after/<row>.png and
 benchmarks/results/before_after.md.
 """
 
@@ -30,6 +35,7 @@ SOURCES = (  # (folder under benchmarks/results, run label), oldest first
     ("sweeps/train_freq1", "gcslnf"),
     ("sweeps/gcslnf_uniform_offsets", "gcslnf"),
     ("sweeps", "gcslnf-uniform"),
+    ("sweeps", "gcslnf"),  # the cars' runs with geometric offsets, their default until uniform became Box's
     ("runs", "gcslnf"),
 )
 

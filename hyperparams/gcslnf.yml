@@ -12,7 +12,7 @@ sb3_gcslnf/PointMass-v0:
   gradient_steps: 1
   policy_kwargs: dict(net_arch=[400, 300], activation_fn=nn.SiLU)
   learning_starts: 0
-  future_discount: 0.9
+  future_discount: auto
   gamma: 0.98
   alpha: 0.2
   beta_plus: 1.0
@@ -32,7 +32,7 @@ sb3_gcslnf/PointMassObstacle-v0:
   gradient_steps: 1
   policy_kwargs: dict(net_arch=[400, 300], activation_fn=nn.SiLU)
   learning_starts: 0
-  future_discount: 0.9
+  future_discount: auto
   gamma: 0.98
   alpha: 0.2
   beta_plus: 1.0
@@ -52,7 +52,7 @@ sb3_gcslnf/FourRoom-v0:
   gradient_steps: 1
   policy_kwargs: dict(net_arch=[400, 300], activation_fn=nn.SiLU)
   learning_starts: 0
-  future_discount: 0.9
+  future_discount: auto
   gamma: 0.98
   alpha: 0.2
   beta_plus: 1.0
@@ -72,7 +72,7 @@ sb3_gcslnf/LidarNav-v0:
   gradient_steps: 1
   policy_kwargs: dict(net_arch=[400, 300], activation_fn=nn.SiLU)
   learning_starts: 0
-  future_discount: 0.9
+  future_discount: auto
   gamma: 0.98
   alpha: 0.2
   beta_plus: 1.0
@@ -92,7 +92,7 @@ sb3_gcslnf/Pusher-v0:
   gradient_steps: 1
   policy_kwargs: dict(net_arch=[400, 300], activation_fn=nn.SiLU)
   learning_starts: 0
-  future_discount: 0.9
+  future_discount: auto
   gamma: 0.98
   alpha: 0.2
   beta_plus: 1.0
@@ -112,7 +112,7 @@ sb3_gcslnf/CarPointMass-v0:
   gradient_steps: 1
   policy_kwargs: dict(net_arch=[400, 300], activation_fn=nn.SiLU)
   learning_starts: 0
-  future_discount: 0.9
+  future_discount: auto
   gamma: 0.98
   alpha: 0.2
   beta_plus: 1.0
@@ -132,7 +132,7 @@ sb3_gcslnf/CarFourRoom-v0:
   gradient_steps: 1
   policy_kwargs: dict(net_arch=[400, 300], activation_fn=nn.SiLU)
   learning_starts: 0
-  future_discount: 0.9
+  future_discount: auto
   gamma: 0.98
   alpha: 0.2
   beta_plus: 1.0
@@ -152,7 +152,7 @@ sb3_gcslnf/FetchReach-v0:
   gradient_steps: 1
   policy_kwargs: dict(net_arch=[400, 300], activation_fn=nn.SiLU)
   learning_starts: 0
-  future_discount: 0.9
+  future_discount: auto
   gamma: 0.98
   alpha: 0.2
   beta_plus: 1.0
@@ -172,7 +172,7 @@ sb3_gcslnf/FetchPush-v0:
   gradient_steps: 1
   policy_kwargs: dict(net_arch=[400, 300], activation_fn=nn.SiLU)
   learning_starts: 0
-  future_discount: 0.9
+  future_discount: auto
   gamma: 0.98
   alpha: 0.2
   beta_plus: 1.0

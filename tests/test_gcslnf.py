@@ -161,6 +161,15 @@ def test_original_batch_fraction_and_future_discount_reach_the_samplers(fraction
             small_model("gcslnf", **bad)
 
 
+def test_auto_hindsight_offsets_are_geometric_for_discrete_and_uniform_for_box_actions(tmp_path):
+    assert GCSLNF("MultiInputPolicy", POINT_MASS).future_discount == 0.9
+    continuous = GCSLNF("MultiInputPolicy", ContinuousPointEnv())
+    assert continuous.future_discount is None
+    assert GCSLNF("MultiInputPolicy", ContinuousPointEnv(), future_discount=0.8).future_discount == 0.8
+    continuous.save(tmp_path / "model")
+    assert GCSLNF.load(tmp_path / "model").future_discount is None  # saved resolved
+
+
 def test_pairs_per_step_and_term_weights_of_the_learned_distance():
     model = small_model("gcslnf", distance_kwargs={"pairs_per_step": 30, "term_weights": (1.0, 2.0, 0.5)}).learn(100)
     assert model.distance.sample(model.replay_buffer, model.batch_size).anchors.shape[0] == 10

@@ -41,8 +41,12 @@ class GCSLNF(GoalConditionedAlgorithm):
     :param original_batch_fraction: share of the policy's rows with the original goal (0.5; the paper gives no split).
     :param future_discount: how a hindsight goal's offset i - t is drawn from eq. 1's {1..T-t}, which the paper
         does not weight: a discount d in (0, 1), with probability proportional to d^(i-t-1) (nearer goals more
-        often); None: uniform. 0.9 (mean offset about 10 steps) beat uniform over 5 seeds on four-room (0.560 +- 0.069
-        against 0.644 +- 0.089), the obstacle and point mass (``benchmarks/results/sweeps/gcslnf_uniform_offsets``).
+        often); None: uniform; ``"auto"``: 0.9 with Discrete actions, uniform with Box actions. 0.9 (mean offset
+        about 10 steps) beat uniform over 5 seeds on four-room (0.560 +- 0.069 against 0.644 +- 0.089), the obstacle
+        and point mass (``benchmarks/results/sweeps/gcslnf_uniform_offsets``). On the car point mass uniform offsets
+        reach the paper's Table 4 where 0.9 does not (position / velocity 0.027 / 0.016 against 0.064 / 0.048,
+        3 seeds, ``benchmarks/results/sweeps/gcslnf__car_point_mass_car_four_room__*``): the desired goals are at
+        rest, and later goals are the ones the car has stopped at.
     :param gamma: discount of the L_o weight gamma^(T - t) (0.98 = 1 - 1/T at T = 50).
     :param train_freq: collect this many steps (or ``(n, "episode")``) between updates. The paper states no update
         rate; 4 (one gradient step per 4 env steps) beat one per step on point mass, four-room and the obstacle at a
@@ -102,7 +106,7 @@ class GCSLNF(GoalConditionedAlgorithm):
         distance_kwargs: dict[str, Any] | None = None,
         distance_interval: int = 1,
         original_batch_fraction: float = 0.5,
-        future_discount: float | None = 0.9,
+        future_discount: float | str | None = "auto",
         compile_mode: str | None = None,
         replay_buffer_class: type[EpisodeReplayBuffer] | None = None,
         replay_buffer_kwargs: dict[str, Any] | None = None,
@@ -149,6 +153,8 @@ class GCSLNF(GoalConditionedAlgorithm):
             self._setup_model()
 
     def _setup_model(self) -> None:
+        if self.future_discount == "auto":
+            self.future_discount = None if isinstance(self.action_space, spaces.Box) else 0.9
         self._check_options()
         super()._setup_model()
         goal_dim = spaces.flatdim(self.observation_space["desired_goal"])

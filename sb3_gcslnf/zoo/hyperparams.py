@@ -33,7 +33,7 @@ COMMON = {"policy": "MultiInputPolicy", "learning_rate": 0.001, "batch_size": 25
           "train_freq": 1, "gradient_steps": -1, "policy_kwargs": PAPER_NETWORKS}  # fmt: skip
 # Each algorithm's settings beyond COMMON (paper appendix A; DESIGN.md where the paper is silent).
 SETTINGS: dict[str, dict[str, Any]] = {
-    "gcslnf": {"learning_starts": 0, "train_freq": 4, "gradient_steps": 1, "future_discount": 0.9, "gamma": 0.98,
+    "gcslnf": {"learning_starts": 0, "train_freq": 4, "gradient_steps": 1, "future_discount": "auto", "gamma": 0.98,
                "alpha": 0.2, "beta_plus": 1.0, "beta_original": 1.0,
                "distance_class": "learned", "distance_kwargs": {"threshold": 5}},
     "gcsl": {"random_episodes": 200},
