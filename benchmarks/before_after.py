@@ -25,7 +25,7 @@ from pathlib import Path
 import numpy as np
 
 from sb3_gcslnf.common.versions import versions_line
-from sb3_gcslnf.experiments.curves import plot_curves
+from sb3_gcslnf.experiments.curves import Results, plot_curves
 from sb3_gcslnf.experiments.report import METRIC_NAMES, load_results
 from sb3_gcslnf.experiments.tables import ROWS
 
@@ -49,15 +49,22 @@ def settings_label(run: dict) -> str:
     return f"one update per {'' if every == 1 else f'{every} '}env step{'s' if every > 1 else ''}, {drawn}"
 
 
-def lines_of(row: str, seeds: set[int]) -> dict[str, list[dict]]:
+def load_sources() -> list[tuple[Results, str]]:
+    """Each source's result files, loaded once (its ``gcslnf`` subfolder where it has one), with its run label."""
+    loaded = []
+    for folder, label in SOURCES:
+        source = RESULTS / folder / "gcslnf"
+        loaded.append((load_results(source if source.is_dir() else RESULTS / folder), label))
+    return loaded
+
+
+def lines_of(row: str, seeds: set[int], sources: list[tuple[Results, str]]) -> dict[str, list[dict]]:
     """settings label -> the runs of those settings on ``row`` (the seeds asked for), oldest settings first."""
     lines: dict[str, list[dict]] = {}
-    for folder, label in SOURCES:
-        for source in (RESULTS / folder / "gcslnf", RESULTS / folder):
-            runs = [run for run in load_results(source).get((row, label), []) if run["configuration"]["seed"] in seeds]
-            if runs:
-                lines.setdefault(settings_label(runs[0]), runs)
-                break
+    for results, label in sources:
+        runs = [run for run in results.get((row, label), []) if run["configuration"]["seed"] in seeds]
+        if runs:
+            lines.setdefault(settings_label(runs[0]), runs)
     return lines
 
 
@@ -75,8 +82,9 @@ def main() -> None:
         "| row | settings | final distance per metric (seeds) |",
         "|---|---|---|",
     ]
+    sources = load_sources()
     for row in ROW_NAMES:
-        lines = lines_of(row, set(args.seeds))
+        lines = lines_of(row, set(args.seeds), sources)
         metrics = {metric: METRIC_NAMES[metric] for metric in ROWS[row].metrics}
         results = {(row, settings): runs for settings, runs in lines.items()}
         plot_curves(results, row, {settings: settings for settings in lines}, metrics, RESULTS / "before_after" / f"{row}.png")
