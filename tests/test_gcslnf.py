@@ -156,7 +156,7 @@ def test_original_batch_fraction_and_future_discount_reach_the_samplers(fraction
     model.train(gradient_steps=1, batch_size=model.batch_size)
     assert calls["sample_original"][0] == n_original
     assert calls["sample_hindsight"][0] == 10 - n_original and calls["sample_hindsight"][-1] == 0.7
-    for bad in ({"original_batch_fraction": 1.0}, {"future_discount": 0.0}):
+    for bad in ({"original_batch_fraction": 1.0}, {"future_discount": 0.0}, {"future_discount": "uniform"}):
         with pytest.raises(ValueError, match=next(iter(bad))):
             small_model("gcslnf", **bad)
 

@@ -108,7 +108,8 @@ RewardFunction = Callable[[np.ndarray, np.ndarray], np.ndarray]
 
 def check_future_discount(discount: float | None) -> None:
     """A hindsight goal's offset discount is None (uniform offsets) or lies in (0, 1)."""
-    if discount is not None and not 0.0 < discount < 1.0:
+    is_number = isinstance(discount, (int, float)) and not isinstance(discount, bool)
+    if discount is not None and not (is_number and 0.0 < discount < 1.0):
         raise ValueError(f"future_discount must be in (0, 1) or None, got {discount!r}")
 
 
