@@ -68,6 +68,14 @@ def test_a_run_killed_between_evaluations_resumes_from_its_last_checkpoint(tmp_p
     assert result["updates"] > 0
 
 
+def test_an_uninterrupted_run_repeats_bit_for_bit(tmp_path):
+    spec = RunSpec("gcslnf", "point_mass", 3, steps=500, eval_freq=250, eval_episodes=2, final_episodes=3)
+    first, second = (run(spec, tmp_path / folder) for folder in ("first", "second"))
+    assert first["final"] == second["final"]
+    assert [point["distance"] for point in first["curve"]] == [point["distance"] for point in second["curve"]]
+    assert first["curve"][-1]["train/loss_plus"] == second["curve"][-1]["train/loss_plus"]
+
+
 def test_the_grid_takes_its_rows_algorithms_and_budgets_from_the_registries(tmp_path):
     specs = grid(None, ["pusher", "car_point_mass"], [0, 1], None)
     assert {(spec.row, spec.algo) for spec in specs} == {
@@ -116,6 +124,12 @@ def test_the_extra_columns_come_after_the_papers_with_no_figure_of_the_paper(tmp
     assert f"{header}\n|---|---|---|{'---|' * 7}" in text
     assert "| row | metric | | GCSL-NF | GCSL | HER DDPG | CGCRL | TQC + HER |" in text
     assert "| car_point_mass (50000 steps, no runs) | position | ours | " + " | ".join(["missing"] * 5) + " |" in text
+    assert "No run was resumed from a checkpoint." in text
+    resumed_file = tmp_path / "point_mass" / "point_mass__gcslnf__seed1.json"
+    resumed_file.write_text(json.dumps({**json.loads(resumed_file.read_text()), "resumed_at_steps": [2500, 10000]}))
+    assert "1 run was resumed from a checkpoint (point_mass/gcslnf/seed 1 at 2500, 10000 steps)" in report(
+        tmp_path, tmp_path / "out", bounds_file
+    )
 
 
 def test_the_aggregate_takes_an_extra_column_only_where_it_has_runs_on_every_task(tmp_path):

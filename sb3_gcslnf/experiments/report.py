@@ -172,6 +172,21 @@ def _versions(results: Results) -> str:
     return ", ".join(f"{name} {' / '.join(sorted(versions))}" for name, versions in found.items()) or "none"
 
 
+def _resumed(results: Results) -> str:
+    """Which runs were resumed from a checkpoint, and what that means for comparing them."""
+    resumed = [f"{run['configuration']['row']}/{run['configuration']['algo']}/seed {run['configuration']['seed']} at "
+               f"{', '.join(map(str, run['resumed_at_steps']))}"
+               for runs in results.values() for run in runs if run.get("resumed_at_steps")]  # fmt: skip
+    if not resumed:
+        return "No run was resumed from a checkpoint."
+    were = "run was" if len(resumed) == 1 else "runs were"
+    return (
+        f"{len(resumed)} {were} resumed from a checkpoint ({'; '.join(resumed)} steps). A resumed run starts a new "
+        "episode and new random streams there, so it is another sample of its seed; an uninterrupted run repeats bit "
+        "for bit."
+    )
+
+
 def report(results: Path, out: Path, bounds_file: Path) -> str:
     """Write ``out/tables.md`` and ``out/figures/<row>.png`` from the result files; return the tables' text."""
     loaded = load_results(results)
@@ -187,7 +202,7 @@ def report(results: Path, out: Path, bounds_file: Path) -> str:
         f"{_setting(loaded, 'final_episodes')} greedy episodes with fixed seeds, mean ± std over seeds (their number in "
         "brackets); the paper's figures are its appendix C (5 seeds, its budget unstated). Lowest mean of each line in "
         f"bold. The columns after the paper's ({', '.join(extras)}) are extra baselines with rl-zoo3's settings, not in "
-        f"the paper ({NOT_IN_PAPER}). Versions: {_versions(loaded)}.",
+        f"the paper ({NOT_IN_PAPER}). Versions: {_versions(loaded)}. {_resumed(loaded)}",
         "",
         table(TABLE_3, loaded, "Table 3: discrete actions"),
         "",
