@@ -61,6 +61,12 @@ VARIANTS: dict[str, dict[str, dict]] = {
         "entropy001": {"ent_coef": 0.01},
         "normalized": {"normalize_advantage": True},
     },
+    "her_ddpg": {  # Fetch Reach: the greedy actor saturates at a corner of [-1, 1]^4 by 2.5k steps (0.94-1.25 away)
+        "default": {},
+        "gamma098": {"gamma": 0.98},  # 1 - 1/T, the original HER's discount
+        "lr3e4": {"learning_rate": 3e-4},
+        "relu256": {"policy_kwargs": {"net_arch": [256, 256, 256]}},  # the original HER's network (ReLU, SB3's default)
+    },
     "wgcsl": {  # appendix A states the exception "except Point Mass Navigation with Initial Bias" for GCSL only
         "default": {},  # 200 random trajectories first, in every row (appendix A's W-GCSL paragraph)
         "no_random_start": {"random_episodes": 0},  # GCSL's exception on the initial-bias row applied to W-GCSL too
