@@ -64,6 +64,8 @@ VARIANTS: dict[str, dict[str, dict]] = {
     "her_ddpg": {  # Fetch Reach: the greedy actor saturates at a corner of [-1, 1]^4 by 2.5k steps (0.94-1.25 away)
         "default": {},
         "gamma098": {"gamma": 0.98},  # 1 - 1/T, the original HER's discount
+        "start1k": {"learning_starts": 1_000},  # uniform random actions for 20 episodes before the first update
+        "start5k": {"learning_starts": 5_000},
         "lr3e4": {"learning_rate": 3e-4},
         "relu256": {"policy_kwargs": {"net_arch": [256, 256, 256]}},  # the original HER's network (ReLU, SB3's default)
     },
