@@ -10,7 +10,7 @@ sb3_gcslnf/CarPointMass-v0:
   learning_rate: 0.001
   batch_size: 256
   gamma: 0.99
-  learning_starts: 100
+  learning_starts: 1000
   train_freq: 1
   gradient_steps: 1
   replay_buffer_class: HerReplayBuffer
@@ -28,7 +28,7 @@ sb3_gcslnf/CarFourRoom-v0:
   learning_rate: 0.001
   batch_size: 256
   gamma: 0.99
-  learning_starts: 200
+  learning_starts: 2000
   train_freq: 1
   gradient_steps: 1
   replay_buffer_class: HerReplayBuffer
@@ -46,7 +46,7 @@ sb3_gcslnf/FetchReach-v0:
   learning_rate: 0.001
   batch_size: 256
   gamma: 0.99
-  learning_starts: 100
+  learning_starts: 1000
   train_freq: 1
   gradient_steps: 1
   replay_buffer_class: HerReplayBuffer
@@ -64,7 +64,7 @@ sb3_gcslnf/FetchPush-v0:
   learning_rate: 0.001
   batch_size: 256
   gamma: 0.99
-  learning_starts: 100
+  learning_starts: 1000
   train_freq: 1
   gradient_steps: 1
   replay_buffer_class: HerReplayBuffer

@@ -27,6 +27,7 @@ SMALL_EXTRA = {
     # SB3 collects whole train_freq rollouts, so the tests' step counts (120 + 130) need a train_freq that divides them
     "her_dqn_tuned": dict(buffer_size=10_000, learning_starts=100, train_freq=2),
     "her_tqc": dict(buffer_size=10_000, learning_starts=100),
+    "her_ddpg": dict(learning_starts=2 * 20),  # 2 episodes of ContinuousPointEnv, not the default's 20 random ones
 }
 NEEDS_EPISODE_LENGTH = ("gcsl", "her_ddpg", "her_tqc")  # on ContinuousPointEnv, which has no TimeLimit spec
 CONTINUOUS_HORIZON = 20  # ContinuousPointEnv's; it has no TimeLimit spec

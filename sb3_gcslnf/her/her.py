@@ -49,18 +49,23 @@ def her_dqn_kwargs(episode_length: int = 50) -> dict[str, Any]:
     )
 
 
-def her_ddpg_kwargs(action_dim: int, episode_length: int = 50, noise_std: float = 0.1) -> dict[str, Any]:
+def her_ddpg_kwargs(
+    action_dim: int, episode_length: int = 50, noise_std: float = 0.1, random_episodes: int = 20
+) -> dict[str, Any]:
     """HER DDPG of the paper: Gaussian exploration noise (DDPG's source of exploration), gamma 0.99.
 
     :param action_dim: the size of the Box action space (of the noise).
-    :param episode_length: T; learning starts after 2 episodes.
+    :param episode_length: T.
     :param noise_std: the noise's standard deviation, in SB3's scaled actions [-1, 1].
+    :param random_episodes: episodes of uniform random actions before the first update (the paper names none).
+        With 2, the actor's tanh saturates within 150 updates on Fetch Reach, before the critic has seen
+        varied actions, and stays at a corner of [-1, 1]^4 (benchmarks/results/sweeps/fetch_reach_10k).
     """
     return dict(
         learning_rate=1e-3,
         batch_size=256,
         gamma=0.99,
-        learning_starts=2 * episode_length,
+        learning_starts=random_episodes * episode_length,
         train_freq=1,
         gradient_steps=1,
         action_noise=NormalActionNoise(np.zeros(action_dim), noise_std * np.ones(action_dim)),
