@@ -51,6 +51,7 @@ VARIANTS: dict[str, dict[str, dict]] = {
         "original75": {"original_batch_fraction": 0.75},
         # hindsight goals i - t uniform (the default before sweeps/gcslnf_uniform_offsets; now 0.9^(i-t-1))
         "uniform": {"future_discount": None},
+        "geometric09": {"future_discount": 0.9},  # the Discrete default, on the Box rows
         "geometric095": {"future_discount": 0.95},  # the cars: between 0.9 (four-room's choice) and uniform (parking's)
         "pairs768": {"distance_kwargs": {"pairs_per_step": 768}},  # p_phi: 256 anchors x 3 pairs per step
         "near_weight2": {"distance_kwargs": {"term_weights": (2.0, 1.0, 1.0)}},  # eq. 9's D+ term counts twice
