@@ -69,6 +69,7 @@ VARIANTS: dict[str, dict[str, dict]] = {
         "start5k": {"learning_starts": 5_000},
         "lr3e4": {"learning_rate": 3e-4},
         "relu256": {"policy_kwargs": {"net_arch": [256, 256, 256]}},  # the original HER's network (ReLU, SB3's default)
+        "relu256_start1k": {"policy_kwargs": {"net_arch": [256, 256, 256]}, "learning_starts": 1_000},
     },
     "wgcsl": {  # appendix A states the exception "except Point Mass Navigation with Initial Bias" for GCSL only
         "default": {},  # 200 random trajectories first, in every row (appendix A's W-GCSL paragraph)
