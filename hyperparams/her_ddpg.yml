@@ -15,7 +15,7 @@ sb3_gcslnf/CarPointMass-v0:
   gradient_steps: 1
   replay_buffer_class: HerReplayBuffer
   replay_buffer_kwargs: dict(n_sampled_goal=4, goal_selection_strategy='future')
-  policy_kwargs: dict(net_arch=[400, 300], activation_fn=nn.SiLU)
+  policy_kwargs: dict(net_arch=[256, 256, 256])
   noise_type: normal
   noise_std: 0.1
   monitor_kwargs: dict(info_keywords=('is_success', 'distance'))
@@ -33,7 +33,7 @@ sb3_gcslnf/CarFourRoom-v0:
   gradient_steps: 1
   replay_buffer_class: HerReplayBuffer
   replay_buffer_kwargs: dict(n_sampled_goal=4, goal_selection_strategy='future')
-  policy_kwargs: dict(net_arch=[400, 300], activation_fn=nn.SiLU)
+  policy_kwargs: dict(net_arch=[256, 256, 256])
   noise_type: normal
   noise_std: 0.1
   monitor_kwargs: dict(info_keywords=('is_success', 'distance'))
@@ -51,7 +51,7 @@ sb3_gcslnf/FetchReach-v0:
   gradient_steps: 1
   replay_buffer_class: HerReplayBuffer
   replay_buffer_kwargs: dict(n_sampled_goal=4, goal_selection_strategy='future')
-  policy_kwargs: dict(net_arch=[400, 300], activation_fn=nn.SiLU)
+  policy_kwargs: dict(net_arch=[256, 256, 256])
   noise_type: normal
   noise_std: 0.1
   monitor_kwargs: dict(info_keywords=('is_success', 'distance'))
@@ -69,7 +69,7 @@ sb3_gcslnf/FetchPush-v0:
   gradient_steps: 1
   replay_buffer_class: HerReplayBuffer
   replay_buffer_kwargs: dict(n_sampled_goal=4, goal_selection_strategy='future')
-  policy_kwargs: dict(net_arch=[400, 300], activation_fn=nn.SiLU)
+  policy_kwargs: dict(net_arch=[256, 256, 256])
   noise_type: normal
   noise_std: 0.1
   monitor_kwargs: dict(info_keywords=('is_success', 'distance'))

@@ -54,12 +54,15 @@ def her_ddpg_kwargs(
 ) -> dict[str, Any]:
     """HER DDPG of the paper: Gaussian exploration noise (DDPG's source of exploration), gamma 0.99.
 
+    The paper's appendix B gives its network for GCSL-NF only; HER DDPG takes the original HER's actor and
+    critic (3 x 256, ReLU). With GCSL-NF's [400, 300] SiLU and updates from the third episode, the actor's tanh
+    saturates on Fetch Reach within 150 updates and stays at a corner of [-1, 1]^4
+    (benchmarks/results/sweeps/fetch_reach_10k).
+
     :param action_dim: the size of the Box action space (of the noise).
     :param episode_length: T.
     :param noise_std: the noise's standard deviation, in SB3's scaled actions [-1, 1].
     :param random_episodes: episodes of uniform random actions before the first update (the paper names none).
-        With 2, the actor's tanh saturates within 150 updates on Fetch Reach, before the critic has seen
-        varied actions, and stays at a corner of [-1, 1]^4 (benchmarks/results/sweeps/fetch_reach_10k).
     """
     return dict(
         learning_rate=1e-3,
@@ -71,7 +74,7 @@ def her_ddpg_kwargs(
         action_noise=NormalActionNoise(np.zeros(action_dim), noise_std * np.ones(action_dim)),
         replay_buffer_class=HerReplayBuffer,
         replay_buffer_kwargs=dict(HER_KWARGS),
-        policy_kwargs=dict(net_arch=list(DEFAULT_NET_ARCH), activation_fn=th.nn.SiLU),
+        policy_kwargs=dict(net_arch=[256, 256, 256]),  # SB3's ReLU
     )
 
 
