@@ -31,6 +31,7 @@ VARIANTS: dict[str, dict[str, dict]] = {
     "gcslnf": {
         "default": {},
         "batch512": {"batch_size": 512},  # Q: 256 hindsight + 256 original-goal rows; p_phi: 170 x 3 pairs
+        "threshold2": {"distance_kwargs": {"threshold": 2}},  # Fetch: 5 steps of up to 5 cm span 5x its 5 cm success radius
         "threshold10": {"distance_kwargs": {"threshold": 10}},
         "threshold15": {"distance_kwargs": {"threshold": 15}},
         "threshold25": {"distance_kwargs": {"threshold": 25}},
