@@ -16,6 +16,7 @@ from sb3_gcslnf import ALGORITHMS
 from tests.goal_envs import ContinuousPointEnv
 
 POINT_MASS = "sb3_gcslnf/PointMass-v0"
+CONTINUOUS_HORIZON = 20  # ContinuousPointEnv's; it has no TimeLimit spec
 SMALL = dict(batch_size=32, policy_kwargs=dict(net_arch=[32, 32]))
 # What each algorithm needs beyond SMALL to train within a few hundred steps of a small test env.
 SMALL_EXTRA = {
@@ -27,10 +28,9 @@ SMALL_EXTRA = {
     # SB3 collects whole train_freq rollouts, so the tests' step counts (120 + 130) need a train_freq that divides them
     "her_dqn_tuned": dict(buffer_size=10_000, learning_starts=100, train_freq=2),
     "her_tqc": dict(buffer_size=10_000, learning_starts=100),
-    "her_ddpg": dict(learning_starts=2 * 20),  # 2 episodes of ContinuousPointEnv, not the default's 20 random ones
+    "her_ddpg": dict(learning_starts=2 * CONTINUOUS_HORIZON),  # 2 episodes, not the default's 20 random ones
 }
 NEEDS_EPISODE_LENGTH = ("gcsl", "her_ddpg", "her_tqc")  # on ContinuousPointEnv, which has no TimeLimit spec
-CONTINUOUS_HORIZON = 20  # ContinuousPointEnv's; it has no TimeLimit spec
 # (algorithm, action space kind) for every registered algorithm and every kind it supports
 CASES = [
     (name, kind)
