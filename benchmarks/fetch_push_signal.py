@@ -1,0 +1,107 @@
+"""What do the algorithms collect on Fetch Push? Actions at their bounds, and episodes in which the puck moved.
+
+Trains each algorithm with its grid defaults on Fetch Push (one seed) and, over each block of ``--every`` collected
+env steps, reports the share of action components (x, y, z) at the bounds (|a| > 0.99), the share of finished
+episodes in which the puck moved (by more than 1 mm in a step) and the mean gripper-to-puck distance at the ends of
+those episodes. A hindsight goal on Fetch Push is the puck's position, so in an episode where the puck never moves
+every goal in it is the state it started from.
+
+    python benchmarks/fetch_push_signal.py [--steps 10000] [--every 1000] [--seed 0] [--algos gcslnf gcsl her_ddpg]
+
+Writes benchmarks/results/fetch_push_signal.md and .json.
+"""
+
+from __future__ import annotations
+
+import argparse
+import json
+from pathlib import Path
+
+import gymnasium as gym
+import numpy as np
+from stable_baselines3.common.callbacks import BaseCallback
+
+from sb3_gcslnf import ALGORITHMS, configure_torch_for_small_networks
+from sb3_gcslnf.common.versions import versions_line
+
+ENV_ID = "sb3_gcslnf/FetchPush-v0"
+AT_BOUND = 0.99
+PUCK_MOVED = 1e-3  # metres in one step
+RESULTS = Path(__file__).parent / "results" / "fetch_push_signal"
+
+
+class CollectionRecord(BaseCallback):
+    """Per block of ``every`` steps: actions at their bounds, episodes with the puck moved, final gripper-puck gap."""
+
+    def __init__(self, every: int):
+        super().__init__()
+        self.every, self.blocks = every, []
+        self._bounds, self._episodes, self._gaps, self._moved_now = [], [], [], False
+
+    def _on_step(self) -> bool:
+        action, info = self.locals["actions"][0], self.locals["infos"][0]
+        self._bounds.append(np.abs(action[:3]) > AT_BOUND)
+        before = self.model._last_obs["achieved_goal"][0]  # SB3 stores the transition after the callback
+        done = self.locals["dones"][0]
+        new_goal = self.locals["new_obs"]["achieved_goal"][0]
+        after = info["terminal_observation"]["achieved_goal"] if done else new_goal
+        self._moved_now |= bool(np.linalg.norm(after - before) > PUCK_MOVED)
+        if done:
+            self._episodes.append(self._moved_now)
+            self._gaps.append(info["gripper_object_distance"])
+            self._moved_now = False
+        if self.num_timesteps % self.every == 0:
+            self.blocks.append(
+                {
+                    "steps": self.num_timesteps,
+                    "actions_at_bound": float(np.mean(self._bounds)),
+                    "episodes_puck_moved": float(np.mean(self._episodes)) if self._episodes else float("nan"),
+                    "final_gripper_object_distance": float(np.mean(self._gaps)) if self._gaps else float("nan"),
+                }
+            )
+            self._bounds, self._episodes, self._gaps = [], [], []
+        return True
+
+
+def main() -> None:
+    parser = argparse.ArgumentParser(description=__doc__.splitlines()[0])
+    parser.add_argument("--steps", type=int, default=10_000)
+    parser.add_argument("--every", type=int, default=1_000)
+    parser.add_argument("--seed", type=int, default=0)
+    parser.add_argument("--algos", nargs="+", default=["gcslnf", "gcsl", "her_ddpg"], choices=list(ALGORITHMS))
+    args = parser.parse_args()
+    configure_torch_for_small_networks(1)
+    command = (
+        f"python benchmarks/fetch_push_signal.py --steps {args.steps} --every {args.every} --seed {args.seed}"
+        f" --algos {' '.join(args.algos)}"
+    )
+    lines = [
+        "# Fetch Push: what each algorithm collects",
+        "",
+        f"`{command}` ({versions_line()}). Per block of {args.every} collected steps: the share of action components"
+        f" x, y, z with |a| > {AT_BOUND}, the share of the block's episodes in which the puck moved, and the gripper's"
+        " mean distance from the puck at their ends.",
+        "",
+        "| algorithm | env steps | actions at bound | episodes puck moved | final gripper-puck distance |",
+        "|---|---|---|---|---|",
+    ]
+    results = {}
+    for algo in args.algos:
+        entry = ALGORITHMS[algo]
+        model = entry.make(gym.make(ENV_ID, **entry.env_kwargs), seed=args.seed)
+        callback = CollectionRecord(args.every)
+        model.learn(args.steps, callback=callback)
+        results[algo] = callback.blocks
+        for block in callback.blocks:
+            lines.append(
+                f"| {algo} | {block['steps']} | {block['actions_at_bound']:.2f} | {block['episodes_puck_moved']:.2f}"
+                f" | {block['final_gripper_object_distance']:.3f} |"
+            )
+    RESULTS.with_suffix(".md").write_text("\n".join(lines) + "\n")
+    record = {"command": command, "versions": versions_line(), "blocks": results}
+    RESULTS.with_suffix(".json").write_text(json.dumps(record, indent=1))
+    print("\n".join(lines))
+
+
+if __name__ == "__main__":
+    main()
