@@ -110,6 +110,7 @@ NAMED_ONLY: dict[str, dict[str, dict]] = {
         "delay2": {"policy_delay": 2},
         "tau005": {"tau": 0.005},
         "negatives4": {"policy_kwargs": {"random_negatives": 4}},
+        "action_l2": {"policy_kwargs": {"action_l2": 1.0}},  # the original HER's weight: keeps the actor's tanh off its bounds
         "noise01": {"action_noise": NormalActionNoise(np.zeros(4), np.full(4, 0.1))},  # the cars' 4-D actions (gas, brake)
     },
 }

@@ -77,6 +77,25 @@ def test_random_negatives_join_the_actors_action_in_eq_10():
     assert not th.allclose(logits.hindsight_negatives[:, 1], actor_logits)
 
 
+def test_action_l2_adds_the_mean_squared_action_to_eq_11():
+    model = small_model("gcslnf", "box", policy_kwargs={"net_arch": [16], "action_l2": 0.5}).learn(150)
+    hindsight, original = model.replay_buffer.sample_hindsight(8), model.replay_buffer.sample_original(8)
+    policy = model.policy
+    with th.no_grad():
+        state_goal = policy.state_goal(
+            th.cat([hindsight.observations, original.observations]), th.cat([hindsight.goals, original.desired_goals])
+        )
+        actions = policy.actor(state_goal)
+        expected = -th.sigmoid(policy.q_logits(state_goal, actions)).mean() + 0.5 * actions.square().mean()
+    assert policy.actor_step(hindsight, original)["actor_loss"] == pytest.approx(expected.item(), rel=1e-5)
+
+
+@pytest.mark.parametrize("action_l2", [-1.0, float("nan"), "1"])
+def test_a_bad_action_l2_is_refused(action_l2):
+    with pytest.raises(ValueError, match="action_l2"):
+        small_model("gcslnf", "box", policy_kwargs={"action_l2": action_l2})
+
+
 @pytest.mark.parametrize("noise", [None, NormalActionNoise(np.zeros(2), 0.5 * np.ones(2))])
 def test_action_noise_moves_the_collected_actions_off_the_actor(noise):
     model = small_model("gcslnf", "box", action_noise=noise, train_freq=100)  # collects 100 steps before the first update
@@ -92,9 +111,11 @@ def test_action_noise_moves_the_collected_actions_off_the_actor(noise):
 
 
 def test_the_options_survive_save_load(tmp_path):
-    model = small_model("gcslnf", "box", policy_delay=3, tau=0.5, policy_kwargs={"net_arch": [16], "random_negatives": 2})
+    model = small_model(
+        "gcslnf", "box", policy_delay=3, tau=0.5, policy_kwargs={"net_arch": [16], "random_negatives": 2, "action_l2": 0.5}
+    )
     model.learn(150).save(tmp_path / "model")
     loaded = GCSLNF.load(tmp_path / "model")
-    assert (loaded.policy_delay, loaded.tau, loaded.policy.random_negatives) == (3, 0.5, 2)
+    assert (loaded.policy_delay, loaded.tau, loaded.policy.random_negatives, loaded.policy.action_l2) == (3, 0.5, 2, 0.5)
     for target, saved in zip(loaded.policy.actor_target.parameters(), model.policy.actor_target.parameters(), strict=True):
         assert th.equal(target, saved)

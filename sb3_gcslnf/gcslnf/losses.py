@@ -42,3 +42,12 @@ def actor_loss(policy_action_logits: th.Tensor) -> th.Tensor:
     :param policy_action_logits: logits of Q(pi(s, g), s, g), shape (B,).
     """
     return -th.sigmoid(policy_action_logits).mean()
+
+
+def action_penalty(policy_actions: th.Tensor, weight: float) -> th.Tensor:
+    """Not in the paper: the original HER's ``action_l2``, weight * E[||pi(s, g)||^2 / action_dim], added to eq. 11.
+
+    :param policy_actions: pi(s, g) in [-1, 1], shape (B, action_dim).
+    :param weight: 0 leaves eq. 11 as the paper has it.
+    """
+    return weight * policy_actions.square().mean()

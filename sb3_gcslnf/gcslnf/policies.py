@@ -13,7 +13,7 @@ from stable_baselines3.common.utils import polyak_update
 from sb3_gcslnf.common.episode_buffer import HindsightSamples, OriginalGoalSamples
 from sb3_gcslnf.common.policies import ActionSpaceSelector, GoalConditionedPolicy
 from sb3_gcslnf.common.torch_layers import minimise
-from sb3_gcslnf.gcslnf.losses import actor_loss
+from sb3_gcslnf.gcslnf.losses import action_penalty, actor_loss
 
 
 class FeedbackLogits(NamedTuple):
@@ -90,6 +90,8 @@ class ContinuousGCSLNFPolicy(GCSLNFPolicy):
     :param observation_space, action_space, lr_schedule: as in ``GoalConditionedPolicy``.
     :param random_negatives: uniform random actions per hindsight row added to eq. 10's negatives beside the
         actor's (0: the actor's action is the only negative, as in the paper).
+    :param action_l2: weight of a penalty on the actor's squared action added to eq. 11, as the original HER's
+        ``action_l2`` (0: eq. 11 alone, as in the paper); it keeps the tanh off its bounds.
     :param kwargs: ``net_arch``, ``activation_fn``, ``optimizer_class``, ``optimizer_kwargs``.
     """
 
@@ -101,12 +103,15 @@ class ContinuousGCSLNFPolicy(GCSLNFPolicy):
         action_space: spaces.Box,
         lr_schedule: Schedule,
         random_negatives: int = 0,
+        action_l2: float = 0.0,
         **kwargs,
     ):
         super().__init__(observation_space, action_space, lr_schedule, squash_output=True, **kwargs)
         if not (isinstance(random_negatives, int) and random_negatives >= 0):
             raise ValueError(f"random_negatives must be an int >= 0, got {random_negatives!r}")
-        self.random_negatives = random_negatives
+        if not (isinstance(action_l2, (int, float)) and action_l2 >= 0):
+            raise ValueError(f"action_l2 must be a number >= 0, got {action_l2!r}")
+        self.random_negatives, self.action_l2 = random_negatives, float(action_l2)
         action_dim = spaces.flatdim(action_space)
         inputs = self.observation_dim + self.goal_dim
         self.actor = self._mlp(inputs, action_dim, squash=True)
@@ -116,7 +121,8 @@ class ContinuousGCSLNFPolicy(GCSLNFPolicy):
         self.actor_optimizer = self._make_optimizer(self.actor, lr_schedule)
 
     def _get_constructor_parameters(self) -> dict[str, Any]:
-        return {**super()._get_constructor_parameters(), "random_negatives": self.random_negatives}
+        options = {"random_negatives": self.random_negatives, "action_l2": self.action_l2}
+        return {**super()._get_constructor_parameters(), **options}
 
     def q_logits(self, state_goal: th.Tensor, action: th.Tensor) -> th.Tensor:
         """Logit of Q(a, s, g) from concat(s, g) and a, shape (batch,)."""
@@ -139,7 +145,8 @@ class ContinuousGCSLNFPolicy(GCSLNFPolicy):
     def actor_step(self, hindsight: HindsightSamples, original: OriginalGoalSamples, tau: float = 1.0) -> dict[str, float]:
         observations, goals, _ = _rows(hindsight, original)
         state_goal = self.state_goal(observations, goals)
-        loss = actor_loss(self.q_logits(state_goal, self.actor(state_goal)))
+        actions = self.actor(state_goal)
+        loss = actor_loss(self.q_logits(state_goal, actions)) + action_penalty(actions, self.action_l2)
         minimise(loss, [self.actor_optimizer])
         polyak_update(self.actor.parameters(), self.actor_target.parameters(), tau)
         return {"actor_loss": loss.item()}
