@@ -4,7 +4,10 @@ Trains each algorithm with its grid defaults on Fetch Push (one seed) and, over 
 env steps, reports the share of action components (x, y, z) at the bounds (|a| > 0.99), the share of finished
 episodes in which the puck moved (by more than 1 mm in a step) and the mean gripper-to-puck distance at the ends of
 those episodes. A hindsight goal on Fetch Push is the puck's position, so in an episode where the puck never moves
-every goal in it is the state it started from.
+every goal in it is the state it started from. For GCSL-NF it also reports, on 256 hindsight tuples of the buffer,
+how far the taken action a_t is from eq. 10's negative pi(s_t, g') (largest axis gap) and the critic's sigma(Q) at
+each: when the two coincide, eq. 10 can only teach Q(a_t) = 1 / (1 + alpha) there, and its loss is at least
+ln(1 + alpha) + alpha ln((1 + alpha) / alpha) (0.541 at alpha = 0.2).
 
     python benchmarks/fetch_push_signal.py [--steps 10000] [--every 1000] [--seed 0] [--algos gcslnf gcsl her_ddpg]
 
@@ -19,15 +22,31 @@ from pathlib import Path
 
 import gymnasium as gym
 import numpy as np
+import torch as th
 from stable_baselines3.common.callbacks import BaseCallback
 
-from sb3_gcslnf import ALGORITHMS, configure_torch_for_small_networks
+from sb3_gcslnf import ALGORITHMS, GCSLNF, configure_torch_for_small_networks
 from sb3_gcslnf.common.versions import versions_line
 
 ENV_ID = "sb3_gcslnf/FetchPush-v0"
 AT_BOUND = 0.99
 PUCK_MOVED = 1e-3  # metres in one step
+CRITIC_KEYS = ("taken_negative_gap", "q_taken", "q_negative")
 RESULTS = Path(__file__).parent / "results" / "fetch_push_signal"
+
+
+def taken_and_negative(model: GCSLNF, batch_size: int = 256) -> dict[str, float]:
+    """On hindsight tuples: the mean largest-axis gap |a_t - pi(s_t, g')| and sigma(Q) at a_t and at pi(s_t, g')."""
+    batch = model.replay_buffer.sample_hindsight(batch_size, model._vec_normalize_env, model.future_discount)
+    policy = model.policy
+    with th.no_grad():
+        state_goal = policy.state_goal(batch.observations, batch.goals)
+        negative = policy.actor_target(state_goal)
+        return {
+            "taken_negative_gap": (batch.actions - negative).abs().amax(dim=1).mean().item(),
+            "q_taken": th.sigmoid(policy.q_logits(state_goal, batch.actions)).mean().item(),
+            "q_negative": th.sigmoid(policy.q_logits(state_goal, negative)).mean().item(),
+        }
 
 
 class CollectionRecord(BaseCallback):
@@ -57,6 +76,7 @@ class CollectionRecord(BaseCallback):
                     "actions_at_bound": float(np.mean(self._bounds)),
                     "episodes_puck_moved": float(np.mean(self._episodes)) if self._episodes else float("nan"),
                     "final_gripper_object_distance": float(np.mean(self._gaps)) if self._gaps else float("nan"),
+                    **(taken_and_negative(self.model) if isinstance(self.model, GCSLNF) else {}),
                 }
             )
             self._bounds, self._episodes, self._gaps = [], [], []
@@ -80,10 +100,12 @@ def main() -> None:
         "",
         f"`{command}` ({versions_line()}). Per block of {args.every} collected steps: the share of action components"
         f" x, y, z with |a| > {AT_BOUND}, the share of the block's episodes in which the puck moved, and the gripper's"
-        " mean distance from the puck at their ends.",
+        " mean distance from the puck at their ends; GCSL-NF: on 256 hindsight tuples, the mean largest-axis gap"
+        " between a_t and eq. 10's negative pi(s_t, g'), and sigma(Q) at each.",
         "",
-        "| algorithm | env steps | actions at bound | episodes puck moved | final gripper-puck distance |",
-        "|---|---|---|---|---|",
+        "| algorithm | env steps | actions at bound | episodes puck moved | final gripper-puck distance"
+        " | gap a_t to pi(s_t, g') | sigma Q(a_t) | sigma Q(pi) |",
+        "|---|---|---|---|---|---|---|---|",
     ]
     results = {}
     for algo in args.algos:
@@ -95,7 +117,9 @@ def main() -> None:
         for block in callback.blocks:
             lines.append(
                 f"| {algo} | {block['steps']} | {block['actions_at_bound']:.2f} | {block['episodes_puck_moved']:.2f}"
-                f" | {block['final_gripper_object_distance']:.3f} |"
+                f" | {block['final_gripper_object_distance']:.3f} | "
+                + " | ".join(f"{block[key]:.3f}" if key in block else "—" for key in CRITIC_KEYS)
+                + " |"
             )
     RESULTS.with_suffix(".md").write_text("\n".join(lines) + "\n")
     record = {"command": command, "versions": versions_line(), "blocks": results}
