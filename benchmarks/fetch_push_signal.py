@@ -10,8 +10,10 @@ each: when the two coincide, eq. 10 can only teach Q(a_t) = 1 / (1 + alpha) ther
 ln(1 + alpha) + alpha ln((1 + alpha) / alpha) (0.541 at alpha = 0.2).
 
     python benchmarks/fetch_push_signal.py [--steps 10000] [--every 1000] [--seed 0] [--algos gcslnf gcsl her_ddpg]
+        [--variant NAME]
 
-Writes benchmarks/results/fetch_push_signal.md and .json.
+``--variant`` trains each algorithm with that variant of ``benchmarks/sweep.py`` instead of its defaults. Writes
+benchmarks/results/fetch_push_signal.md and .json (with a variant: fetch_push_signal_NAME.md and .json).
 """
 
 from __future__ import annotations
@@ -24,6 +26,7 @@ import gymnasium as gym
 import numpy as np
 import torch as th
 from stable_baselines3.common.callbacks import BaseCallback
+from sweep import settings
 
 from sb3_gcslnf import ALGORITHMS, GCSLNF, configure_torch_for_small_networks
 from sb3_gcslnf.common.versions import versions_line
@@ -89,11 +92,14 @@ def main() -> None:
     parser.add_argument("--every", type=int, default=1_000)
     parser.add_argument("--seed", type=int, default=0)
     parser.add_argument("--algos", nargs="+", default=["gcslnf", "gcsl", "her_ddpg"], choices=list(ALGORITHMS))
+    parser.add_argument("--variant", help="a variant of benchmarks/sweep.py for each of --algos")
     args = parser.parse_args()
+    overrides = {algo: settings(algo)[args.variant] if args.variant else {} for algo in args.algos}
+    results_path = RESULTS.with_name(f"{RESULTS.name}_{args.variant}") if args.variant else RESULTS
     configure_torch_for_small_networks(1)
     command = (
         f"python benchmarks/fetch_push_signal.py --steps {args.steps} --every {args.every} --seed {args.seed}"
-        f" --algos {' '.join(args.algos)}"
+        f" --algos {' '.join(args.algos)}" + (f" --variant {args.variant}" if args.variant else "")
     )
     lines = [
         "# Fetch Push: what each algorithm collects",
@@ -110,7 +116,7 @@ def main() -> None:
     results = {}
     for algo in args.algos:
         entry = ALGORITHMS[algo]
-        model = entry.make(gym.make(ENV_ID, **entry.env_kwargs), seed=args.seed)
+        model = entry.make(gym.make(ENV_ID, **entry.env_kwargs), seed=args.seed, **overrides[algo])
         callback = CollectionRecord(args.every)
         model.learn(args.steps, callback=callback)
         results[algo] = callback.blocks
@@ -121,9 +127,9 @@ def main() -> None:
                 + " | ".join(f"{block[key]:.3f}" if key in block else "—" for key in CRITIC_KEYS)
                 + " |"
             )
-    RESULTS.with_suffix(".md").write_text("\n".join(lines) + "\n")
+    results_path.with_suffix(".md").write_text("\n".join(lines) + "\n")
     record = {"command": command, "versions": versions_line(), "blocks": results}
-    RESULTS.with_suffix(".json").write_text(json.dumps(record, indent=1))
+    results_path.with_suffix(".json").write_text(json.dumps(record, indent=1))
     print("\n".join(lines))
 
 
