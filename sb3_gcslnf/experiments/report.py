@@ -147,8 +147,9 @@ def aggregate(columns: tuple[str, ...], results: Results, bounds: dict, title: s
     with _numpy_global_seed(0):  # the same results give the same intervals
         means, intervals = rly.get_interval_estimates(scores, lambda x: np.array([metrics.aggregate_iqm(x)]), reps=reps)
     seeds = len(next(iter(scores.values())))
-    lines = [f"### {title}", "", f"IQM of the normalised score over {len(tasks)} tasks ({', '.join(tasks)}), {seeds} "
-             "seeds each; 1 = the scripted policy, 0 = random (`benchmarks/results/envs_bounds.json`).", "",
+    seeds_each = f"{seeds} seed{'s' if seeds > 1 else ''} each"
+    lines = [f"### {title}", "", f"IQM of the normalised score over {len(tasks)} tasks ({', '.join(tasks)}), {seeds_each}; "
+             "1 = the scripted policy, 0 = random (`benchmarks/results/envs_bounds.json`).", "",
              "| algorithm | IQM | 95% CI |", "|---|---|---|"]  # fmt: skip
     for algo in scores:
         low, high = intervals[algo][:, 0]
