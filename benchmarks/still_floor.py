@@ -22,11 +22,11 @@ import numpy as np
 from sb3_gcslnf import configure_torch_for_small_networks
 from sb3_gcslnf.common.versions import versions_line
 from sb3_gcslnf.experiments.report import load_results
-from sb3_gcslnf.experiments.runs import FINAL_SEED, evaluate
+from sb3_gcslnf.experiments.runs import FINAL_SEED, RunSpec, evaluate
 from sb3_gcslnf.experiments.tables import ROWS
 
 RESULTS = Path(__file__).parent / "results" / "still_floor"
-FINAL_EPISODES = 100  # the grid's final evaluation
+FINAL_EPISODES = RunSpec.final_episodes  # the grid's final evaluation
 
 
 class StillPolicy:
