@@ -29,7 +29,8 @@ from sb3_gcslnf import ALGORITHMS, configure_torch_for_small_networks
 from sb3_gcslnf.common.versions import versions, versions_line
 from sb3_gcslnf.envs import ENVIRONMENTS
 from sb3_gcslnf.envs.car import CarPointMassEnv
-from sb3_gcslnf.experiments.runs import FINAL_SEED, evaluate
+from sb3_gcslnf.experiments.evaluation import evaluate
+from sb3_gcslnf.experiments.spec import FINAL_SEED
 from sb3_gcslnf.experiments.tables import ROWS
 
 CAR_ROWS = ("car_point_mass", "car_four_room")  # the harness rows of the car env, whose env ids ROWS holds

@@ -23,7 +23,7 @@ import numpy as np
 from sb3_gcslnf import ALGORITHMS, configure_torch_for_small_networks
 from sb3_gcslnf.common.versions import versions_line
 from sb3_gcslnf.envs import ENVIRONMENTS
-from sb3_gcslnf.experiments.runs import FINAL_SEED
+from sb3_gcslnf.experiments.spec import FINAL_SEED
 
 ENV_ID = "sb3_gcslnf/CarPointMass-v0"
 RESULTS = Path(__file__).parent / "results" / "car_stopping.md"

@@ -13,7 +13,8 @@ random row only.
     python benchmarks/envs_bounds.py [--episodes 100] [--seed 0]
 
 Prints a markdown table and writes it to benchmarks/results/envs_bounds.md, and the means to
-envs_bounds.json (the floors and ceilings by which the experiment report normalises each row).
+``sb3_gcslnf/experiments/envs_bounds.json`` (the floors and ceilings by which the experiment report normalises
+each row; it ships inside the package).
 """
 
 from __future__ import annotations
@@ -31,6 +32,7 @@ from sb3_gcslnf import configure_torch_for_small_networks  # importing sb3_gcsln
 from sb3_gcslnf.common.versions import versions, versions_line
 from sb3_gcslnf.envs import ENVIRONMENTS, EnvEntry
 from sb3_gcslnf.envs.registry import ScriptedPolicy
+from sb3_gcslnf.experiments.report import BOUNDS
 
 RESULTS = Path(__file__).parent / "results" / "envs_bounds.md"
 
@@ -137,6 +139,7 @@ def main() -> None:
     parser.add_argument("--episodes", type=int, default=100)
     parser.add_argument("--seed", type=int, default=0)
     parser.add_argument("--out", type=Path, default=RESULTS)
+    parser.add_argument("--bounds", type=Path, default=BOUNDS, help="the means, for the report (shipped in the package)")
     args = parser.parse_args()
     configure_torch_for_small_networks(1)  # benchmarks run on one torch thread
 
@@ -146,8 +149,8 @@ def main() -> None:
     args.out.parent.mkdir(parents=True, exist_ok=True)
     args.out.write_text(header(args.episodes, args.seed, time.time() - started) + rows + "\n")
     protocol = {"episodes": args.episodes, "seed": args.seed, "versions": versions()}
-    args.out.with_suffix(".json").write_text(json.dumps({**protocol, "bounds": bounds(measured)}, indent=2))
-    print(f"\nwrote {args.out} and {args.out.with_suffix('.json')}")
+    args.bounds.write_text(json.dumps({**protocol, "bounds": bounds(measured)}, indent=2) + "\n")
+    print(f"\nwrote {args.out} and {args.bounds}")
 
 
 if __name__ == "__main__":

@@ -1,11 +1,11 @@
 """Which Table 4 runs end where an arm that never moves would: the grid's final evaluation of a zero-action policy.
 
-The grid's final evaluation (``sb3_gcslnf.experiments.runs.evaluate``: 100 greedy episodes from reset seed
+The grid's final evaluation (``sb3_gcslnf.experiments.evaluation.evaluate``: 100 greedy episodes from reset seed
 ``FINAL_SEED``, the same episodes for every run) of a policy whose action is always 0 gives, on Fetch Push, the
 distance of a puck nobody touches. Each run of the row's result files is listed beside it, with how far its final
 distance lies from that floor.
 
-    python benchmarks/still_floor.py [--rows fetch_push fetch_reach] [--results benchmarks/results/runs]
+    python benchmarks/still_floor.py [--rows fetch_push fetch_reach] [--results experiments/results]
 
 Writes benchmarks/results/still_floor.md and .json.
 """
@@ -21,8 +21,9 @@ import numpy as np
 
 from sb3_gcslnf import configure_torch_for_small_networks
 from sb3_gcslnf.common.versions import versions_line
+from sb3_gcslnf.experiments.evaluation import evaluate
 from sb3_gcslnf.experiments.report import load_results
-from sb3_gcslnf.experiments.runs import FINAL_SEED, RunSpec, evaluate
+from sb3_gcslnf.experiments.spec import FINAL_SEED, RunSpec
 from sb3_gcslnf.experiments.tables import ROWS
 
 RESULTS = Path(__file__).parent / "results" / "still_floor"
@@ -80,7 +81,7 @@ def row_table(row_name: str, floor: dict[str, float], results: dict) -> list[str
 def main() -> None:
     parser = argparse.ArgumentParser(description=__doc__.splitlines()[0])
     parser.add_argument("--rows", nargs="+", default=["fetch_push", "fetch_reach"], choices=sorted(ROWS))
-    parser.add_argument("--results", type=Path, default=Path("benchmarks/results/runs"))
+    parser.add_argument("--results", type=Path, default=Path("experiments/results"))
     args = parser.parse_args()
     configure_torch_for_small_networks(1)  # benchmarks run on one torch thread
 

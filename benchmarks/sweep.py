@@ -21,7 +21,7 @@ from stable_baselines3.common.noise import NormalActionNoise
 from sb3_gcslnf.experiments.curves import Results, plot_curves
 from sb3_gcslnf.experiments.grid import pending, run_on_ray
 from sb3_gcslnf.experiments.report import METRIC_NAMES, load_results
-from sb3_gcslnf.experiments.runs import RunSpec
+from sb3_gcslnf.experiments.spec import RunSpec
 from sb3_gcslnf.experiments.tables import ROWS
 
 RESULTS = Path(__file__).parent / "results" / "sweeps"
@@ -230,10 +230,12 @@ def main() -> None:
     args = parser.parse_args()
     variants = args.variants or list(VARIANTS[args.algo])
     results = args.results / args.algo
-    todo = pending(specs(args.algo, variants, args.rows, args.seeds, args.steps, args.keep_models), results)
+    todo, notes = pending(specs(args.algo, variants, args.rows, args.seeds, args.steps, args.keep_models), results)
+    for name, status in notes.items():
+        print(f"{name}: {status}", flush=True)
     print(f"{len(todo)} runs to go", flush=True)
     for spec, result in run_on_ray(todo, results, args.address) if todo else []:
-        print(f"{spec.name}: {result['final']}", flush=True)
+        print(f"{spec.name}: {result.get('final', result)}", flush=True)
     loaded = load_results(results)
     text = f"# Sweep of {args.algo} ({Path(__file__).name})\n\nFinal distance of each metric of the row, " \
            f"mean ± std over seeds (number of runs).\n\n" + table(args.algo, variants, args.rows, loaded) \

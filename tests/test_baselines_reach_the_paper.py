@@ -6,7 +6,8 @@ from __future__ import annotations
 
 import pytest
 
-from sb3_gcslnf.experiments.runs import FINAL_SEED, RunSpec, build_model, evaluate
+from sb3_gcslnf.experiments.evaluation import evaluate
+from sb3_gcslnf.experiments.spec import FINAL_SEED, RunSpec, build_model
 from sb3_gcslnf.experiments.tables import ROWS
 
 POINT_MASS = ROWS["point_mass"]

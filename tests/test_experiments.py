@@ -9,14 +9,16 @@ from pathlib import Path
 import numpy as np
 import pytest
 
+from sb3_gcslnf.common.checkpoints import checkpoint_steps
 from sb3_gcslnf.experiments import runs
 from sb3_gcslnf.experiments.__main__ import main
 from sb3_gcslnf.experiments.grid import grid, pending
-from sb3_gcslnf.experiments.report import aggregate, load_results, normalised_scores, report, row_lines
-from sb3_gcslnf.experiments.runs import RunSpec, run
+from sb3_gcslnf.experiments.identity import configuration, configuration_hash
+from sb3_gcslnf.experiments.report import BOUNDS, aggregate, load_results, normalised_scores, report, row_lines
+from sb3_gcslnf.experiments.runs import run
+from sb3_gcslnf.experiments.spec import RunSpec, build_model
 from sb3_gcslnf.experiments.tables import ROWS, TABLE_3
 
-BOUNDS = Path(__file__).parents[1] / "benchmarks" / "results" / "envs_bounds.json"
 TINY = ["--rows", "point_mass", "--seeds", "0", "--steps", "1000", "--eval-freq", "500", "--eval-episodes", "3",
         "--final-episodes", "5"]  # fmt: skip
 
@@ -32,7 +34,8 @@ def test_a_tiny_grid_runs_on_embedded_ray_resumes_and_reports(tmp_path, capsys):
     assert 0 < result["curve"][0]["learn_seconds"] < result["curve"][1]["learn_seconds"] == result["learn_seconds"]
     assert set(result["final"]) == {"distance", "is_success"} and result["configuration"]["hyperparameters"]["alpha"] == 0.2
     assert result["steps_per_second"] > 0 and result["versions"]["stable-baselines3"]
-    assert not (results / ".checkpoints" / "point_mass__gcslnf__seed0").exists()  # a finished run keeps no checkpoint
+    assert not (results / ".checkpoints").exists()  # finished runs keep no checkpoint, nor an empty folder for them
+    assert result["configuration_hash"] == configuration_hash(result["configuration"]) and result["format"] == 2
 
     kept = files[1].read_text()
     files[0].unlink()
@@ -59,7 +62,7 @@ def test_a_run_killed_between_evaluations_resumes_from_its_last_checkpoint(tmp_p
     monkeypatch.setattr(runs, "evaluate", killed_at_the_second_point)
     with pytest.raises(KeyboardInterrupt):
         run(spec, tmp_path)
-    assert json.loads((spec.checkpoint_folder(tmp_path) / "progress.json").read_text())["steps"] == 250
+    assert checkpoint_steps(spec.checkpoint_folder(tmp_path)) == [250]
     monkeypatch.setattr(runs, "evaluate", evaluate)
     with pytest.warns(UserWarning, match="dropped"):  # the checkpoint's running episode
         result = run(spec, tmp_path)
@@ -84,20 +87,21 @@ def test_the_grid_takes_its_rows_algorithms_and_budgets_from_the_registries(tmp_
     }
     assert {spec.steps for spec in specs} == {50_000} and len(specs) == 2 * (7 + 5)
     assert [spec.algo for spec in grid(["gcslnf"], ["four_room"], [0], 999)] == ["gcslnf"]
-    finished = specs[0].result_file(tmp_path)
-    finished.parent.mkdir(parents=True)
-    finished.write_text("{}")
-    assert pending(specs, tmp_path) == specs[1:]
+    fabricate(tmp_path, "pusher", "gcslnf", [0.1], steps=50_000)
+    todo, notes = pending(specs, tmp_path)
+    assert todo == specs[1:] and specs[0].name not in notes and set(notes.values()) == {"missing"}
 
 
-def fabricate(results: Path, row: str, algo: str, distances: list[float]) -> None:
-    """Result files of ``row`` x ``algo``, one per seed, with the given final distances."""
+def fabricate(results: Path, row: str, algo: str, distances: list[float], steps: int = 30_000) -> None:
+    """Result files of ``row`` x ``algo``, one per seed, with the given final distances and the current
+    configuration of a run of ``steps``."""
     for seed, distance in enumerate(distances):
-        configuration = {"row": row, "algo": algo, "seed": seed, "steps": 30_000, "final_episodes": 100}
-        curve = [{"steps": 15_000, "distance": 2 * distance}, {"steps": 30_000, "distance": distance}]
-        result = {"configuration": configuration, "final": {"distance": distance}, "curve": curve,
-                  "versions": {"torch": "x"}}  # fmt: skip
-        path = results / row / f"{row}__{algo}__seed{seed}.json"
+        spec = RunSpec(algo, row, seed, steps)
+        configuration_ = configuration(spec)
+        curve = [{"steps": steps // 2, "distance": 2 * distance}, {"steps": steps, "distance": distance}]
+        result = {"format": 2, "configuration": configuration_, "configuration_hash": configuration_hash(configuration_),
+                  "final": {"distance": distance}, "curve": curve, "versions": {"torch": "x"}}  # fmt: skip
+        path = spec.result_file(results)
         path.parent.mkdir(parents=True, exist_ok=True)
         path.write_text(json.dumps(result))
 
@@ -177,9 +181,9 @@ def test_the_aggregate_intervals_repeat_and_leave_numpy_global_random_state_alon
 
 
 def test_the_initial_bias_row_biases_every_model_and_starts_gcsl_without_random_trajectories():
-    model = runs.build_model(RunSpec("gcsl", "initial_bias", 0, steps=100))
+    model = build_model(RunSpec("gcsl", "initial_bias", 0, steps=100))
     assert model.random_episodes == 0 and model.learning_starts == 0
     observations = {key: np.random.default_rng(0).uniform(-1, 1, size=(200, 2)).astype(np.float32)
                     for key in ("observation", "achieved_goal", "desired_goal")}  # fmt: skip
     assert np.mean(model.predict(observations, deterministic=True)[0] == 3) > 0.95  # RIGHT
-    assert runs.build_model(RunSpec("wgcsl", "initial_bias", 0, steps=100)).random_episodes == 200
+    assert build_model(RunSpec("wgcsl", "initial_bias", 0, steps=100)).random_episodes == 200

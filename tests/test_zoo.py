@@ -80,5 +80,5 @@ def test_a_subprocess_vec_env_trains(tmp_path):
 def test_unknown_commands_and_algorithms_are_refused():
     with pytest.raises(SystemExit, match=r"usage: python -m sb3_gcslnf\.zoo"):
         main(["play"])
-    with pytest.raises(SystemExit, match="no rl-zoo3 file for --algo ppo2"):
+    with pytest.raises(SystemExit, match="unknown --algo ppo2"):
         zoo_arguments("train", ["--algo", "ppo2"])

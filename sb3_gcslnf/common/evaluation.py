@@ -11,12 +11,24 @@ from stable_baselines3.common.vec_env import DummyVecEnv, VecEnv
 
 
 def evaluate_final_distance(
-    model: BaseAlgorithm, env: gym.Env | VecEnv, n_episodes: int = 100, deterministic: bool = True
+    model: BaseAlgorithm,
+    env: gym.Env | VecEnv,
+    n_episodes: int = 100,
+    deterministic: bool = True,
+    seed: int | None = None,
 ) -> dict[str, np.ndarray]:
     """Run ``n_episodes`` episodes and return, per ``info`` key ending in ``distance`` (and ``is_success``),
-    the value at each episode's last step, as an array of length ``n_episodes``."""
+    the value at each episode's last step, as an array of length ``n_episodes``.
+
+    :param seed: reset seed of the first episode (a VecEnv's column i gets ``seed + i``), so that the same model
+        meets the same goals at every call; None continues the env's own random stream.
+    """
+    if isinstance(n_episodes, bool) or not isinstance(n_episodes, int) or n_episodes < 1:
+        raise ValueError(f"n_episodes must be an integer >= 1, got {n_episodes!r}")
     if not isinstance(env, VecEnv):
         env = DummyVecEnv([lambda: env])
+    if seed is not None:
+        env.seed(seed)
     targets = np.array([(n_episodes + i) // env.num_envs for i in range(env.num_envs)])
     counts = np.zeros(env.num_envs, dtype=int)
     finals: dict[str, list[float]] = defaultdict(list)

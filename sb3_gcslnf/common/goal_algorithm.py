@@ -17,6 +17,7 @@ from stable_baselines3.common.type_aliases import GymEnv, MaybeCallback, Schedul
 
 from sb3_gcslnf.common.episode_buffer import EpisodeReplayBuffer
 from sb3_gcslnf.common.goal_env_checks import check_action_noise, check_goal_env
+from sb3_gcslnf.common.hyperparameters import check_hyperparameters
 from sb3_gcslnf.common.policies import ActionSpaceSelector, GoalConditionedPolicy
 
 SelfGoalAlgorithm = TypeVar("SelfGoalAlgorithm", bound="GoalConditionedAlgorithm")
@@ -60,6 +61,7 @@ class GoalConditionedAlgorithm(OffPolicyAlgorithm):
         action_noise: Any = None,
         tau: float = 1.0,
     ):
+        check_hyperparameters(type(self).__name__, locals())
         replay_buffer_class = replay_buffer_class or EpisodeReplayBuffer
         if not (isinstance(replay_buffer_class, type) and issubclass(replay_buffer_class, EpisodeReplayBuffer)):
             raise ValueError(f"replay_buffer_class must be an EpisodeReplayBuffer (sub)class, got {replay_buffer_class!r}")

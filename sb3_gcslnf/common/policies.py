@@ -22,6 +22,26 @@ def check_finite(observation: dict[str, Any]) -> None:
             raise ValueError(f"observation key {key!r} contains NaN or inf: {value!r}")
 
 
+def check_observation_shapes(observation: dict[str, Any], space: spaces.Space) -> None:
+    """Raise a ValueError naming the key that is missing or has another shape than the observation space's (one
+    observation, or a batch of them), or the keys whose batch sizes differ. SB3 checks the first key only."""
+    assert isinstance(space, spaces.Dict)
+    batch_sizes = {}
+    for key, subspace in space.spaces.items():
+        if key not in observation:
+            raise ValueError(f"the observation lacks the key {key!r}; it has {', '.join(map(repr, observation))}")
+        shape, expected = np.shape(observation[key]), tuple(subspace.shape or ())
+        if shape == expected:
+            batch_sizes[key] = None
+        elif shape[1:] == expected:
+            batch_sizes[key] = shape[0]
+        else:
+            raise ValueError(f"observation key {key!r} has shape {shape}; expected {expected} or (batch, *{expected})")
+    if len(set(batch_sizes.values())) > 1:
+        sizes = ", ".join(f"{key} {'unbatched' if size is None else size}" for key, size in batch_sizes.items())
+        raise ValueError(f"the observation's keys hold different batch sizes: {sizes}")
+
+
 class GoalConditionedPolicy(BasePolicy):
     """Base of every policy in the package: holds the sizes and turns observations into (s, g) inputs.
 
@@ -83,6 +103,7 @@ class GoalConditionedPolicy(BasePolicy):
 
     def predict(self, observation, state=None, episode_start=None, deterministic: bool = False):
         if isinstance(observation, dict):
+            check_observation_shapes(observation, self.observation_space)
             check_finite(observation)
         return super().predict(observation, state, episode_start, deterministic)
 

@@ -10,6 +10,7 @@ from stable_baselines3.common.type_aliases import GymEnv, Schedule
 
 from sb3_gcslnf.common.episode_buffer import EpisodeReplayBuffer, check_future_discount
 from sb3_gcslnf.common.goal_algorithm import GoalConditionedAlgorithm
+from sb3_gcslnf.common.hyperparameters import check_hyperparameters
 from sb3_gcslnf.common.torch_layers import minimise
 from sb3_gcslnf.crl.losses import binary_nce_loss, logits_accuracy, logsumexp_penalty
 from sb3_gcslnf.crl.policies import ContinuousContrastivePolicy, ContrastivePolicy, DiscreteContrastivePolicy, MultiInputPolicy
@@ -85,6 +86,7 @@ class ContrastiveRL(GoalConditionedAlgorithm):
         device: th.device | str = "auto",
         _init_setup_model: bool = True,
     ):
+        check_hyperparameters(type(self).__name__, locals())
         check_future_discount(future_discount)
         if batch_size < 2:
             raise ValueError(f"binary NCE needs other rows as negatives: batch_size must be at least 2, got {batch_size}")

@@ -24,7 +24,10 @@ def checked_action(action_space: spaces.Space, action: Any, env_name: str) -> An
             f"got {action!r}"
         )
     if isinstance(action_space, spaces.Box):
-        value = np.asarray(action, dtype=np.float64)
+        try:
+            value = np.asarray(action, dtype=np.float64)
+        except (TypeError, ValueError):
+            raise ValueError(f"{env_name}: action must be numbers of shape {action_space.shape}, got {action!r}") from None
         if value.shape != action_space.shape:
             raise ValueError(f"{env_name}: action must have shape {action_space.shape}, got {action!r}")
         inside = (value >= action_space.low - BOUND_TOLERANCE) & (value <= action_space.high + BOUND_TOLERANCE)

@@ -1,6 +1,7 @@
 """The grid: every (algorithm, row, seed) run as one Ray task. Without an address Ray starts embedded on this
-machine with one worker per core; with one (``--address`` or ``RAY_ADDRESS``) the same command runs on an
-existing cluster, whose nodes need this package installed (or a ``runtime_env`` that ships it)."""
+machine with one worker per core (and a watchdog that stops its processes if the driver is killed); with one
+(``--address`` or ``RAY_ADDRESS``) the same command runs on an existing cluster, whose nodes need this package
+installed (or a ``runtime_env`` that ships it) and the results folder on a shared file system."""
 
 from __future__ import annotations
 
@@ -9,47 +10,94 @@ from collections.abc import Iterable, Iterator
 from pathlib import Path
 from typing import Any
 
-from sb3_gcslnf.experiments.runs import RunSpec, run
+from sb3_gcslnf.algorithms import ALGORITHMS
+from sb3_gcslnf.experiments.files import RunLocked
+from sb3_gcslnf.experiments.identity import configuration, configuration_hash
+from sb3_gcslnf.experiments.runs import finished_result, run
+from sb3_gcslnf.experiments.spec import RunSpec
 from sb3_gcslnf.experiments.tables import ROWS
+
+
+def _unique(values: Iterable[Any]) -> list[Any]:
+    """``values`` without repeats, in their first order."""
+    return list(dict.fromkeys(values))
 
 
 def grid(
     algos: Iterable[str] | None, rows: Iterable[str], seeds: Iterable[int], steps: int | None, **spec: Any
 ) -> list[RunSpec]:
-    """The runs of ``rows`` x their algorithms (only those of ``algos`` when given) x ``seeds``; ``steps`` None
-    takes each row's budget. ``spec`` holds the other ``RunSpec`` fields (eval_freq, ...)."""
-    chosen = None if algos is None else set(algos)
-    return [
-        RunSpec(algo, row, seed, steps or ROWS[row].steps, **spec)
+    """The runs of ``rows`` x their algorithms (only those of ``algos`` when given) x ``seeds``, each once;
+    ``steps`` None takes each row's budget. ``spec`` holds the other ``RunSpec`` fields (eval_freq, ...).
+    A choice that leaves no run raises a ValueError saying which algorithm has no column in which row."""
+    rows, seeds = _unique(rows), _unique(seeds)
+    chosen = None if algos is None else _unique(algos)
+    specs = [
+        RunSpec(algo, row, seed, ROWS[row].steps if steps is None else steps, **spec)
         for row in rows
         for algo in ROWS[row].all_algorithms
         if chosen is None or algo in chosen
         for seed in seeds
     ]
+    if not specs:
+        raise ValueError(f"no runs: {'; '.join(absent_columns(chosen or [], rows))}" if chosen else "no runs: no rows")
+    return specs
 
 
-def pending(specs: Iterable[RunSpec], results: Path) -> list[RunSpec]:
-    """The runs without a result file: a finished run is never repeated."""
-    return [spec for spec in specs if not spec.result_file(results).exists()]
+def absent_columns(algos: Iterable[str], rows: Iterable[str]) -> list[str]:
+    """For each algorithm that has no column in some of ``rows``: which rows, and why (its action spaces)."""
+    notes = []
+    for algo in algos:
+        missing = [row for row in rows if algo not in ROWS[row].all_algorithms]
+        if missing:
+            acts = " or ".join(space.__name__ for space in ALGORITHMS[algo].action_spaces)
+            notes.append(f"{algo} ({acts} actions) has no column in {', '.join(missing)}")
+    return notes
 
 
-def start_ray(address: str | None) -> None:
-    """Join the cluster at ``address`` (or ``RAY_ADDRESS``), or start Ray here with one worker per core."""
-    import ray
+def pending(specs: Iterable[RunSpec], results: Path) -> tuple[list[RunSpec], dict[str, str]]:
+    """The runs without a finished result of their current configuration, and a word on each that is not
+    finished: run name -> "missing", "damaged: ..." (moved aside) or "stale: <what changed>"."""
+    todo, notes = [], {}
+    for spec in specs:
+        _, status = finished_result(spec, results, configuration_hash(configuration(spec)))
+        if status != "finished":
+            todo.append(spec)
+            notes[spec.name] = status
+    return todo, notes
+
+
+def start_ray(address: str | None) -> Any:
+    """Join the cluster at ``address`` (or ``RAY_ADDRESS``), or start Ray here with one worker per core and a
+    watchdog; returns the watchdog process (None on a cluster)."""
+    try:
+        import ray
+    except ImportError as error:
+        raise ImportError("the experiment grid runs on Ray: pip install 'sb3-gcslnf[experiments]'") from error
+    from sb3_gcslnf.experiments.ray_watchdog import start_watchdog
 
     address = address or os.environ.get("RAY_ADDRESS")
     if address:
         ray.init(address=address)
-    else:
-        ray.init(num_cpus=os.cpu_count(), include_dashboard=False, log_to_driver=False)
+        return None
+    ray.init(num_cpus=os.cpu_count(), include_dashboard=False, log_to_driver=False)
+    return start_watchdog()
+
+
+def run_or_skip(spec: RunSpec, results: Path) -> dict[str, Any]:
+    """``run``, or ``{"skipped": why}`` when another live process holds the run's lock."""
+    try:
+        return run(spec, results)
+    except RunLocked as locked:
+        return {"skipped": str(locked)}
 
 
 def run_on_ray(specs: list[RunSpec], results: Path, address: str | None = None) -> Iterator[tuple[RunSpec, dict]]:
-    """Run ``specs`` as Ray tasks of one CPU each; yield each (spec, result) as it finishes."""
+    """Run ``specs`` as Ray tasks of one CPU each; yield each (spec, result) as it finishes (a result
+    ``{"skipped": why}`` for a run that another process is running)."""
     import ray
 
-    start_ray(address)
-    remote_run = ray.remote(num_cpus=1, max_retries=0)(run)
+    watchdog = start_ray(address)
+    remote_run = ray.remote(num_cpus=1, max_retries=0)(run_or_skip)
     try:
         waiting = {remote_run.remote(spec, results.resolve()): spec for spec in specs}
         while waiting:
@@ -58,3 +106,5 @@ def run_on_ray(specs: list[RunSpec], results: Path, address: str | None = None) 
             yield spec, ray.get(done)
     finally:
         ray.shutdown()
+        if watchdog is not None:
+            watchdog.terminate()

@@ -5,15 +5,25 @@ intervals, each row normalised by its random and scripted bounds), and one learn
 from __future__ import annotations
 
 import json
+import warnings
 from collections import defaultdict
 from collections.abc import Iterator
 from contextlib import contextmanager
+from dataclasses import dataclass, field
 from pathlib import Path
 
 import numpy as np
 
 from sb3_gcslnf.algorithms import ALGORITHMS
 from sb3_gcslnf.experiments.curves import Results, plot_curves
+from sb3_gcslnf.experiments.files import DamagedResult, load_result
+from sb3_gcslnf.experiments.identity import (
+    cell_hash,
+    configuration_hash,
+    current_configuration,
+    differences,
+    unseeded,
+)
 from sb3_gcslnf.experiments.tables import EXTRAS, ROWS, TABLE_3, TABLE_4, TableRow
 
 METRIC_NAMES = {"distance": "final distance", "orientation_distance": "orientation", "position_distance": "position",
@@ -21,19 +31,59 @@ METRIC_NAMES = {"distance": "final distance", "orientation_distance": "orientati
 NOT_IN_PAPER = "—"  # the paper's cell of an extra column
 
 
-def load_results(results: Path) -> Results:
-    """Every result file under ``results`` (checkpoints aside), grouped by row and algorithm (with its variant:
-    ``gcslnf-batch512``; the paper's tables read the defaults only), sorted by seed."""
-    grouped: Results = defaultdict(list)
+BOUNDS = Path(__file__).with_name("envs_bounds.json")  # the random and scripted levels (benchmarks/envs_bounds.py)
+
+
+@dataclass
+class Loaded:
+    """The result files of a folder: one configuration per (row, label) cell (``shown``), the other configurations
+    found for a cell (``others``: (row, label) -> hash -> runs), the hashes that are not the current code's
+    (``stale``) and the files that could not be read (``unread``: file -> why)."""
+
+    shown: Results
+    others: dict[tuple[str, str], dict[str, list[dict]]] = field(default_factory=dict)
+    stale: set[str] = field(default_factory=set)
+    unread: dict[str, str] = field(default_factory=dict)
+
+
+def _label(configuration: dict) -> str:
+    variant = configuration.get("variant", "")
+    return f"{configuration['algo']}-{variant}" if variant else configuration["algo"]
+
+
+def _is_current(run: dict) -> bool:
+    current = current_configuration(run["configuration"])
+    return current is not None and configuration_hash(current) == run.get("configuration_hash")
+
+
+def load_grid(results: Path) -> Loaded:
+    """Every result file under ``results`` (checkpoints aside), grouped by row and label (the algorithm with its
+    variant: ``gcslnf-batch512``) and configuration hash; each cell shows one configuration, never a mix: the
+    current code's if it has runs, else the one with the most runs (then the lowest hash). Runs sorted by seed."""
+    cells: dict[tuple[str, str], dict[str, list[dict]]] = defaultdict(lambda: defaultdict(list))
+    loaded = Loaded(shown={})
     for path in sorted(results.glob("*/*.json")):
-        result = json.loads(path.read_text())
-        configuration = result["configuration"]
-        variant = configuration.get("variant", "")
-        label = f"{configuration['algo']}-{variant}" if variant else configuration["algo"]
-        grouped[configuration["row"], label].append(result)
-    for runs in grouped.values():
-        runs.sort(key=lambda result: result["configuration"]["seed"])
-    return dict(grouped)
+        try:
+            result = load_result(path)
+        except DamagedResult as error:
+            loaded.unread[str(path)] = str(error)
+            continue
+        configuration_ = result["configuration"]
+        digest = cell_hash(configuration_) if "configuration_hash" in result else "format 1"
+        cells[configuration_["row"], _label(configuration_)][digest].append(result)
+    for cell, by_hash in cells.items():
+        current = {digest for digest, runs in by_hash.items() if all(_is_current(run) for run in runs)}
+        loaded.stale |= set(by_hash) - current
+        shown = min(by_hash, key=lambda digest: (digest not in current, -len(by_hash[digest]), digest))
+        loaded.shown[cell] = sorted(by_hash.pop(shown), key=lambda result: result["configuration"]["seed"])
+        if by_hash:
+            loaded.others[cell] = dict(by_hash)
+    return loaded
+
+
+def load_results(results: Path) -> Results:
+    """``load_grid(results).shown``: one configuration per (row, label), runs sorted by seed."""
+    return load_grid(results).shown
 
 
 def finals(results: Results, row: str, algo: str, metric: str) -> np.ndarray:
@@ -60,10 +110,20 @@ def _budget(row: TableRow, results: Results) -> str:
     return f"{row.steps} steps, no runs" if steps == "none" else f"{steps} steps"
 
 
-def row_lines(row: TableRow, results: Results) -> list[str]:
+def _hash_of(results: Results, row: str, algo: str) -> str:
+    """The cell hash of (row, algo)'s configuration ("format 1" without one), "" without runs."""
+    runs = results.get((row, algo), [])
+    if not runs:
+        return ""
+    return cell_hash(runs[0]["configuration"]) if "configuration_hash" in runs[0] else "format 1"
+
+
+def row_lines(row: TableRow, results: Results, stale: set[str] | None = None) -> list[str]:
     """Two lines per metric of ``row``, one cell per column (the paper's, then the extra ones): ours (mean ± std
     over seeds, the number of seeds) and the paper's, whose extra cells are "—" (not in the paper); the lowest
-    mean of each line in bold (ours: over every column), a cell without runs marked missing."""
+    mean of each line in bold (ours: over every column), a cell without runs marked missing, a cell whose
+    configuration hash is in ``stale`` (not the current code's) marked †."""
+    stale = stale or set()
     lines = []
     for metric in row.metrics:
         ours = {algo: finals(results, row.name, algo, metric) for algo in row.all_algorithms}
@@ -71,6 +131,9 @@ def row_lines(row: TableRow, results: Results) -> list[str]:
         best_ours = min(present.values()) if present else None
         best_paper = min(figure.mean for figure in row.paper[metric].values())
         cells = [_cell(v.mean(), v.std(), v.mean() == best_ours, len(v)) if len(v) else "missing" for v in ours.values()]
+        cells = [
+            cell + (" †" if _hash_of(results, row.name, algo) in stale else "") for cell, algo in zip(cells, ours, strict=True)
+        ]
         paper = [_cell(f.mean, f.std, f.mean == best_paper) for f in row.paper[metric].values()]
         paper += [NOT_IN_PAPER] * len(row.extra_algorithms)
         label = f"{row.name} ({_budget(row, results)})"
@@ -84,12 +147,12 @@ def rows_of(columns: tuple[str, ...]) -> list[TableRow]:
     return [row for row in ROWS.values() if row.algorithms == columns]
 
 
-def table(columns: tuple[str, ...], results: Results, title: str) -> str:
+def table(columns: tuple[str, ...], results: Results, title: str, stale: set[str] | None = None) -> str:
     """The table of the rows whose paper columns are ``columns``, with the extra columns (``EXTRAS``) after them."""
     names = [ALGORITHMS[algo].paper_name for algo in (*columns, *EXTRAS[columns])]
     lines = [f"### {title}", "", "| row | metric | | " + " | ".join(names) + " |", "|---|---|---|" + "---|" * len(names)]
     for row in rows_of(columns):
-        lines += row_lines(row, results)
+        lines += row_lines(row, results, stale)
     return "\n".join(lines)
 
 
@@ -149,7 +212,8 @@ def aggregate(columns: tuple[str, ...], results: Results, bounds: dict, title: s
     seeds = len(next(iter(scores.values())))
     seeds_each = f"{seeds} seed{'s' if seeds > 1 else ''} each"
     lines = [f"### {title}", "", f"IQM of the normalised score over {len(tasks)} tasks ({', '.join(tasks)}), {seeds_each}; "
-             "1 = the scripted policy, 0 = random (`benchmarks/results/envs_bounds.json`).", "",
+             "1 = the scripted policy, 0 = random (`sb3_gcslnf/experiments/envs_bounds.json`, from "
+             "`benchmarks/envs_bounds.py`).", "",
              "| algorithm | IQM | 95% CI |", "|---|---|---|"]  # fmt: skip
     for algo in scores:
         low, high = intervals[algo][:, 0]
@@ -188,9 +252,52 @@ def _resumed(results: Results) -> str:
     )
 
 
-def report(results: Path, out: Path, bounds_file: Path) -> str:
+def _mean_finals(runs: list[dict]) -> str:
+    metrics = [key for key in runs[0]["final"] if key != "is_success"]
+    return ", ".join(f"{key} {np.mean([run['final'][key] for run in runs]):.3f}" for key in metrics)
+
+
+def configurations_section(loaded: Loaded, results: Path) -> str:
+    """What the tables leave out and why: stale cells (†) with what changed, the other configurations found for a
+    cell (never averaged with the shown one), and the files that could not be read."""
+    lines = []
+    stale_cells = [(cell, runs) for cell, runs in loaded.shown.items() if _hash_of(loaded.shown, *cell) in loaded.stale]
+    if stale_cells:
+        lines += ["Cells marked † hold a configuration that is not the current code's (rerun them with `run`):", ""]
+        for (row, label), runs in stale_cells:
+            current = current_configuration(runs[0]["configuration"])
+            changed = differences(runs[0]["configuration"], current) if current is not None else ["its spec no longer builds"]
+            lines.append(f"- {row} / {label}: {'; '.join(changed) or 'written in result format 1'}")
+        lines.append("")
+    if loaded.others:
+        lines += ["Other configurations in the folder, kept apart from the tables (never averaged with them):", "",
+                  "| row | column | configuration | seeds | mean final | differs from the one in the table by |",
+                  "|---|---|---|---|---|---|"]  # fmt: skip
+        for (row, label), by_hash in loaded.others.items():
+            shown = loaded.shown[row, label][0]["configuration"]
+            for digest, runs in by_hash.items():
+                changed = "; ".join(differences(unseeded(shown), unseeded(runs[0]["configuration"]))) or "no recorded setting"
+                lines.append(f"| {row} | {label} | {digest} | {len(runs)} | {_mean_finals(runs)} | {changed} |")
+        lines.append("")
+    if loaded.unread:
+        lines += [f"{len(loaded.unread)} file(s) under {results} could not be read and are not in the tables:", ""]
+        lines += [f"- {reason}" for reason in loaded.unread.values()]
+        lines.append("")
+    return "\n".join(["### Configurations", "", *(lines or ["Every cell holds one configuration, the current code's."])])
+
+
+def _settings(results: Results) -> str:
+    """The evaluation settings of the runs, each with every value that occurs."""
+    return (f"{_setting(results, 'final_episodes')} greedy final episodes, a curve point every "
+            f"{_setting(results, 'eval_freq')} env steps from {_setting(results, 'eval_episodes')} episodes")  # fmt: skip
+
+
+def report(results: Path, out: Path, bounds_file: Path = BOUNDS) -> str:
     """Write ``out/tables.md`` and ``out/figures/<row>.png`` from the result files; return the tables' text."""
-    loaded = load_results(results)
+    grid = load_grid(results)
+    for reason in grid.unread.values():
+        warnings.warn(f"not in the report: {reason}", stacklevel=2)
+    loaded = grid.shown
     bounds = json.loads(bounds_file.read_text())["bounds"]
     figures = [row.name for row in ROWS.values() if curve_figure(row, loaded, out / "figures" / f"{row.name}.png")]
     n_runs = sum(len(runs) for runs in loaded.values())
@@ -200,14 +307,16 @@ def report(results: Path, out: Path, bounds_file: Path) -> str:
         "",
         f"Generated by `python -m sb3_gcslnf.experiments report --results {results}` from {n_runs} result files. "
         "Final distance to the goal after each row's budget (the same for every algorithm of a row), "
-        f"{_setting(loaded, 'final_episodes')} greedy episodes with fixed seeds, mean ± std over seeds (their number in "
-        "brackets); the paper's figures are its appendix C (5 seeds, its budget unstated). Lowest mean of each line in "
-        f"bold. The columns after the paper's ({', '.join(extras)}) are extra baselines with rl-zoo3's settings, not in "
-        f"the paper ({NOT_IN_PAPER}). Versions: {_versions(loaded)}. {_resumed(loaded)}",
+        f"{_settings(loaded)}, reset seeds fixed; mean ± std over seeds (their number in brackets), one "
+        "configuration per cell; the paper's figures are its appendix C (5 seeds, its budget unstated). Lowest mean "
+        f"of each line in bold. The columns after the paper's ({', '.join(extras)}) are extra baselines with rl-zoo3's "
+        f"settings, not in the paper ({NOT_IN_PAPER}). Versions: {_versions(loaded)}. {_resumed(loaded)}",
         "",
-        table(TABLE_3, loaded, "Table 3: discrete actions"),
+        table(TABLE_3, loaded, "Table 3: discrete actions", grid.stale),
         "",
-        table(TABLE_4, loaded, "Table 4: continuous actions"),
+        table(TABLE_4, loaded, "Table 4: continuous actions", grid.stale),
+        "",
+        configurations_section(grid, results),
         "",
         aggregate(TABLE_3, loaded, bounds, "Aggregate over Table 3"),
         "",

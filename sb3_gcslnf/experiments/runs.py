@@ -1,171 +1,68 @@
 """One run of the grid: an (algorithm, table row, seed) triple trained to the row's budget, evaluated every
 ``eval_freq`` env steps, checkpointed after each evaluation and written to one result file when done.
 
-A finished run is never repeated (its result file exists); a run killed mid-way resumes from its last
-checkpoint (model, replay buffer and the curve so far) and loses at most one eval interval.
+A run whose result file holds the current configuration (its hash) is never repeated; a result of another
+configuration is stale: it is named, kept beside the new result under its hash, and rerun. A run killed mid-way
+resumes from its last whole checkpoint of the same configuration and loses at most one eval interval; a
+checkpoint of another configuration is removed and the run restarts. One process at a time writes a run.
 """
 
 from __future__ import annotations
 
-import inspect
+import contextlib
 import json
-import os
 import shutil
 import time
-from dataclasses import asdict, dataclass
-from enum import Enum
+import warnings
 from pathlib import Path
 from typing import Any
 
 import gymnasium as gym
-import numpy as np
-from stable_baselines3.common.base_class import BaseAlgorithm
 from stable_baselines3.common.callbacks import BaseCallback
-from stable_baselines3.common.env_util import make_vec_env
+from stable_baselines3.common.off_policy_algorithm import OffPolicyAlgorithm
 
 from sb3_gcslnf.algorithms import ALGORITHMS
+from sb3_gcslnf.common.checkpoints import latest_checkpoint, save_checkpoint, write_atomically
 from sb3_gcslnf.common.diagnostics import GoalDiagnostics
-from sb3_gcslnf.common.evaluation import evaluate_final_distance
-from sb3_gcslnf.common.initial_bias import apply_initial_bias
 from sb3_gcslnf.common.torch_settings import configure_torch_for_small_networks
 from sb3_gcslnf.common.versions import versions
-from sb3_gcslnf.envs import ENVIRONMENTS
+from sb3_gcslnf.experiments.evaluation import evaluate
+from sb3_gcslnf.experiments.files import DamagedResult, RunLock, load_result, move_aside
+from sb3_gcslnf.experiments.identity import configuration, configuration_hash, differences
+from sb3_gcslnf.experiments.spec import CURVE_SEED, FINAL_SEED, RunSpec, build_model
 from sb3_gcslnf.experiments.tables import ROWS
 
-CURVE_SEED = 10_000  # the evaluation episodes' reset seeds: the same goals at every point of every curve
-FINAL_SEED = 20_000
+RESULT_FORMAT = 2  # 1: no configuration hash (``python -m sb3_gcslnf.experiments migrate`` brings it to 2)
 
 
-@dataclass(frozen=True)
-class RunSpec:
-    """What one run is.
-
-    :param algo: a name of ``sb3_gcslnf.ALGORITHMS``.
-    :param row: a name of ``sb3_gcslnf.experiments.tables.ROWS``.
-    :param seed: the model's seed.
-    :param steps: env steps (the row's budget).
-    :param eval_freq: env steps between two points of the learning curve (and two checkpoints).
-    :param eval_episodes: greedy episodes per point of the curve.
-    :param final_episodes: greedy episodes of the final evaluation.
-    :param variant: the name of a sweep's setting ("": the defaults).
-    :param overrides: the variant's constructor arguments, as (name, value) pairs.
-    :param keep_model: also save the trained model beside the result file (``<name>.zip``), for figures that
-        need the networks (the distance heatmaps of section 6).
-    """
-
-    algo: str
-    row: str
-    seed: int
-    steps: int
-    eval_freq: int = 2_500
-    eval_episodes: int = 20
-    final_episodes: int = 100
-    variant: str = ""
-    overrides: tuple[tuple[str, Any], ...] = ()
-    keep_model: bool = False
-
-    @property
-    def label(self) -> str:
-        """The algorithm and its variant, e.g. ``gcslnf`` or ``gcslnf-batch512``."""
-        return f"{self.algo}-{self.variant}" if self.variant else self.algo
-
-    @property
-    def name(self) -> str:
-        return f"{self.row}__{self.label}__seed{self.seed}"
-
-    def result_file(self, results: Path) -> Path:
-        return results / self.row / f"{self.name}.json"
-
-    def checkpoint_folder(self, results: Path) -> Path:
-        return results / ".checkpoints" / self.name
-
-
-def write_atomically(path: Path, text: str) -> None:
-    """Write ``text`` to ``path`` through a temporary file, so a kill never leaves it half written."""
-    path.parent.mkdir(parents=True, exist_ok=True)
-    temporary = path.with_name(path.name + ".tmp")
-    temporary.write_text(text)
-    os.replace(temporary, path)
-
-
-def build_model(spec: RunSpec) -> BaseAlgorithm:
-    """The algorithm with its paper defaults (and the row's exceptions) on the row's env; the initial bias
-    applied where the row asks."""
-    entry, row = ALGORITHMS[spec.algo], ROWS[spec.row]
-    env = gym.make(row.env_id, **entry.env_kwargs)
-    model = entry.make(env, seed=spec.seed, **{**row.algorithm_kwargs.get(spec.algo, {}), **dict(spec.overrides)})
-    if row.initial_bias:
-        action = ENVIRONMENTS[row.env_id].initial_bias_action
-        assert action is not None, f"{row.env_id} names no initial-bias action"
-        apply_initial_bias(model, action)
-    return model
-
-
-def configuration(spec: RunSpec, model: BaseAlgorithm) -> dict[str, Any]:
-    """The run's exact configuration: the spec, the env, and every constructor argument of the model."""
-    parameters = inspect.signature(type(model).__init__).parameters
-    hyperparameters = {name: _plain(getattr(model, name)) for name in parameters if name not in ("self", "env", "policy")
-                       and not name.startswith("_") and hasattr(model, name)}  # fmt: skip
-    entry = ALGORITHMS[spec.algo]
-    return {**_plain(asdict(spec)), "env_id": ROWS[spec.row].env_id, "env_kwargs": entry.env_kwargs,
-            "model_class": entry.model_class.__name__, "hyperparameters": hyperparameters}  # fmt: skip
-
-
-def _plain(value: Any) -> Any:
-    """A JSON-friendly form of a hyperparameter (classes by name, objects by their repr)."""
-    if isinstance(value, Enum):
-        return value.value
-    if isinstance(value, (bool, int, float, str)) or value is None:
-        return value
-    if isinstance(value, (list, tuple)):
-        return [_plain(item) for item in value]
-    if isinstance(value, dict):
-        return {str(key): _plain(item) for key, item in value.items()}
-    return getattr(value, "__name__", repr(value))
-
-
-def evaluate(
-    model: BaseAlgorithm, env_id: str, episodes: int, seed: int, env_kwargs: dict[str, Any] | None = None
-) -> dict[str, float]:
-    """Mean final ``distance``, every ``*_distance`` and the success rate over ``episodes`` greedy episodes."""
-    env = make_vec_env(env_id, n_envs=1, seed=seed, env_kwargs=env_kwargs)
+def finished_result(spec: RunSpec, results: Path, digest: str) -> tuple[dict[str, Any] | None, str]:
+    """The run's result when it holds the configuration ``digest``, and a word on the file: "finished",
+    "missing", "damaged: ..." (the file is moved aside) or "stale: <the settings that differ>"."""
+    path = spec.result_file(results)
+    if not path.exists():
+        return None, "missing"
     try:
-        finals = evaluate_final_distance(model, env, n_episodes=episodes)
-    finally:
-        env.close()
-    return {key: float(np.mean(values)) for key, values in finals.items()}
+        result = load_result(path)
+    except DamagedResult as error:
+        move_aside(path, str(error))
+        return None, f"damaged: {error}"
+    if result.get("configuration_hash") == digest:
+        return result, "finished"
+    if "configuration_hash" not in result:
+        return None, f"stale: written in result format {result.get('format', 1)}, without a configuration hash"
+    changed = differences(result["configuration"], configuration(spec))
+    return None, "stale: " + ("; ".join(changed) if changed else "a setting outside the recorded ones")
 
 
-class Checkpoint:
-    """The state of a run between two evaluations: model, buffer and the run's progress, under one folder.
-    ``progress.json`` is written last and names the steps of the model and buffer files it belongs to."""
-
-    def __init__(self, folder: Path):
-        self.folder = folder
-
-    def load(self, spec: RunSpec) -> tuple[BaseAlgorithm, dict[str, Any]] | None:
-        progress_file = self.folder / "progress.json"
-        if not progress_file.exists():
-            return None
-        progress = json.loads(progress_file.read_text())
-        entry = ALGORITHMS[spec.algo]
-        env = gym.make(ROWS[spec.row].env_id, **entry.env_kwargs)
-        model = entry.model_class.load(self.folder / f"model_{progress['steps']}.zip", env=env)
-        model.load_replay_buffer(self.folder / f"buffer_{progress['steps']}.pkl")
-        return model, progress
-
-    def save(self, model: BaseAlgorithm, progress: dict[str, Any]) -> None:
-        steps = progress["steps"]
-        self.folder.mkdir(parents=True, exist_ok=True)
-        model.save(self.folder / f"model_{steps}.zip")
-        model.save_replay_buffer(self.folder / f"buffer_{steps}.pkl")
-        write_atomically(self.folder / "progress.json", json.dumps(progress))
-        for old in self.folder.glob("*_*.*"):
-            if old.stem.rsplit("_", 1)[1] != str(steps):
-                old.unlink()
-
-    def remove(self) -> None:
-        shutil.rmtree(self.folder, ignore_errors=True)
+def keep_stale(path: Path, reason: str) -> None:
+    """Keep a stale result beside the new one, as ``<name>.<its hash>.json``, saying so."""
+    try:
+        old = json.loads(path.read_text())
+    except (OSError, ValueError):
+        return
+    kept = path.with_name(f"{path.stem}.{old.get('configuration_hash', 'format1')}.json")
+    path.replace(kept)
+    warnings.warn(f"{path.name} was {reason}; kept as {kept.name}", stacklevel=2)
 
 
 class EvaluateAndCheckpoint(BaseCallback):
@@ -174,9 +71,9 @@ class EvaluateAndCheckpoint(BaseCallback):
     then a checkpoint. The time spent here is kept apart, so that the run's steps/s counts
     training only (over all the processes that ran it)."""
 
-    def __init__(self, spec: RunSpec, checkpoint: Checkpoint, progress: dict[str, Any]):
+    def __init__(self, spec: RunSpec, folder: Path, progress: dict[str, Any]):
         super().__init__()
-        self.spec, self.checkpoint, self.progress = spec, checkpoint, progress
+        self.spec, self.folder, self.progress = spec, folder, progress
         self.env_id = ROWS[spec.row].env_id
         self.diagnostics = GoalDiagnostics(self.env_id, spec.eval_freq, spec.eval_episodes, seed=CURVE_SEED)
         self.evaluation_seconds = 0.0
@@ -193,7 +90,9 @@ class EvaluateAndCheckpoint(BaseCallback):
         self.progress["steps_run"] = self.steps_before + self.num_timesteps - self.first_step
 
     def _on_step(self) -> bool:
-        if self.num_timesteps % self.spec.eval_freq and self.num_timesteps < self.spec.steps:
+        curve = self.progress["curve"]
+        ended = bool(curve) and curve[-1]["steps"] >= self.spec.steps  # collection may overshoot by train_freq - 1
+        if ended or (self.num_timesteps % self.spec.eval_freq and self.num_timesteps < self.spec.steps):
             return True
         self.record_training_time()
         started = time.perf_counter()
@@ -201,43 +100,79 @@ class EvaluateAndCheckpoint(BaseCallback):
         point.update({f"train/{key}": value for key, value in getattr(self.model, "last_train_means", {}).items()})
         self.progress["curve"].append({"steps": self.num_timesteps, "learn_seconds": self.progress["learn_seconds"], **point})
         self.progress["steps"] = self.num_timesteps
-        self.checkpoint.save(self.model, self.progress)
+        assert isinstance(self.model, OffPolicyAlgorithm)
+        save_checkpoint(self.model, self.folder, self.progress)
         self.evaluation_seconds += time.perf_counter() - started
         return True
 
 
+def resume_or_start(spec: RunSpec, folder: Path, current: dict[str, Any], digest: str) -> tuple[Any, dict[str, Any]]:
+    """The model and progress of the newest whole checkpoint of this configuration, or a new model. A checkpoint
+    of another configuration is removed (a resume never stitches two configurations), with a warning."""
+    entry = ALGORITHMS[spec.algo]
+    found = None
+    if folder.exists():
+        env = gym.make(ROWS[spec.row].env_id, **entry.env_kwargs)
+        found = latest_checkpoint(entry.model_class, folder, env, with_progress=True)
+        if found is None:
+            warnings.warn(f"{folder} holds no whole checkpoint: {spec.name} restarts", stacklevel=2)
+    if found is not None and found.progress is not None and found.progress.get("configuration_hash") != digest:
+        changed = differences(found.progress.get("configuration", {}), current)
+        warnings.warn(f"the checkpoint of {spec.name} is of another configuration ({'; '.join(changed)}): "
+                      "it is removed and the run restarts", stacklevel=2)  # fmt: skip
+        found = None
+    if found is None:
+        shutil.rmtree(folder, ignore_errors=True)
+        progress = {"configuration": current, "configuration_hash": digest, "steps": 0, "steps_run": 0, "curve": [],
+                    "learn_seconds": 0.0, "resumed_at": []}  # fmt: skip
+        return build_model(spec), progress
+    assert found.progress is not None
+    found.progress["resumed_at"].append(found.progress["steps"])
+    return found.model, found.progress
+
+
+def _remove_checkpoints(results: Path, folder: Path) -> None:
+    """Remove the run's checkpoints, and the checkpoints' folder when no other run has any."""
+    shutil.rmtree(folder, ignore_errors=True)
+    with contextlib.suppress(OSError):  # another run's checkpoints are there
+        folder.parent.rmdir()
+
+
 def run(spec: RunSpec, results: Path) -> dict[str, Any]:
-    """Train, evaluate and record ``spec`` (or resume it), returning its result; a finished run is read back.
+    """Train, evaluate and record ``spec`` (or resume it), returning its result; a finished run of the current
+    configuration is read back. Raises ``RunLocked`` when another live process is running it.
 
     One ``learn`` call covers the whole budget (a resumed run continues it with ``reset_num_timesteps=False``),
     so schedules over training (W-GCSL's rising percentile) see the run's whole length.
     """
-    result_file = spec.result_file(results)
-    if result_file.exists():
-        return json.loads(result_file.read_text())
-    configure_torch_for_small_networks(1)
-    checkpoint = Checkpoint(spec.checkpoint_folder(results))
-    resumed = checkpoint.load(spec)
-    if resumed is None:
-        model = build_model(spec)
-        progress: dict[str, Any] = {"steps": 0, "steps_run": 0, "curve": [], "learn_seconds": 0.0, "resumed_at": []}
-    else:
-        model, progress = resumed
-        progress["resumed_at"].append(progress["steps"])
-    callback = EvaluateAndCheckpoint(spec, checkpoint, progress)
-    model.learn(spec.steps - model.num_timesteps, callback=callback, reset_num_timesteps=resumed is None)
-    result = {
-        "configuration": configuration(spec, model),
-        "final": evaluate(model, ROWS[spec.row].env_id, spec.final_episodes, FINAL_SEED),
-        "curve": progress["curve"],
-        "learn_seconds": progress["learn_seconds"],
-        "steps_per_second": progress["steps_run"] / max(progress["learn_seconds"], 1e-9),
-        "updates": int(getattr(model, "_n_updates", 0)),
-        "resumed_at_steps": progress["resumed_at"],
-        "versions": versions(),
-    }
-    if spec.keep_model:
-        model.save(result_file.with_suffix(".zip"))
-    write_atomically(result_file, json.dumps(result, indent=1))
-    checkpoint.remove()
+    current = configuration(spec)
+    digest = configuration_hash(current)
+    with RunLock(spec.lock_file(results)):
+        finished, status = finished_result(spec, results, digest)  # after the lock: another writer may have finished it
+        if finished is not None:
+            return finished
+        configure_torch_for_small_networks(1)
+        folder = spec.checkpoint_folder(results)
+        model, progress = resume_or_start(spec, folder, current, digest)
+        callback = EvaluateAndCheckpoint(spec, folder, progress)
+        model.learn(spec.steps - model.num_timesteps, callback=callback, reset_num_timesteps=not progress["resumed_at"])
+        result = {
+            "format": RESULT_FORMAT,
+            "configuration": current,
+            "configuration_hash": digest,
+            "final": evaluate(model, ROWS[spec.row].env_id, spec.final_episodes, FINAL_SEED),
+            "curve": progress["curve"],
+            "learn_seconds": progress["learn_seconds"],
+            "steps_per_second": progress["steps_run"] / max(progress["learn_seconds"], 1e-9),
+            "updates": int(getattr(model, "_n_updates", 0)),
+            "resumed_at_steps": progress["resumed_at"],
+            "versions": versions(),
+        }
+        result_file = spec.result_file(results)
+        if status.startswith("stale"):
+            keep_stale(result_file, status)
+        if spec.keep_model:
+            model.save(result_file.with_suffix(".zip"))
+        write_atomically(result_file, json.dumps(result, indent=1))
+        _remove_checkpoints(results, folder)
     return result

@@ -9,6 +9,7 @@ from stable_baselines3.common.type_aliases import GymEnv, Schedule
 
 from sb3_gcslnf.common.episode_buffer import EpisodeReplayBuffer
 from sb3_gcslnf.common.goal_algorithm import GoalConditionedAlgorithm
+from sb3_gcslnf.common.hyperparameters import check_hyperparameters
 from sb3_gcslnf.common.torch_layers import minimise
 from sb3_gcslnf.common.warmup import random_warmup_steps
 from sb3_gcslnf.gcsl.policies import GCSLActorPolicy, GCSLPolicy, GCSLSoftmaxPolicy, MultiInputPolicy
@@ -70,6 +71,7 @@ class GCSL(GoalConditionedAlgorithm):
         device: th.device | str = "auto",
         _init_setup_model: bool = True,
     ):
+        check_hyperparameters(type(self).__name__, locals())
         super().__init__(
             policy,
             env,

@@ -13,6 +13,7 @@ from torch import nn
 
 from sb3_gcslnf.common.episode_buffer import EpisodeReplayBuffer, check_future_discount
 from sb3_gcslnf.common.goal_algorithm import GoalConditionedAlgorithm
+from sb3_gcslnf.common.hyperparameters import check_hyperparameters
 from sb3_gcslnf.common.torch_layers import minimise
 from sb3_gcslnf.distances import GoalDistance, LearnedDistance, distance_class_of
 from sb3_gcslnf.gcslnf.losses import feedback_loss, loss_original, loss_plus
@@ -118,6 +119,7 @@ class GCSLNF(GoalConditionedAlgorithm):
         device: th.device | str = "auto",
         _init_setup_model: bool = True,
     ):
+        check_hyperparameters(type(self).__name__, locals())
         super().__init__(
             policy,
             env,

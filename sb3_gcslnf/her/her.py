@@ -20,8 +20,9 @@ from stable_baselines3 import DDPG, DQN, HerReplayBuffer
 from stable_baselines3.common.base_class import BaseAlgorithm
 from stable_baselines3.common.noise import NormalActionNoise
 from stable_baselines3.common.type_aliases import GymEnv
-from stable_baselines3.common.vec_env import VecEnv
+from stable_baselines3.common.vec_env import VecCheckNan, VecEnv
 
+from sb3_gcslnf.common.hyperparameters import check_hyperparameters
 from sb3_gcslnf.common.torch_layers import DEFAULT_NET_ARCH
 
 HER_KWARGS = dict(n_sampled_goal=4, goal_selection_strategy="future")
@@ -153,7 +154,9 @@ def _her_model(
     episode_length: int | None,
     overrides: dict[str, Any],
 ) -> Model:
-    """``model_class("MultiInputPolicy", env)`` with ``settings(T)``, any of them replaced by ``overrides``.
+    """``model_class("MultiInputPolicy", env)`` with ``settings(T)``, any of them replaced by ``overrides``, after
+    checking them (``check_hyperparameters``); the env refuses NaN or inf observations (SB3's ``VecCheckNan``), as
+    the package's own algorithms do.
 
     :param model_class: SB3's (or sb3-contrib's) off-policy class.
     :param settings: T -> the class's keyword arguments.
@@ -162,7 +165,11 @@ def _her_model(
     :param overrides: keyword arguments replacing those of ``settings``.
     """
     env = gym.make(env) if isinstance(env, str) else env
-    return model_class("MultiInputPolicy", env, **{**settings(_episode_length(env, episode_length)), **overrides})
+    arguments = {**settings(_episode_length(env, episode_length)), **overrides}
+    # TQC's ent_coef may be "auto"; SB3 checks its own
+    check_hyperparameters(model_class.__name__, arguments, skip=("ent_coef",) if model_class is TQC else ())
+    checked_env = VecCheckNan(BaseAlgorithm._wrap_env(env, arguments.get("verbose", 0)), raise_exception=True)
+    return model_class("MultiInputPolicy", checked_env, **arguments)
 
 
 def make_her_dqn(env: GymEnv | str, episode_length: int | None = None, **overrides: Any) -> DQN:

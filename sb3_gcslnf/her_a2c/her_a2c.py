@@ -9,6 +9,7 @@ import torch as th
 from stable_baselines3.common.type_aliases import GymEnv, Schedule
 
 from sb3_gcslnf.common.episode_buffer import BEHAVIOUR_LOG_PROB, EpisodeReplayBuffer, GoalTransitions
+from sb3_gcslnf.common.hyperparameters import check_hyperparameters
 from sb3_gcslnf.common.td_algorithm import GoalTDAlgorithm
 from sb3_gcslnf.common.value_policies import taken_log_probabilities
 from sb3_gcslnf.her_a2c.losses import a2c_actor_loss, normalized, policy_entropy, truncated_importance_ratios
@@ -89,6 +90,7 @@ class HerA2C(GoalTDAlgorithm):
         device: th.device | str = "auto",
         _init_setup_model: bool = True,
     ):
+        check_hyperparameters(type(self).__name__, locals())
         if reward_type not in REWARD_TYPES:
             raise ValueError(f"reward_type must be one of {REWARD_TYPES}, got {reward_type!r}")
         super().__init__(

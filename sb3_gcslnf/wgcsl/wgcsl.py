@@ -8,6 +8,7 @@ import torch as th
 from stable_baselines3.common.type_aliases import GymEnv, Schedule
 
 from sb3_gcslnf.common.episode_buffer import EpisodeReplayBuffer, GoalTransitions
+from sb3_gcslnf.common.hyperparameters import check_hyperparameters
 from sb3_gcslnf.common.td_algorithm import GoalTDAlgorithm
 from sb3_gcslnf.common.value_policies import taken_log_probabilities
 from sb3_gcslnf.common.warmup import random_warmup_steps
@@ -83,6 +84,7 @@ class WGCSL(GoalTDAlgorithm):
         device: th.device | str = "auto",
         _init_setup_model: bool = True,
     ):
+        check_hyperparameters(type(self).__name__, locals())
         super().__init__(
             policy,
             env,

@@ -9,6 +9,7 @@ from pathlib import Path
 
 import sb3_gcslnf  # registers the envs, in this process and in subprocess workers that import this module
 from sb3_gcslnf.algorithms import ALGORITHMS
+from sb3_gcslnf.common.hyperparameters import check_hyperparameters
 from sb3_gcslnf.common.torch_settings import configure_torch_for_small_networks
 
 COMMANDS = ("train", "enjoy", "record_video", "optimize")
@@ -44,17 +45,54 @@ def _option(arguments: Sequence[str], *names: str) -> str | None:
     return None
 
 
+def check_algorithm(algo: str | None) -> None:
+    """Refuse an ``--algo`` that neither this package nor rl-zoo3 has, listing both."""
+    import rl_zoo3.utils
+
+    if algo is not None and algo not in ALGORITHMS and algo not in rl_zoo3.utils.ALGOS:
+        theirs = sorted(set(rl_zoo3.utils.ALGOS) - set(ALGORITHMS))
+        raise SystemExit(f"unknown --algo {algo}: this package has {', '.join(ALGORITHMS)}; rl-zoo3 has {', '.join(theirs)}")
+
+
+def check_zoo_file(config: Path, env_id: str | None) -> None:
+    """Refuse an rl-zoo3 file that holds no settings, has no entry for ``env_id``, or whose entry breaks the
+    constructors' rules (``check_hyperparameters``), before rl-zoo3 reads it."""
+    import yaml
+
+    try:
+        settings = yaml.safe_load(config.read_text())
+    except (OSError, yaml.YAMLError) as error:
+        raise SystemExit(f"-conf {config}: cannot read it ({error})") from None
+    if not isinstance(settings, dict) or not settings:
+        raise SystemExit(f"-conf {config} holds no settings: it must map env ids to their hyperparameters")
+    if env_id is None:
+        return
+    if env_id not in settings:
+        raise SystemExit(f"-conf {config} has no entry for --env {env_id}; its entries: {', '.join(map(str, settings))}")
+    if not isinstance(settings[env_id], dict):
+        raise SystemExit(f"-conf {config}: the entry for {env_id} must map hyperparameter names to values")
+    try:
+        check_hyperparameters(f"{config.name} [{env_id}]", settings[env_id])
+    except ValueError as error:
+        raise SystemExit(str(error)) from None
+
+
 def zoo_arguments(command: str, arguments: Sequence[str]) -> list[str]:
     """rl-zoo3's arguments for ``command``: ``optimize`` is ``train -optimize``, and training reads
-    ``hyperparams/<algo>.yml`` of this repository unless ``-conf`` names another file."""
+    ``hyperparams/<algo>.yml`` of this repository unless ``-conf`` names another file, whose entry for ``--env``
+    is checked first."""
     arguments = list(arguments)
     if command in ("train", "optimize"):
         algo = _option(arguments, "--algo")
-        if _option(arguments, "-conf", "--conf-file") is None and algo is not None:
+        check_algorithm(algo)
+        given = _option(arguments, "-conf", "--conf-file")
+        if given is None and algo is not None:
             config = HYPERPARAMS / f"{algo}.yml"
             if not config.exists():
-                raise SystemExit(f"no rl-zoo3 file for --algo {algo} at {config}: pass -conf <file.yml>")
+                raise SystemExit(f"no rl-zoo3 file of this package for --algo {algo} at {config}: pass -conf <file.yml>")
             arguments += ["-conf", str(config)]
+        if given is not None or algo is not None:
+            check_zoo_file(Path(given) if given is not None else config, _option(arguments, "--env"))
     if command == "optimize" and "-optimize" not in arguments and "--optimize-hyperparameters" not in arguments:
         arguments.append("-optimize")
     return arguments
@@ -63,6 +101,9 @@ def zoo_arguments(command: str, arguments: Sequence[str]) -> list[str]:
 def main(argv: Sequence[str] | None = None) -> None:
     """Run rl-zoo3's ``command`` with the package registered: ``main(["train", "--algo", "gcslnf", ...])``."""
     argv = list(sys.argv[1:] if argv is None else argv)
+    if argv[:1] in (["-h"], ["--help"]):
+        print(f"{USAGE}\n\n{__doc__}\n`python -m sb3_gcslnf.zoo train --help` shows rl-zoo3's own arguments.")
+        return
     if not argv or argv[0] not in COMMANDS:
         raise SystemExit(USAGE)
     command = argv[0]

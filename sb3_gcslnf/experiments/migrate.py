@@ -1,0 +1,82 @@
+"""Result files of older formats, brought to the current one in place: finished runs are core-hours, so a change
+of format migrates them rather than rerunning them.
+
+Format 1 recorded the spec, the env's given kwargs, the model class and the model's constructor arguments, but
+no configuration hash and not the resolved arguments of the env, the policy, the replay buffer or the distance.
+Its migration keeps every recorded value and takes the unrecorded ones from the current code, which is sound
+where those defaults did not change since the run (every option added since format 1 was added off by default);
+a recorded value that differs from the current code's gives the file another hash, so ``run`` names it stale.
+"""
+
+from __future__ import annotations
+
+import json
+from collections.abc import Iterator
+from dataclasses import replace
+from pathlib import Path
+from typing import Any
+
+from sb3_gcslnf.common.checkpoints import write_atomically
+from sb3_gcslnf.experiments.files import DamagedResult, load_result
+from sb3_gcslnf.experiments.identity import configuration, configuration_hash, current_configuration, differences
+from sb3_gcslnf.experiments.runs import RESULT_FORMAT
+from sb3_gcslnf.experiments.spec import RunSpec
+
+ASSUMED = "env, policy, replay buffer and distance arguments beyond those recorded: the defaults of the migrating code"
+
+
+def _is_repr(value: Any) -> bool:
+    """Whether a recorded override is an object's repr (``NormalActionNoise(mu=...)``), which cannot be rebuilt."""
+    return isinstance(value, str) and "(" in value
+
+
+def _spec_of(recorded: dict[str, Any]) -> RunSpec:
+    """The spec to resolve a format-1 configuration with: its fields and its overrides, but those recorded as an
+    object's repr (the hyperparameters hold them as they were resolved)."""
+    spec = RunSpec.of(recorded)
+    return replace(spec, overrides=tuple((name, value) for name, value in spec.overrides if not _is_repr(value)))
+
+
+def migrate_format_1(result: dict[str, Any]) -> dict[str, Any]:
+    """A format-1 result with the format-2 configuration (recorded values kept, the rest resolved now) and hash."""
+    recorded = result["configuration"]
+    spec = _spec_of(recorded)
+    current = configuration(spec)
+    migrated = {
+        **current,
+        "overrides": recorded.get("overrides", []),
+        "env_kwargs": recorded.get("env_kwargs", current["env_kwargs"]),
+        "model_class": recorded.get("model_class", current["model_class"]),
+        "hyperparameters": {**current["hyperparameters"], **recorded.get("hyperparameters", {})},
+        "package_version": result.get("versions", {}).get("sb3-gcslnf"),
+        "git_commit": None,
+    }
+    return {"format": 2, **result, "configuration": migrated, "configuration_hash": configuration_hash(migrated),
+            "migrated": {"from_format": 1, "assumed": ASSUMED}}  # fmt: skip
+
+
+def migrate_file(path: Path) -> str:
+    """Migrate one result file in place; a line saying what it is now."""
+    try:
+        result = load_result(path)
+    except DamagedResult as error:
+        return f"{path}: not migrated, {error}"
+    found = result.get("format", 1)
+    if found == RESULT_FORMAT:
+        return f"{path}: format {found} already"
+    migrated = migrate_format_1(result)
+    write_atomically(path, json.dumps(migrated, indent=1))
+    current = current_configuration(migrated["configuration"])
+    if current is None:
+        state = "stale (its spec no longer builds)"
+    elif configuration_hash(current) == migrated["configuration_hash"]:
+        state = "current"
+    else:
+        state = "stale (" + ("; ".join(differences(migrated["configuration"], current)) or "unrecorded settings") + ")"
+    return f"{path}: format 1 -> {RESULT_FORMAT}, {state}"
+
+
+def migrate_folder(results: Path) -> Iterator[str]:
+    """Migrate every result file under ``results`` (``<row>/<run>.json``, checkpoints aside), a line per file."""
+    for path in sorted(results.glob("*/*.json")):
+        yield migrate_file(path)
