@@ -26,7 +26,8 @@ from sb3_gcslnf.experiments.tables import ROWS
 
 RESULTS = Path(__file__).parent / "results" / "sweeps"
 CRL_TUNED = {"learning_rate": 3e-4, "future_discount": 0.9, "train_freq": 4, "gradient_steps": 1}
-# algorithm -> variant -> constructor arguments; "default" is the package's defaults
+ENV = "env"  # a variant's key for the env's keyword arguments (an env reading), beside the constructor arguments
+# algorithm -> variant -> constructor arguments (and under "env" the env's); "default" is the package's defaults
 VARIANTS: dict[str, dict[str, dict]] = {
     "gcslnf": {
         "default": {},
@@ -72,6 +73,10 @@ VARIANTS: dict[str, dict[str, dict]] = {
         "relu256": {"policy_kwargs": {"net_arch": [256, 256, 256]}},  # the original HER's network (ReLU, SB3's default)
         "relu256_start1k": {"policy_kwargs": {"net_arch": [256, 256, 256]}, "learning_starts": 1_000},
     },
+    "gcsl": {
+        "default": {},  # hindsight offsets uniform
+        "geometric09": {"future_discount": 0.9},  # hindsight goals nearer, as GCSL-NF's Discrete default
+    },
     "wgcsl": {  # appendix A states the exception "except Point Mass Navigation with Initial Bias" for GCSL only
         "default": {},  # 200 random trajectories first, in every row (appendix A's W-GCSL paragraph)
         "no_random_start": {"random_episodes": 0},  # GCSL's exception on the initial-bias row applied to W-GCSL too
@@ -99,9 +104,17 @@ VARIANTS: dict[str, dict[str, dict]] = {
 }
 
 
-# variants run only when named (--variants): section 6 of the paper (issue 14)
+# variants run only when named (--variants): section 6 of the paper (issue 14), env readings
+BRAKE_STOP = {ENV: {"brake": "stop"}}  # the cars: the brake slows the car towards rest (the paper's "braking force")
 NAMED_ONLY: dict[str, dict[str, dict]] = {
+    "gcsl": {
+        "brake_stop": BRAKE_STOP,
+        "brake_stop_geometric09": {**BRAKE_STOP, "future_discount": 0.9},
+    },
+    "her_ddpg": {"brake_stop": BRAKE_STOP},
     "gcslnf": {
+        "brake_stop": BRAKE_STOP,
+        "brake_stop_geometric09": {**BRAKE_STOP, "future_discount": 0.9},
         "positive_only": {"beta_original": 0.0},  # figure 7: relabelled goals only
         "original_only": {"beta_plus": 0.0},  # figure 7: original goals only
         "simclr_tt": {"distance_class": "simclr_tt"},  # figures 8, 9
@@ -118,7 +131,7 @@ NAMED_ONLY: dict[str, dict[str, dict]] = {
 
 def settings(algo: str) -> dict[str, dict]:
     """Every variant of ``algo``: the sweep's and those run only when named."""
-    return {**VARIANTS[algo], **NAMED_ONLY.get(algo, {})}
+    return {**VARIANTS.get(algo, {}), **NAMED_ONLY.get(algo, {})}
 
 
 def specs(
@@ -131,8 +144,9 @@ def specs(
             seed,
             steps or ROWS[row].steps,
             variant="" if name == "default" else name,
-            overrides=tuple(settings(algo)[name].items()),
+            overrides=tuple((key, value) for key, value in settings(algo)[name].items() if key != ENV),
             keep_model=keep_models,
+            env_overrides=tuple(settings(algo)[name].get(ENV, {}).items()),
         )
         for row in rows
         for name in variants

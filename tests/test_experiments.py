@@ -187,3 +187,31 @@ def test_the_initial_bias_row_biases_every_model_and_starts_gcsl_without_random_
                     for key in ("observation", "achieved_goal", "desired_goal")}  # fmt: skip
     assert np.mean(model.predict(observations, deterministic=True)[0] == 3) > 0.95  # RIGHT
     assert build_model(RunSpec("wgcsl", "initial_bias", 0, steps=100)).random_episodes == 200
+
+
+def test_an_env_reading_reaches_training_evaluation_and_the_configuration(tmp_path, monkeypatch):
+    reading = RunSpec("gcsl", "car_point_mass", 0, steps=200, eval_freq=100, eval_episodes=1, final_episodes=1,
+                      env_overrides=(("brake", "stop"),))  # fmt: skip
+    assert build_model(reading).env.get_attr("brake") == ["stop"]
+    default = RunSpec("gcsl", "car_point_mass", 0, steps=200, eval_freq=100, eval_episodes=1, final_episodes=1)
+    assert configuration(reading)["env"]["brake"] == "stop" and configuration(default)["env"]["brake"] == "reverse"
+    assert configuration_hash(configuration(reading)) != configuration_hash(configuration(default))
+    made = []
+    evaluate = runs.evaluate
+
+    def recording(model, env_id, episodes, seed, env_kwargs=None):
+        made.append(env_kwargs)
+        return evaluate(model, env_id, episodes, seed, env_kwargs)
+
+    monkeypatch.setattr(runs, "evaluate", recording)
+    run(reading, tmp_path)
+    assert made == [{"brake": "stop"}] * 3  # two curve points and the final evaluation
+
+
+def test_gcsl_draws_nearer_hindsight_goals_with_a_future_discount():
+    from sb3_gcslnf import GCSL
+
+    model = GCSL("MultiInputPolicy", "sb3_gcslnf/PointMass-v0", future_discount=0.9, random_episodes=2, seed=0)
+    assert model.future_discount == 0.9
+    with pytest.raises(ValueError, match="future_discount"):
+        GCSL("MultiInputPolicy", "sb3_gcslnf/PointMass-v0", future_discount=1.5)

@@ -37,12 +37,22 @@ class GoalDiagnostics(BaseCallback):
     :param n_episodes: greedy evaluation episodes per record.
     :param n_probes: fixed (observation, goal) pairs for the action statistics and the rank correlation.
     :param seed: seed of the evaluation episodes and of the probes.
+    :param env_kwargs: keyword arguments of the env (its reading), as training made it.
     """
 
-    def __init__(self, env_id: str, eval_freq: int = 2_500, n_episodes: int = 20, n_probes: int = 512, seed: int = 10_000):
+    def __init__(
+        self,
+        env_id: str,
+        eval_freq: int = 2_500,
+        n_episodes: int = 20,
+        n_probes: int = 512,
+        seed: int = 10_000,
+        env_kwargs: dict[str, Any] | None = None,
+    ):
         super().__init__()
         self.env_id, self.eval_freq, self.n_episodes, self.seed = env_id, eval_freq, n_episodes, seed
-        self.probes = _probes(env_id, n_probes, seed)
+        self.env_kwargs = dict(env_kwargs or {})
+        self.probes = _probes(env_id, n_probes, seed, self.env_kwargs)
         self.history: list[dict[str, Any]] = []
         self._previous_actions: np.ndarray | None = None
 
@@ -56,7 +66,8 @@ class GoalDiagnostics(BaseCallback):
 
     def measure(self) -> dict[str, float]:
         """A greedy evaluation and the ``extras``."""
-        finals = evaluate_final_distance(self.model, make_vec_env(self.env_id, n_envs=1, seed=self.seed), self.n_episodes)
+        env = make_vec_env(self.env_id, n_envs=1, seed=self.seed, env_kwargs=self.env_kwargs)
+        finals = evaluate_final_distance(self.model, env, self.n_episodes)
         record = {"success_rate": float(finals["is_success"].mean()), "final_distance": float(finals["distance"].mean())}
         return {**record, **self.extras()}
 
@@ -95,7 +106,7 @@ class GoalDiagnostics(BaseCallback):
         with th.no_grad():
             targets = distance.proximity(rows.final_achieved_goals, rows.desired_goals).cpu().numpy()
         ended = (rows.final_achieved_goals - rows.desired_goals).flatten(1).norm(dim=1).cpu().numpy()
-        near = ended < gym.make(self.env_id).unwrapped.distance_threshold
+        near = ended < gym.make(self.env_id, **self.env_kwargs).unwrapped.distance_threshold
         record = {"near_share": float(near.mean())}
         for name, chosen in (("target_near", near), ("target_far", ~near)):
             if chosen.any():
@@ -103,7 +114,7 @@ class GoalDiagnostics(BaseCallback):
         return record
 
     def _rank_correlation(self, distance: Any) -> dict[str, float]:
-        env = gym.make(self.env_id).unwrapped
+        env = gym.make(self.env_id, **self.env_kwargs).unwrapped
         if not hasattr(env, "shortest_path_lengths"):
             return {}
         x, x_prime = self.probes["achieved_goal"], self.probes["desired_goal"]
@@ -120,8 +131,8 @@ def top_two_scores(policy: Any, observations: dict[str, np.ndarray]) -> np.ndarr
         return policy.action_scores(observation).topk(2, dim=1).values.cpu().numpy()
 
 
-def _probes(env_id: str, n: int, seed: int) -> dict[str, np.ndarray]:
+def _probes(env_id: str, n: int, seed: int, env_kwargs: dict[str, Any] | None = None) -> dict[str, np.ndarray]:
     """``n`` (observation, goal) pairs from seeded resets: start and goal drawn as the env draws them."""
-    env = gym.make(env_id)
+    env = gym.make(env_id, **(env_kwargs or {}))
     observations = [env.reset(seed=seed + i)[0] for i in range(n)]
     return {key: np.stack([observation[key] for observation in observations]) for key in observations[0]}

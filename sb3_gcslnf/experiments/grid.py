@@ -67,8 +67,8 @@ def pending(specs: Iterable[RunSpec], results: Path) -> tuple[list[RunSpec], dic
 
 
 def start_ray(address: str | None) -> Any:
-    """Join the cluster at ``address`` (or ``RAY_ADDRESS``), or start Ray here with one worker per core and a
-    watchdog; returns the watchdog process (None on a cluster)."""
+    """Join the cluster at ``address`` (or ``RAY_ADDRESS``), or start Ray here with one worker per usable core and
+    a watchdog; returns the watchdog process (None on a cluster)."""
     try:
         import ray
     except ImportError as error:
@@ -79,8 +79,13 @@ def start_ray(address: str | None) -> Any:
     if address:
         ray.init(address=address)
         return None
-    ray.init(num_cpus=os.cpu_count(), include_dashboard=False, log_to_driver=False)
+    ray.init(num_cpus=usable_cores(), include_dashboard=False, log_to_driver=False)
     return start_watchdog()
+
+
+def usable_cores() -> int:
+    """The cores this process may run on (``taskset`` and container limits count), one Ray worker each."""
+    return len(os.sched_getaffinity(0)) if hasattr(os, "sched_getaffinity") else os.cpu_count() or 1
 
 
 def run_or_skip(spec: RunSpec, results: Path) -> dict[str, Any]:

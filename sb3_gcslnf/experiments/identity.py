@@ -23,7 +23,6 @@ from gymnasium.envs.registration import load_env_creator
 from stable_baselines3.common.base_class import BaseAlgorithm
 
 import sb3_gcslnf
-from sb3_gcslnf.algorithms import ALGORITHMS
 from sb3_gcslnf.common.initial_bias import apply_initial_bias
 from sb3_gcslnf.envs import ENVIRONMENTS
 from sb3_gcslnf.experiments.spec import CURVE_SEED, FINAL_SEED, RunSpec, build_model
@@ -34,11 +33,14 @@ NOT_HASHED = frozenset(
     {"variant", "keep_model", "package_version", "git_commit", "device", "verbose", "tensorboard_log", "render_mode",
      "stats_window_size"}
 )  # fmt: skip
-#: settings added after results existed, each with the value that reproduces the earlier behaviour (dotted paths
-#: into the configuration, e.g. "hyperparameters.<name>" or "env.<name>"): a setting at that value is left out of
-#: the hash, so adding an option off by default leaves every earlier result current, and moving its default
-#: away from that value makes them stale. Add an entry with every such option.
-NEUTRAL_SETTINGS: dict[str, Any] = {}
+#: settings added after results existed, each with the value that reproduces the earlier behaviour: model class
+#: ("*": every one) -> dotted path into the configuration ("hyperparameters.<name>", "env.<name>", ...) -> value. A
+#: setting at that value is left out of the hash, so adding an option off by default leaves every earlier result
+#: current, and moving its default away from that value makes them stale. Add an entry with every such option.
+NEUTRAL_SETTINGS: dict[str, dict[str, Any]] = {
+    "*": {"env_overrides": []},  # the env reading of a run (RunSpec.env_overrides), none before
+    "GCSL": {"hyperparameters.future_discount": None},  # uniform hindsight offsets, GCSL's only reading before
+}
 
 
 def plain(value: Any) -> Any:
@@ -136,14 +138,14 @@ def _initial_bias(env_id: str) -> dict[str, Any]:
 
 def configuration(spec: RunSpec) -> dict[str, Any]:
     """The run's full resolved configuration."""
-    entry, row = ALGORITHMS[spec.algo], ROWS[spec.row]
+    row = ROWS[spec.row]
     return {
         **plain(asdict(spec)),
         "curve_seed": CURVE_SEED,
         "final_seed": FINAL_SEED,
         "env_id": row.env_id,
-        "env_kwargs": plain(entry.env_kwargs),
-        "env": env_configuration(row.env_id, entry.env_kwargs),
+        "env_kwargs": plain(spec.env_kwargs),
+        "env": env_configuration(row.env_id, spec.env_kwargs),
         "initial_bias": _initial_bias(row.env_id) if row.initial_bias else False,
         **_model_configuration_of(spec),
         "package_version": sb3_gcslnf.__version__,
@@ -160,17 +162,21 @@ def current_configuration(recorded: dict[str, Any]) -> dict[str, Any] | None:
         return None
 
 
-def hashed_part(value: Any, path: str = "") -> Any:
-    """``value`` without the keys of ``NOT_HASHED`` (at any depth) and the settings at their ``NEUTRAL_SETTINGS``."""
+def hashed_part(value: Any, neutral: dict[str, Any] | None = None, path: str = "") -> Any:
+    """``value`` without the keys of ``NOT_HASHED`` (at any depth) and the settings at their neutral values
+    (``NEUTRAL_SETTINGS`` of every model class and of the configuration's own)."""
+    if neutral is None:
+        model_class = value.get("model_class", "") if isinstance(value, dict) else ""
+        neutral = {**NEUTRAL_SETTINGS.get("*", {}), **NEUTRAL_SETTINGS.get(model_class, {})}
     if isinstance(value, dict):
         kept = {}
         for key, item in value.items():
             inner = f"{path}{key}"
-            if key not in NOT_HASHED and not (inner in NEUTRAL_SETTINGS and NEUTRAL_SETTINGS[inner] == item):
-                kept[key] = hashed_part(item, inner + ".")
+            if key not in NOT_HASHED and not (inner in neutral and neutral[inner] == item):
+                kept[key] = hashed_part(item, neutral, inner + ".")
         return kept
     if isinstance(value, list):
-        return [hashed_part(item, path) for item in value]
+        return [hashed_part(item, neutral, path) for item in value]
     return value
 
 

@@ -74,8 +74,10 @@ class EvaluateAndCheckpoint(BaseCallback):
     def __init__(self, spec: RunSpec, folder: Path, progress: dict[str, Any]):
         super().__init__()
         self.spec, self.folder, self.progress = spec, folder, progress
-        self.env_id = ROWS[spec.row].env_id
-        self.diagnostics = GoalDiagnostics(self.env_id, spec.eval_freq, spec.eval_episodes, seed=CURVE_SEED)
+        self.env_id, self.env_kwargs = ROWS[spec.row].env_id, dict(spec.env_overrides)
+        self.diagnostics = GoalDiagnostics(
+            self.env_id, spec.eval_freq, spec.eval_episodes, seed=CURVE_SEED, env_kwargs=self.env_kwargs
+        )
         self.evaluation_seconds = 0.0
         self.started, self.first_step = time.perf_counter(), 0
         self.seconds_before, self.steps_before = progress["learn_seconds"], progress["steps_run"]
@@ -96,7 +98,8 @@ class EvaluateAndCheckpoint(BaseCallback):
             return True
         self.record_training_time()
         started = time.perf_counter()
-        point = {**evaluate(self.model, self.env_id, self.spec.eval_episodes, CURVE_SEED), **self.diagnostics.extras()}
+        evaluation = evaluate(self.model, self.env_id, self.spec.eval_episodes, CURVE_SEED, self.env_kwargs)
+        point = {**evaluation, **self.diagnostics.extras()}
         point.update({f"train/{key}": value for key, value in getattr(self.model, "last_train_means", {}).items()})
         self.progress["curve"].append({"steps": self.num_timesteps, "learn_seconds": self.progress["learn_seconds"], **point})
         self.progress["steps"] = self.num_timesteps
@@ -112,7 +115,7 @@ def resume_or_start(spec: RunSpec, folder: Path, current: dict[str, Any], digest
     entry = ALGORITHMS[spec.algo]
     found = None
     if folder.exists():
-        env = gym.make(ROWS[spec.row].env_id, **entry.env_kwargs)
+        env = gym.make(ROWS[spec.row].env_id, **spec.env_kwargs)
         found = latest_checkpoint(entry.model_class, folder, env, with_progress=True)
         if found is None:
             warnings.warn(f"{folder} holds no whole checkpoint: {spec.name} restarts", stacklevel=2)
@@ -160,7 +163,7 @@ def run(spec: RunSpec, results: Path) -> dict[str, Any]:
             "format": RESULT_FORMAT,
             "configuration": current,
             "configuration_hash": digest,
-            "final": evaluate(model, ROWS[spec.row].env_id, spec.final_episodes, FINAL_SEED),
+            "final": evaluate(model, ROWS[spec.row].env_id, spec.final_episodes, FINAL_SEED, dict(spec.env_overrides)),
             "curve": progress["curve"],
             "learn_seconds": progress["learn_seconds"],
             "steps_per_second": progress["steps_run"] / max(progress["learn_seconds"], 1e-9),

@@ -37,6 +37,8 @@ class RunSpec:
     :param final_episodes: greedy episodes of the final evaluation, >= 1.
     :param variant: the name of a sweep's setting ("": the defaults).
     :param overrides: the variant's constructor arguments, as (name, value) pairs.
+    :param env_overrides: the env's keyword arguments of the variant (an env reading, e.g. ``(("brake", "stop"),)``),
+        as (name, value) pairs: training and every evaluation use them.
     :param keep_model: also save the trained model beside the result file (``<name>.zip``), for figures that
         need the networks (the distance heatmaps of section 6).
     """
@@ -51,6 +53,7 @@ class RunSpec:
     variant: str = ""
     overrides: tuple[tuple[str, Any], ...] = ()
     keep_model: bool = False
+    env_overrides: tuple[tuple[str, Any], ...] = ()
 
     def __post_init__(self) -> None:
         if self.algo not in ALGORITHMS:
@@ -65,13 +68,20 @@ class RunSpec:
     def of(cls, configuration: dict[str, Any]) -> RunSpec:
         """The spec a result's recorded ``configuration`` was run with (its overrides as recorded, in JSON form)."""
         fields = {name: configuration[name] for name in cls.__dataclass_fields__ if name in configuration}
-        fields["overrides"] = tuple(tuple(pair) for pair in fields.get("overrides", ()))
+        for name in ("overrides", "env_overrides"):
+            fields[name] = tuple(tuple(pair) for pair in fields.get(name, ()))
         return cls(**fields)
 
     @property
     def label(self) -> str:
         """The algorithm and its variant, e.g. ``gcslnf`` or ``gcslnf-batch512``."""
         return f"{self.algo}-{self.variant}" if self.variant else self.algo
+
+    @property
+    def env_kwargs(self) -> dict[str, Any]:
+        """The keyword arguments the run's training env is made with: the algorithm's (the HER baselines' reward)
+        and the reading's (``env_overrides``)."""
+        return {**ALGORITHMS[self.algo].env_kwargs, **dict(self.env_overrides)}
 
     @property
     def name(self) -> str:
@@ -91,7 +101,7 @@ def build_model(spec: RunSpec, initial_bias: bool = True) -> BaseAlgorithm:
     """The algorithm with its paper defaults (and the row's exceptions) on the row's env; the initial bias
     applied where the row asks (unless ``initial_bias`` is False)."""
     entry, row = ALGORITHMS[spec.algo], ROWS[spec.row]
-    env = gym.make(row.env_id, **entry.env_kwargs)
+    env = gym.make(row.env_id, **spec.env_kwargs)
     model = entry.make(env, seed=spec.seed, **{**row.algorithm_kwargs.get(spec.algo, {}), **dict(spec.overrides)})
     if row.initial_bias and initial_bias:
         action = ENVIRONMENTS[row.env_id].initial_bias_action

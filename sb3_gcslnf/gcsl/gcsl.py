@@ -7,7 +7,7 @@ from typing import Any, ClassVar
 import torch as th
 from stable_baselines3.common.type_aliases import GymEnv, Schedule
 
-from sb3_gcslnf.common.episode_buffer import EpisodeReplayBuffer
+from sb3_gcslnf.common.episode_buffer import EpisodeReplayBuffer, check_future_discount
 from sb3_gcslnf.common.goal_algorithm import GoalConditionedAlgorithm
 from sb3_gcslnf.common.hyperparameters import check_hyperparameters
 from sb3_gcslnf.common.torch_layers import minimise
@@ -32,6 +32,8 @@ class GCSL(GoalConditionedAlgorithm):
         initial-bias experiment).
     :param episode_length: T, for ``random_episodes``; None reads the env's ``spec.max_episode_steps``.
     :param batch_size: hindsight tuples per gradient step.
+    :param future_discount: how a hindsight goal's offset i - t is drawn: None, uniform over {1..T-t} (GCSL's
+        reading); a discount d in (0, 1), with probability proportional to d^(i-t-1) (nearer goals more often).
     :param gamma: unused (GCSL has no discount; kept for SB3's interface).
     :param train_freq: collect this many steps (or ``(n, "episode")``) between updates.
     :param gradient_steps: gradient steps per update; -1: one per env step collected.
@@ -58,6 +60,7 @@ class GCSL(GoalConditionedAlgorithm):
         random_episodes: int = 200,
         episode_length: int | None = None,
         batch_size: int = 256,
+        future_discount: float | None = None,
         gamma: float = 0.99,
         train_freq: int | tuple[int, str] = 1,
         gradient_steps: int = -1,
@@ -91,13 +94,16 @@ class GCSL(GoalConditionedAlgorithm):
             device=device,
             seed=seed,
         )
+        check_future_discount(future_discount)
         self.random_episodes = random_episodes
         self.episode_length = episode_length
+        self.future_discount = future_discount
         if _init_setup_model:  # load() restores the saved learning_starts instead
             self.learning_starts = random_warmup_steps(self.env, random_episodes, episode_length)
             self._setup_model()
 
     def _gradient_step(self, batch_size: int) -> dict[str, float]:
-        loss = self.policy.imitation_loss(self.replay_buffer.sample_hindsight(batch_size, self._vec_normalize_env))
+        hindsight = self.replay_buffer.sample_hindsight(batch_size, self._vec_normalize_env, self.future_discount)
+        loss = self.policy.imitation_loss(hindsight)
         minimise(loss, self._optimizers())
         return {"loss": loss.item()}
