@@ -119,3 +119,62 @@ def test_the_options_survive_save_load(tmp_path):
     assert (loaded.policy_delay, loaded.tau, loaded.policy.random_negatives, loaded.policy.action_l2) == (3, 0.5, 2, 0.5)
     for target, saved in zip(loaded.policy.actor_target.parameters(), model.policy.actor_target.parameters(), strict=True):
         assert th.equal(target, saved)
+
+
+def test_the_running_normalizer_keeps_the_mean_and_std_of_every_row_and_clips():
+    from sb3_gcslnf.common.normalization import RunningNormalizer
+
+    rows = th.as_tensor(np.random.default_rng(0).normal(3.0, 2.0, size=(300, 2)), dtype=th.float32)
+    normalizer = RunningNormalizer(2, clip=5.0)
+    assert th.equal(normalizer(rows), rows)  # the identity before any data
+    for chunk in rows.split(70):
+        normalizer.update(chunk)
+    expected = (rows.double() - rows.double().mean(0)) / rows.double().std(0, unbiased=False)
+    assert th.allclose(normalizer(rows).double(), expected.clamp(-5, 5), atol=1e-5)
+    assert normalizer(th.full((1, 2), 1e6)).max().item() == 5.0
+
+
+def test_normalized_inputs_reach_every_network_and_survive_save_load(tmp_path):
+    options = {"policy_kwargs": {"net_arch": [16], "normalize_inputs": True},
+               "distance_kwargs": {"net_arch": [16], "normalize_inputs": True}}  # fmt: skip
+    model = small_model("gcslnf", "box", **options).learn(200)
+    policy, distance = model.policy, model.distance
+    assert policy.observation_normalizer.count > 0 and distance.input_normalizer.count > 0
+    observation = {key: np.zeros((4, 2), np.float32) for key in ("observation", "achieved_goal", "desired_goal")}
+    with th.no_grad():
+        raw = policy.actor(policy_input := th.zeros(4, 4)).numpy()
+        normalised = policy.actor(policy.state_goal(th.zeros(4, 2), th.zeros(4, 2))).numpy()
+    assert not np.allclose(raw, normalised) and policy_input.shape == (4, 4)  # the actor sees normalised inputs
+    model.save(tmp_path / "model")
+    loaded = GCSLNF.load(tmp_path / "model")
+    np.testing.assert_array_equal(loaded.predict(observation, deterministic=True)[0], model.predict(observation, True)[0])
+    assert th.equal(loaded.distance.input_normalizer.mean, distance.input_normalizer.mean)
+
+
+def test_pre_tanh_l2_adds_the_mean_squared_pre_activation_to_eq_11():
+    model = small_model("gcslnf", "box", policy_kwargs={"net_arch": [16], "pre_tanh_l2": 0.5}).learn(150)
+    hindsight, original = model.replay_buffer.sample_hindsight(8), model.replay_buffer.sample_original(8)
+    policy = model.policy
+    with th.no_grad():
+        state_goal = policy.state_goal(
+            th.cat([hindsight.observations, original.observations]), th.cat([hindsight.goals, original.desired_goals])
+        )
+        pre_activation = policy.actor[:-1](state_goal)
+        q = th.sigmoid(policy.q_logits(state_goal, th.tanh(pre_activation)))
+        expected = -q.mean() + 0.5 * pre_activation.square().mean()
+    logs = policy.actor_step(hindsight, original)
+    assert logs["actor_loss"] == pytest.approx(expected.item(), rel=1e-5)
+    assert logs["actor_pre_activation"] == pytest.approx(pre_activation.abs().mean().item(), rel=1e-5)
+    assert logs["actor_saturation"] == pytest.approx((th.tanh(pre_activation).abs() > 0.99).float().mean().item())
+
+
+def test_a_clipped_actor_acts_inside_the_bounds_and_logs_the_instruments():
+    model = small_model("gcslnf", "box", policy_kwargs={"net_arch": [16], "actor_bound": "clip"}).learn(200)
+    assert isinstance(model.policy.actor[-1], th.nn.Hardtanh)
+    assert {"actor_saturation", "actor_pre_activation"} <= set(model.last_train_means)
+    actions = model.predict({key: np.random.default_rng(0).uniform(-1, 1, (64, 2)).astype(np.float32)
+                             for key in ("observation", "achieved_goal", "desired_goal")}, deterministic=True)[0]  # fmt: skip
+    space = model.action_space
+    assert np.all((actions >= space.low) & (actions <= space.high))  # [-1, 1] rescaled to the env's bounds
+    with pytest.raises(ValueError, match="actor_bound must be one of"):
+        small_model("gcslnf", "box", policy_kwargs={"actor_bound": "sigmoid"})

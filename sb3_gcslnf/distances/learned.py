@@ -11,6 +11,7 @@ from stable_baselines3.common.vec_env import VecNormalize
 from torch import nn
 
 from sb3_gcslnf.common.episode_buffer import DistancePairs, EpisodeReplayBuffer
+from sb3_gcslnf.common.normalization import RunningNormalizer
 from sb3_gcslnf.common.torch_layers import concat_state_goal, mlp
 from sb3_gcslnf.distances.base import GoalDistance
 
@@ -42,6 +43,8 @@ class LearnedDistance(GoalDistance):
     :param term_weights: weights of the D+, D-1 and D-2 terms of eq. 9 ((1, 1, 1): eq. 9 as written).
     :param net_arch: hidden layers (the paper's [400, 300]).
     :param activation_fn: activation after each hidden layer (SiLU).
+    :param normalize_inputs: normalise both goals with the running mean and std of the goals it trains on, clipped
+        (``RunningNormalizer``; not in the paper: False, the raw goals).
     :param optimizer: ``optimizer_class`` and ``optimizer_kwargs``, as in ``GoalDistance``.
     """
 
@@ -54,6 +57,7 @@ class LearnedDistance(GoalDistance):
         term_weights: tuple[float, float, float] = (1.0, 1.0, 1.0),
         net_arch: list[int] | None = None,
         activation_fn: type[nn.Module] = nn.SiLU,
+        normalize_inputs: bool = False,
         **optimizer: Any,
     ):
         super().__init__(goal_dim, lr_schedule, **optimizer)
@@ -67,11 +71,13 @@ class LearnedDistance(GoalDistance):
         self.pairs_per_step = pairs_per_step
         self.term_weights = tuple(float(w) for w in term_weights)
         self.net = mlp(2 * goal_dim, 1, net_arch, activation_fn)
+        self.normalize_inputs = bool(normalize_inputs)
+        self.input_normalizer = RunningNormalizer(goal_dim) if normalize_inputs else nn.Identity()
         self._make_optimizer()
 
     def logits(self, x: th.Tensor, x_prime: th.Tensor) -> th.Tensor:
         """Logit of p(x, x'), shape (batch,)."""
-        return self.net(concat_state_goal(x, x_prime)).squeeze(1)
+        return self.net(concat_state_goal(self.input_normalizer(x), self.input_normalizer(x_prime))).squeeze(1)
 
     def proximity(self, x: th.Tensor, x_prime: th.Tensor) -> th.Tensor:
         return th.sigmoid(self.logits(x, x_prime))
@@ -82,5 +88,7 @@ class LearnedDistance(GoalDistance):
 
     def loss(self, batch: DistancePairs) -> th.Tensor:
         partners = th.cat([batch.near, batch.far, batch.other_episode])
+        if self.normalize_inputs:
+            self.input_normalizer.update(th.cat([batch.anchors, partners]))
         near, far, other = self.logits(th.cat([batch.anchors] * 3), partners).split(len(batch.anchors))
         return contrastive_distance_loss(near, far, other, batch.has_far_partner.float(), self.term_weights)

@@ -79,8 +79,9 @@ def start_ray(address: str | None) -> Any:
     if address:
         ray.init(address=address)
         return None
+    watchdog = start_watchdog()  # before Ray starts: a driver killed while Ray starts leaves nothing either
     ray.init(num_cpus=usable_cores(), include_dashboard=False, log_to_driver=False)
-    return start_watchdog()
+    return watchdog
 
 
 def usable_cores() -> int:

@@ -40,6 +40,12 @@ NOT_HASHED = frozenset(
 NEUTRAL_SETTINGS: dict[str, dict[str, Any]] = {
     "*": {"env_overrides": []},  # the env reading of a run (RunSpec.env_overrides), none before
     "GCSL": {"hyperparameters.future_discount": None},  # uniform hindsight offsets, GCSL's only reading before
+    "GCSLNF": {  # the continuous variant's options: inputs unscaled, tanh actor without penalty
+        "policy.normalize_inputs": False,
+        "policy.pre_tanh_l2": 0.0,
+        "policy.actor_bound": "tanh",
+        "distance.normalize_inputs": False,
+    },
 }
 
 
@@ -93,10 +99,10 @@ def model_configuration(model: BaseAlgorithm) -> dict[str, Any]:
                        if name not in ("self", "env", "policy") and not name.startswith("_")
                        and hasattr(model, name)}  # fmt: skip
     parts = {"policy": (model.policy, model.policy_kwargs)}
-    if getattr(model, "replay_buffer", None) is not None:
-        parts["replay_buffer"] = (model.replay_buffer, getattr(model, "replay_buffer_kwargs", None) or {})
-    if getattr(model, "distance", None) is not None:
-        parts["distance"] = (model.distance, getattr(model, "distance_kwargs", None) or {})
+    for part in ("replay_buffer", "distance"):  # GCSL-NF has a distance
+        instance = getattr(model, part, None)
+        if instance is not None:
+            parts[part] = (instance, getattr(model, f"{part}_kwargs", None) or {})
     nested = {key: built_arguments(instance, given) for key, (instance, given) in parts.items()}
     return {"model_class": type(model).__name__, "hyperparameters": hyperparameters, **nested}
 

@@ -276,8 +276,9 @@ def configurations_section(loaded: Loaded, results: Path) -> str:
         for (row, label), by_hash in loaded.others.items():
             shown = loaded.shown[row, label][0]["configuration"]
             for digest, runs in by_hash.items():
-                changed = "; ".join(differences(unseeded(shown), unseeded(runs[0]["configuration"]))) or "no recorded setting"
-                lines.append(f"| {row} | {label} | {digest} | {len(runs)} | {_mean_finals(runs)} | {changed} |")
+                changed = differences(unseeded(shown), unseeded(runs[0]["configuration"]))
+                text = "; ".join(changed) or "no recorded setting"
+                lines.append(f"| {row} | {label} | {digest} | {len(runs)} | {_mean_finals(runs)} | {text} |")
         lines.append("")
     if loaded.unread:
         lines += [f"{len(loaded.unread)} file(s) under {results} could not be read and are not in the tables:", ""]

@@ -199,6 +199,7 @@ class GCSLNF(GoalConditionedAlgorithm):
             max(batch_size - n_original, 1), self._vec_normalize_env, self.future_discount
         )
         original = self.replay_buffer.sample_original(n_original, self._vec_normalize_env)
+        self.policy.update_normalizers(hindsight, original)
         logits = self.policy.feedback_logits(hindsight, original)
         plus = loss_plus(logits.hindsight_taken, logits.hindsight_negatives, self.alpha)
         if self._n_updates % self.distance_interval == 0:  # eq. 9 on its batch; the L_o targets from p before its update

@@ -51,3 +51,13 @@ def action_penalty(policy_actions: th.Tensor, weight: float) -> th.Tensor:
     :param weight: 0 leaves eq. 11 as the paper has it.
     """
     return weight * policy_actions.square().mean()
+
+
+def pre_activation_penalty(pre_activation: th.Tensor, weight: float) -> th.Tensor:
+    """Not in the paper: weight * E[||u||^2 / action_dim] of the actor's pre-activation u (pi = tanh(u)), added to
+    eq. 11, so that a saturated tanh, whose gradient vanishes, is pulled back inside.
+
+    :param pre_activation: u, shape (B, action_dim).
+    :param weight: 0 leaves eq. 11 as the paper has it.
+    """
+    return weight * pre_activation.square().mean()

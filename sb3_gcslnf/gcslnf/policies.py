@@ -9,11 +9,15 @@ import torch as th
 from gymnasium import spaces
 from stable_baselines3.common.type_aliases import PyTorchObs, Schedule
 from stable_baselines3.common.utils import polyak_update
+from torch import nn
 
 from sb3_gcslnf.common.episode_buffer import HindsightSamples, OriginalGoalSamples
+from sb3_gcslnf.common.normalization import RunningNormalizer
 from sb3_gcslnf.common.policies import ActionSpaceSelector, GoalConditionedPolicy
 from sb3_gcslnf.common.torch_layers import minimise
-from sb3_gcslnf.gcslnf.losses import action_penalty, actor_loss
+from sb3_gcslnf.gcslnf.losses import action_penalty, actor_loss, pre_activation_penalty
+
+SATURATED = 0.99  # an action component beyond this magnitude counts as at the actor's bound
 
 
 class FeedbackLogits(NamedTuple):
@@ -35,9 +39,45 @@ def _rows(hindsight: HindsightSamples, original: OriginalGoalSamples) -> tuple[t
 
 
 class GCSLNFPolicy(GoalConditionedPolicy):
-    """Q_theta of GCSL-NF (``q_net``, trained by eq. 5 with ``q_optimizer``); Box policies add an actor."""
+    """Q_theta of GCSL-NF (``q_net``, trained by eq. 5 with ``q_optimizer``); Box policies add an actor.
+
+    :param normalize_inputs: normalise observations and goals with their running mean and std, clipped, before
+        every network of the policy (``RunningNormalizer``; not in the paper: False, the raw inputs).
+    """
 
     optimizer_names: ClassVar[tuple[str, ...]] = ("q_optimizer",)
+
+    def __init__(
+        self,
+        observation_space: spaces.Dict,
+        action_space: spaces.Space,
+        lr_schedule: Schedule,
+        normalize_inputs: bool = False,
+        **kwargs: Any,
+    ):
+        super().__init__(observation_space, action_space, lr_schedule, **kwargs)
+        if not isinstance(normalize_inputs, bool):
+            raise ValueError(f"normalize_inputs must be True or False, got {normalize_inputs!r}")
+        self.normalize_inputs = normalize_inputs
+        if normalize_inputs:
+            self.observation_normalizer = RunningNormalizer(self.observation_dim)
+            self.goal_normalizer = RunningNormalizer(self.goal_dim)
+
+    def _get_constructor_parameters(self) -> dict[str, Any]:
+        return {**super()._get_constructor_parameters(), "normalize_inputs": self.normalize_inputs}
+
+    def state_goal(self, observation: th.Tensor, goal: th.Tensor) -> th.Tensor:  # type: ignore[override]
+        """concat(s, g), each normalised when ``normalize_inputs``."""
+        if self.normalize_inputs:
+            observation, goal = self.observation_normalizer(observation), self.goal_normalizer(goal)
+        return super().state_goal(observation, goal)
+
+    def update_normalizers(self, hindsight: HindsightSamples, original: OriginalGoalSamples) -> None:
+        """Add a training batch's observations and goals to the running statistics (with ``normalize_inputs``)."""
+        if self.normalize_inputs:
+            observations, goals, _ = _rows(hindsight, original)
+            self.observation_normalizer.update(observations)
+            self.goal_normalizer.update(goals)
 
     def feedback_logits(self, hindsight: HindsightSamples, original: OriginalGoalSamples) -> FeedbackLogits:
         """Q's logits for L+ and L_o, from one forward pass over both kinds of rows."""
@@ -53,7 +93,7 @@ class DiscreteGCSLNFPolicy(GCSLNFPolicy):
     """One logistic output per action, Q(a | s, g) = sigmoid(logit_a); acts greedily (argmax).
 
     :param observation_space, action_space, lr_schedule: as in ``GoalConditionedPolicy``.
-    :param kwargs: ``net_arch``, ``activation_fn``, ``optimizer_class``, ``optimizer_kwargs``.
+    :param kwargs: ``normalize_inputs``, ``net_arch``, ``activation_fn``, ``optimizer_class``, ``optimizer_kwargs``.
     """
 
     def __init__(self, observation_space: spaces.Dict, action_space: spaces.Discrete, lr_schedule: Schedule, **kwargs):
@@ -82,7 +122,8 @@ class DiscreteGCSLNFPolicy(GCSLNFPolicy):
 
 
 class ContinuousGCSLNFPolicy(GCSLNFPolicy):
-    """Logistic critic Q(a, s, g) (``q_net``) and deterministic actor pi(s, g) in [-1, 1] (tanh), section 5.4.1.
+    """Logistic critic Q(a, s, g) (``q_net``) and deterministic actor pi(s, g) in [-1, 1] (``actor``: an MLP
+    whose last module bounds its pre-activation, tanh or a clip), section 5.4.1.
 
     Eq. 10's negative is the action of ``actor_target``, a Polyak average of the actor (with the algorithm's
     ``tau = 1``, the default, it is the actor itself, as in the paper).
@@ -92,10 +133,15 @@ class ContinuousGCSLNFPolicy(GCSLNFPolicy):
         actor's (0: the actor's action is the only negative, as in the paper).
     :param action_l2: weight of a penalty on the actor's squared action added to eq. 11, as the original HER's
         ``action_l2`` (0: eq. 11 alone, as in the paper); it keeps the tanh off its bounds.
-    :param kwargs: ``net_arch``, ``activation_fn``, ``optimizer_class``, ``optimizer_kwargs``.
+    :param pre_tanh_l2: weight of a penalty on the actor's squared pre-activation added to eq. 11 (0: none, as in
+        the paper); it pulls a saturated tanh back where its gradient is not zero.
+    :param actor_bound: how the actor's output is kept in [-1, 1]: ``"tanh"`` (the paper's reading of a
+        deterministic actor, as DDPG's) or ``"clip"`` (clipped, the identity inside the bounds).
+    :param kwargs: ``normalize_inputs``, ``net_arch``, ``activation_fn``, ``optimizer_class``, ``optimizer_kwargs``.
     """
 
     optimizer_names: ClassVar[tuple[str, ...]] = ("q_optimizer", "actor_optimizer")
+    ACTOR_BOUNDS = ("tanh", "clip")
 
     def __init__(
         self,
@@ -104,24 +150,32 @@ class ContinuousGCSLNFPolicy(GCSLNFPolicy):
         lr_schedule: Schedule,
         random_negatives: int = 0,
         action_l2: float = 0.0,
+        pre_tanh_l2: float = 0.0,
+        actor_bound: str = "tanh",
         **kwargs,
     ):
         super().__init__(observation_space, action_space, lr_schedule, squash_output=True, **kwargs)
         if not (isinstance(random_negatives, int) and random_negatives >= 0):
             raise ValueError(f"random_negatives must be an int >= 0, got {random_negatives!r}")
-        if not (isinstance(action_l2, (int, float)) and action_l2 >= 0):
-            raise ValueError(f"action_l2 must be a number >= 0, got {action_l2!r}")
-        self.random_negatives, self.action_l2 = random_negatives, float(action_l2)
+        for name, weight in (("action_l2", action_l2), ("pre_tanh_l2", pre_tanh_l2)):
+            if not (isinstance(weight, (int, float)) and weight >= 0):
+                raise ValueError(f"{name} must be a number >= 0, got {weight!r}")
+        if actor_bound not in self.ACTOR_BOUNDS:
+            raise ValueError(f"actor_bound must be one of {self.ACTOR_BOUNDS}, got {actor_bound!r}")
+        self.random_negatives, self.action_l2, self.pre_tanh_l2 = random_negatives, float(action_l2), float(pre_tanh_l2)
+        self.actor_bound = actor_bound
         action_dim = spaces.flatdim(action_space)
         inputs = self.observation_dim + self.goal_dim
-        self.actor = self._mlp(inputs, action_dim, squash=True)
+        bounded = self._mlp(inputs, action_dim, squash=actor_bound == "tanh")
+        self.actor = bounded if actor_bound == "tanh" else nn.Sequential(*bounded, nn.Hardtanh())
         self.q_net = self._mlp(inputs + action_dim, 1)
         self.actor_target = copy.deepcopy(self.actor).requires_grad_(False)  # a copy: draws no random numbers
         self.q_optimizer = self._make_optimizer(self.q_net, lr_schedule)
         self.actor_optimizer = self._make_optimizer(self.actor, lr_schedule)
 
     def _get_constructor_parameters(self) -> dict[str, Any]:
-        options = {"random_negatives": self.random_negatives, "action_l2": self.action_l2}
+        options = {"random_negatives": self.random_negatives, "action_l2": self.action_l2,
+                   "pre_tanh_l2": self.pre_tanh_l2, "actor_bound": self.actor_bound}  # fmt: skip
         return {**super()._get_constructor_parameters(), **options}
 
     def q_logits(self, state_goal: th.Tensor, action: th.Tensor) -> th.Tensor:
@@ -143,13 +197,20 @@ class ContinuousGCSLNFPolicy(GCSLNFPolicy):
         return FeedbackLogits(hindsight_taken, negative.view(n_hindsight, negatives), original_taken)
 
     def actor_step(self, hindsight: HindsightSamples, original: OriginalGoalSamples, tau: float = 1.0) -> dict[str, float]:
+        """Eq. 11 (with the penalties that are on); logs the loss and the saturation instruments: the share of action
+        components at the bounds (|a| > 0.99) and the mean |pre-activation|."""
         observations, goals, _ = _rows(hindsight, original)
         state_goal = self.state_goal(observations, goals)
-        actions = self.actor(state_goal)
+        pre_activation = self.actor[:-1](state_goal)
+        actions = self.actor[-1](pre_activation)
         loss = actor_loss(self.q_logits(state_goal, actions)) + action_penalty(actions, self.action_l2)
+        if self.pre_tanh_l2:
+            loss = loss + pre_activation_penalty(pre_activation, self.pre_tanh_l2)
         minimise(loss, [self.actor_optimizer])
         polyak_update(self.actor.parameters(), self.actor_target.parameters(), tau)
-        return {"actor_loss": loss.item()}
+        saturated = (actions.detach().abs() > SATURATED).float().mean()
+        return {"actor_loss": loss.item(), "actor_saturation": saturated.item(),
+                "actor_pre_activation": pre_activation.detach().abs().mean().item()}  # fmt: skip
 
     def _predict(self, observation: PyTorchObs, deterministic: bool = True) -> th.Tensor:
         return self.actor(self._state_desired_goal(observation))
