@@ -105,7 +105,12 @@ VARIANTS: dict[str, dict[str, dict]] = {
 
 
 # variants run only when named (--variants): section 6 of the paper (issue 14), env readings
-BRAKE_STOP = {ENV: {"brake": "stop"}}  # the cars: the brake slows the car towards rest (the paper's "braking force")
+BRAKE_STOP = {ENV: {"brake": "stop"}}
+# observations and goals scaled by their running mean and std (clipped), for the policy and for p_phi
+NORMALIZED = {
+    "policy_kwargs": {"normalize_inputs": True},
+    "distance_kwargs": {"normalize_inputs": True},
+}  # the cars: the brake slows the car towards rest (the paper's "braking force")
 NAMED_ONLY: dict[str, dict[str, dict]] = {
     "gcsl": {
         "brake_stop": BRAKE_STOP,
@@ -125,6 +130,11 @@ NAMED_ONLY: dict[str, dict[str, dict]] = {
         "negatives4": {"policy_kwargs": {"random_negatives": 4}},
         "action_l2": {"policy_kwargs": {"action_l2": 1.0}},  # the original HER's weight: keeps the actor's tanh off its bounds
         "noise01": {"action_noise": NormalActionNoise(np.zeros(4), np.full(4, 0.1))},  # the cars' 4-D actions (gas, brake)
+        # the actor's saturation on Fetch: inputs scaled, the tanh pulled off its bounds, or no tanh
+        "normalized": NORMALIZED,
+        "pre_tanh_l2": {"policy_kwargs": {"pre_tanh_l2": 0.01}},  # 0.01 u^2 = 0.25 at the |u| = 5 of a saturated actor
+        "clip": {"policy_kwargs": {"actor_bound": "clip"}},
+        "normalized_pre_tanh_l2": {**NORMALIZED, "policy_kwargs": {"normalize_inputs": True, "pre_tanh_l2": 0.01}},
     },
 }
 
