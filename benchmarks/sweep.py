@@ -105,12 +105,9 @@ VARIANTS: dict[str, dict[str, dict]] = {
 
 
 # variants run only when named (--variants): section 6 of the paper (issue 14), env readings
-BRAKE_STOP = {ENV: {"brake": "stop"}}
+BRAKE_STOP = {ENV: {"brake": "stop"}}  # the cars: the brake slows the car towards rest (the paper's "braking force")
 # observations and goals scaled by their running mean and std (clipped), for the policy and for p_phi
-NORMALIZED = {
-    "policy_kwargs": {"normalize_inputs": True},
-    "distance_kwargs": {"normalize_inputs": True},
-}  # the cars: the brake slows the car towards rest (the paper's "braking force")
+NORMALIZED = {"policy_kwargs": {"normalize_inputs": True}, "distance_kwargs": {"normalize_inputs": True}}
 NAMED_ONLY: dict[str, dict[str, dict]] = {
     "gcsl": {
         "brake_stop": BRAKE_STOP,
