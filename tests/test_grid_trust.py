@@ -95,7 +95,9 @@ def test_an_option_added_at_its_neutral_value_leaves_earlier_results_current(mon
     added = json.loads(json.dumps(base))
     added["hyperparameters"]["new_option"] = False
     assert configuration_hash(added) != configuration_hash(base)
-    monkeypatch.setitem(NEUTRAL_SETTINGS, "hyperparameters.new_option", False)
+    monkeypatch.setitem(NEUTRAL_SETTINGS, "GCSL", {"hyperparameters.new_option": False})
+    assert configuration_hash(added) != configuration_hash(base)  # another algorithm's option: no effect here
+    monkeypatch.setitem(NEUTRAL_SETTINGS, "GCSLNF", {**NEUTRAL_SETTINGS["GCSLNF"], "hyperparameters.new_option": False})
     assert configuration_hash(added) == configuration_hash(base)
     added["hyperparameters"]["new_option"] = True  # its default moved away from the old behaviour
     assert configuration_hash(added) != configuration_hash(base)
