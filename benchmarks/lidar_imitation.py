@@ -40,7 +40,7 @@ EVAL_SEED = 10_000
 
 def pose_features(env: LidarNavEnv) -> np.ndarray:
     """(x, y, cos h, sin h) of the agent and of the goal, positions in units of ``length_scale``."""
-    heading, goal_heading = env.heading, env.heading_of(env.goal_heading_index)
+    heading, goal_heading = env.heading, env.goal_heading
     return np.concatenate([env.position / env.length_scale, [np.cos(heading), np.sin(heading)],
                            env.goal_position / env.length_scale, [np.cos(goal_heading), np.sin(goal_heading)]])  # fmt: skip
 

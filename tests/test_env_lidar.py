@@ -1,11 +1,14 @@
 """The analytic LiDAR scan and the LiDAR navigation dynamics."""
 
+import gymnasium as gym
 import numpy as np
 import pytest
 
 from sb3_gcslnf.envs import LidarNavEnv
 from sb3_gcslnf.envs.lidar_nav import BACKWARD, FORWARD, STAY, TURN_LEFT, TURN_RIGHT, wrapped_angle_difference
 from sb3_gcslnf.envs.lidar_scan import cast_rays
+
+ENV = "sb3_gcslnf/LidarNav-v0"
 
 
 @pytest.fixture
@@ -107,3 +110,35 @@ def test_info_reports_physical_distances(env):
     assert info["position_distance"] == pytest.approx(0.5)  # 50 map units / 100
     assert info["orientation_distance"] == pytest.approx(np.pi / 2)
     assert wrapped_angle_difference(0.1, 2 * np.pi - 0.1) == pytest.approx(0.2)
+
+
+def test_the_start_reading_center_starts_at_the_centre_and_meets_the_same_goals():
+    uniform, center = gym.make(ENV).unwrapped, gym.make(ENV, start="center").unwrapped
+    for seed in range(5):
+        a, b = uniform.reset(seed=seed)[0], center.reset(seed=seed)[0]
+        np.testing.assert_array_equal(a["desired_goal"], b["desired_goal"])
+        assert center.position.tolist() == [100.0, 100.0] and center.heading_index == 0
+
+
+def test_the_goal_heading_reading_uniform_draws_continuous_angles_the_scan_and_metric_follow():
+    env = gym.make(ENV, goal_heading="uniform").unwrapped
+    angles = []
+    for seed in range(20):
+        obs, _ = env.reset(seed=seed)
+        angles.append(env.goal_heading)
+        np.testing.assert_allclose(obs["desired_goal"], env.scan(env.goal_position, env.goal_heading))
+        assert env._extra_distances()["orientation_distance"] == pytest.approx(
+            float(np.abs((env.heading - env.goal_heading + np.pi) % (2 * np.pi) - np.pi))
+        )
+    assert len({round(angle / (np.pi / 2), 6) % 1 for angle in angles}) > 10  # not quarter turns
+    assert 0 <= env.goal_heading_index < 4
+
+
+def test_the_range_limit_caps_every_beam():
+    env = gym.make(ENV, max_range=40.0).unwrapped
+    obs, _ = env.reset(seed=0)
+    assert obs["observation"].max() <= 0.4 + 1e-6 and env.observation_space["observation"].high.max() == pytest.approx(0.4)
+    with pytest.raises(ValueError, match="max_range"):
+        gym.make(ENV, max_range=0.0)
+    with pytest.raises(ValueError, match="start must be one of"):
+        gym.make(ENV, start="corner")

@@ -83,3 +83,28 @@ def test_starts_and_goals_keep_the_pusher_outside_a_puck_on_the_map():
         for state in (obs["observation"], obs["desired_goal"]):
             assert np.max(np.abs(state[:2] - state[2:])) > 0.1
             assert np.all(np.abs(state[2:]) <= 0.4)
+
+
+def test_the_puck_region_map_lets_starts_goals_and_pushes_reach_the_border():
+    env = PusherEnv(puck_region="map")
+    centres = []
+    for seed in range(300):
+        obs, _ = env.reset(seed=seed)
+        centres += [obs["observation"][2:], obs["desired_goal"][2:]]
+    assert np.abs(np.array(centres)).max() > 0.45 and np.abs(np.array(centres)).max() <= 0.5
+    env = PusherEnv(noise_std=0.0, puck_region="map")
+    env.reset(seed=0)
+    set_state(env, ee=(0.33, 0.0), puck=(0.45, 0.0))
+    obs, *_ = env.step(RIGHT)
+    np.testing.assert_allclose(obs["observation"][2:], [0.5, 0.0], atol=1e-7)  # its centre stops at the border
+    with pytest.raises(ValueError, match="puck_region must be one of"):
+        PusherEnv(puck_region="corner")
+
+
+def test_an_end_effector_with_a_body_pushes_from_further_away():
+    point, body = PusherEnv(noise_std=0.0), PusherEnv(noise_std=0.0, ee_size=0.06)
+    for env in (point, body):
+        env.reset(seed=0)
+        set_state(env, ee=(-0.17, 0.0), puck=(0.0, 0.0))  # the move ends 0.12 from the centre: 0.02 short of the puck
+    assert point.step(RIGHT)[0]["observation"][2] == 0.0
+    assert body.step(RIGHT)[0]["observation"][2] == pytest.approx(0.05)  # the body's edge reaches 0.09 < 0.1

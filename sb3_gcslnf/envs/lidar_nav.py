@@ -60,7 +60,16 @@ class LidarNavEnv(GoalEnv):
     :param length_scale: map units per unit of scan and of ``position_distance``.
     :param distance_threshold: success threshold on the scan L2 distance (scaled units); 1.0 is
         about the median scan distance between two poses 5 map units apart (half a move).
+    :param start: the readings of the start pose, which the paper does not state: ``"uniform"`` (a free pose
+        and one of the four headings, uniformly, as the goal's) or ``"center"`` (the map's centre, heading 0).
+    :param goal_heading: the goal's rotation angle a, "uniformly sampled" in the paper: ``"quarter"`` (one of
+        the four headings the agent can face) or ``"uniform"`` (continuous in [0, 2 pi), which no pose of the
+        agent matches exactly).
+    :param max_range: the sensor's range in map units (beams longer than it read it); None: unlimited.
     """
+
+    STARTS = ("uniform", "center")
+    GOAL_HEADINGS = ("quarter", "uniform")
 
     def __init__(
         self,
@@ -72,19 +81,30 @@ class LidarNavEnv(GoalEnv):
         reward_type: str = "sparse",
         distance_threshold: float = 1.0,
         render_mode: str | None = None,
+        start: str = "uniform",
+        goal_heading: str = "quarter",
+        max_range: float | None = None,
     ):
         super().__init__(reward_type=reward_type, distance_threshold=distance_threshold, render_mode=render_mode)
+        if start not in self.STARTS:
+            raise ValueError(f"start must be one of {self.STARTS}, got {start!r}")
+        if goal_heading not in self.GOAL_HEADINGS:
+            raise ValueError(f"goal_heading must be one of {self.GOAL_HEADINGS}, got {goal_heading!r}")
+        if max_range is not None and not max_range > 0:
+            raise ValueError(f"max_range must be positive or None, got {max_range!r}")
+        self.start, self.goal_heading_reading, self.max_range = start, goal_heading, max_range
         self.map_size = map_size
         self.bounds = np.array([0.0, 0.0, map_size, map_size])
         self.obstacles = np.asarray(obstacles, dtype=float).reshape(-1, 4)
         self.beam_offsets = 2 * np.pi * np.arange(n_beams) / n_beams
         self.move_step = move_step
         self.length_scale = length_scale
-        scan_box = spaces.Box(0.0, map_size * np.sqrt(2) / length_scale, shape=(n_beams,), dtype=np.float32)
+        longest = map_size * np.sqrt(2) if max_range is None else min(max_range, map_size * np.sqrt(2))
+        scan_box = spaces.Box(0.0, longest / length_scale, shape=(n_beams,), dtype=np.float32)
         self.observation_space = spaces.Dict({"observation": scan_box, "achieved_goal": scan_box, "desired_goal": scan_box})
         self.action_space = spaces.Discrete(5)
         self.position, self.heading_index = np.full(2, map_size / 2), 0
-        self.goal_position, self.goal_heading_index = np.full(2, map_size / 2), 0
+        self.goal_position, self.goal_heading = np.full(2, map_size / 2), 0.0
         self.goal_scan = np.zeros(n_beams, dtype=np.float32)
 
     @staticmethod
@@ -95,9 +115,19 @@ class LidarNavEnv(GoalEnv):
     def heading(self) -> float:
         return self.heading_of(self.heading_index)
 
+    @property
+    def goal_heading_index(self) -> int:
+        """The quarter heading nearest the goal's (the goal's own with ``goal_heading="quarter"``)."""
+        return int(np.round(self.goal_heading / QUARTER_TURN)) % 4
+
+    @goal_heading_index.setter
+    def goal_heading_index(self, index: int) -> None:
+        self.goal_heading = self.heading_of(index)
+
     def ranges(self, position: np.ndarray, heading: float) -> np.ndarray:
-        """Beam lengths in map units at a pose, beam 0 along the heading."""
-        return cast_rays(position, heading + self.beam_offsets, self.obstacles, self.bounds)
+        """Beam lengths in map units at a pose, beam 0 along the heading (at most ``max_range``)."""
+        ranges = cast_rays(position, heading + self.beam_offsets, self.obstacles, self.bounds)
+        return ranges if self.max_range is None else np.minimum(ranges, self.max_range)
 
     def scan(self, position: np.ndarray, heading: float) -> np.ndarray:
         return (self.ranges(position, heading) / self.length_scale).astype(np.float32)
@@ -130,14 +160,19 @@ class LidarNavEnv(GoalEnv):
     def _extra_distances(self) -> dict[str, float]:
         return {
             "position_distance": float(np.linalg.norm(self.position - self.goal_position) / self.length_scale),
-            "orientation_distance": wrapped_angle_difference(self.heading, self.heading_of(self.goal_heading_index)),
+            "orientation_distance": wrapped_angle_difference(self.heading, self.goal_heading),
         }
 
     def reset(self, *, seed: int | None = None, options: dict[str, Any] | None = None):
         super().reset(seed=seed)
         self.position, self.heading_index = self._sample_free_pose()
-        self.goal_position, self.goal_heading_index = self._sample_free_pose()
-        self.goal_scan = self.scan(self.goal_position, self.heading_of(self.goal_heading_index))
+        if self.start == "center":  # drawn all the same, so that both readings meet the same goals per seed
+            self.position, self.heading_index = np.full(2, self.map_size / 2), 0
+        self.goal_position, goal_heading_index = self._sample_free_pose()
+        self.goal_heading = self.heading_of(goal_heading_index)
+        if self.goal_heading_reading == "uniform":
+            self.goal_heading = float(self.np_random.uniform(0.0, 2 * np.pi))
+        self.goal_scan = self.scan(self.goal_position, self.goal_heading)
         return self._reset_result()
 
     def clearance(self, heading_index: int) -> float:
@@ -175,9 +210,8 @@ class LidarNavEnv(GoalEnv):
         for angle, length in zip(angles, self.ranges(self.position, self.heading), strict=True):
             end = self.position + length * np.array([np.cos(angle), np.sin(angle)])
             canvas.segment(self.position, end, 0.8, BLUE)
-        goal_heading = self.heading_of(self.goal_heading_index)
         canvas.star(self.goal_position, 9.0, GREEN)
-        self._draw_pose(canvas, self.goal_position, goal_heading, GREEN)
+        self._draw_pose(canvas, self.goal_position, self.goal_heading, GREEN)
         canvas.disc(self.position, 5.0, RED)
         self._draw_pose(canvas, self.position, self.heading, RED)
 

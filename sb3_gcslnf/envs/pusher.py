@@ -35,7 +35,15 @@ PALE_GREEN = (170, 225, 180)
 class PusherEnv(GoalEnv):
     """:param puck_size: side of the square puck.
     :param bound: the map is ``[-bound, bound]^2``.
+    :param puck_region: where the puck's centre may lie (its starts, goals and pushes), which the paper leaves
+        open: ``"inside"`` (the whole puck on the map, centre in ``[-(bound - puck_size/2), bound - puck_size/2]^2``)
+        or ``"map"`` (the centre anywhere on the map, as "initial states and goals are uniformly selected from the
+        state space" reads for the observation's range).
+    :param ee_size: side of the end effector's square body (0: a point); it pushes when its body at a move's end
+        point overlaps the puck.
     """
+
+    PUCK_REGIONS = ("inside", "map")
 
     def __init__(
         self,
@@ -46,11 +54,17 @@ class PusherEnv(GoalEnv):
         reward_type: str = "sparse",
         distance_threshold: float = 0.05,
         render_mode: str | None = None,
+        puck_region: str = "inside",
+        ee_size: float = 0.0,
     ):
         super().__init__(reward_type=reward_type, distance_threshold=distance_threshold, render_mode=render_mode)
+        if puck_region not in self.PUCK_REGIONS:
+            raise ValueError(f"puck_region must be one of {self.PUCK_REGIONS}, got {puck_region!r}")
+        if not 0 <= ee_size < 2 * bound:
+            raise ValueError(f"ee_size must be in [0, {2 * bound}), got {ee_size!r}")
         self.step_size, self.noise_std = step_size, noise_std
-        self.bound, self.puck_size = bound, puck_size
-        self.puck_limit = bound - puck_size / 2
+        self.bound, self.puck_size, self.puck_region, self.ee_size = bound, puck_size, puck_region, ee_size
+        self.puck_limit = bound - puck_size / 2 if puck_region == "inside" else bound
         box = spaces.Box(-bound, bound, shape=(4,), dtype=np.float32)
         self.observation_space = spaces.Dict({"observation": box, "achieved_goal": box, "desired_goal": box})
         self.action_space = spaces.Discrete(len(MOVES))
@@ -58,9 +72,10 @@ class PusherEnv(GoalEnv):
         self.goal = np.zeros(4)
 
     def touches_puck(self, point: np.ndarray, puck: np.ndarray | None = None) -> bool:
-        """Whether ``point`` lies in the closed puck square (centred at ``puck``, default the current one)."""
+        """Whether the end effector at ``point`` (its body, ``ee_size``) meets the closed puck square (centred at
+        ``puck``, default the current one)."""
         puck = self.puck if puck is None else puck
-        return bool(np.max(np.abs(point - puck)) <= self.puck_size / 2)
+        return bool(np.max(np.abs(point - puck)) <= (self.puck_size + self.ee_size) / 2)
 
     def _sample_state(self) -> np.ndarray:
         while True:
