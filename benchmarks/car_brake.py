@@ -23,12 +23,12 @@ from pathlib import Path
 
 import gymnasium as gym
 import numpy as np
-from envs_bounds import run_episodes
 
 from sb3_gcslnf import ALGORITHMS, configure_torch_for_small_networks
 from sb3_gcslnf.common.versions import versions, versions_line
 from sb3_gcslnf.envs import ENVIRONMENTS
 from sb3_gcslnf.envs.car import CarPointMassEnv
+from sb3_gcslnf.envs.rollout import run_episodes
 from sb3_gcslnf.experiments.evaluation import evaluate
 from sb3_gcslnf.experiments.spec import FINAL_SEED
 from sb3_gcslnf.experiments.tables import ROWS

@@ -25,35 +25,16 @@ import time
 from collections.abc import Iterable
 from pathlib import Path
 
-import gymnasium as gym
 import numpy as np
 
 from sb3_gcslnf import configure_torch_for_small_networks  # importing sb3_gcslnf registers the envs
 from sb3_gcslnf.common.versions import versions, versions_line
 from sb3_gcslnf.envs import ENVIRONMENTS, EnvEntry
 from sb3_gcslnf.envs.registry import ScriptedPolicy
+from sb3_gcslnf.envs.rollout import run_episodes
 from sb3_gcslnf.experiments.report import BOUNDS
 
 RESULTS = Path(__file__).parent / "results" / "envs_bounds.md"
-
-
-def run_episodes(env_id: str, policy: ScriptedPolicy | None, episodes: int, seed: int, **env_kwargs) -> dict[str, np.ndarray]:
-    """Final-step distances (``distance`` and every ``*_distance`` info key) of each episode."""
-    env = gym.make(env_id, **env_kwargs)
-    env.action_space.seed(seed)
-    finals: dict[str, list[float]] = {}
-    for episode in range(episodes):
-        obs, info = env.reset(seed=seed + episode)
-        done = False
-        while not done:
-            action = env.action_space.sample() if policy is None else policy(env.unwrapped, obs)
-            obs, _, terminated, truncated, info = env.step(action)
-            done = terminated or truncated
-        for key, value in info.items():
-            if key == "distance" or key.endswith("_distance"):
-                finals.setdefault(key, []).append(value)
-    env.close()
-    return {key: np.array(values) for key, values in finals.items()}
 
 
 def format_row(entry: EnvEntry, policy_name: str, finals: dict[str, np.ndarray]) -> str:

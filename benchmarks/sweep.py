@@ -20,6 +20,7 @@ from stable_baselines3.common.noise import NormalActionNoise
 
 from sb3_gcslnf.experiments.curves import Results, plot_curves
 from sb3_gcslnf.experiments.grid import pending, run_on_ray
+from sb3_gcslnf.experiments.readings import READINGS
 from sb3_gcslnf.experiments.report import METRIC_NAMES, load_results
 from sb3_gcslnf.experiments.spec import RunSpec
 from sb3_gcslnf.experiments.tables import ROWS
@@ -77,6 +78,7 @@ VARIANTS: dict[str, dict[str, dict]] = {
         "default": {},  # hindsight offsets uniform
         "geometric09": {"future_discount": 0.9},  # hindsight goals nearer, as GCSL-NF's Discrete default
     },
+    "her_dqn": {"default": {}},  # the paper's HER DQN; the calibration runs it on the env readings
     "wgcsl": {  # appendix A states the exception "except Point Mass Navigation with Initial Bias" for GCSL only
         "default": {},  # 200 random trajectories first, in every row (appendix A's W-GCSL paragraph)
         "no_random_start": {"random_episodes": 0},  # GCSL's exception on the initial-bias row applied to W-GCSL too
@@ -137,8 +139,10 @@ NAMED_ONLY: dict[str, dict[str, dict]] = {
 
 
 def settings(algo: str) -> dict[str, dict]:
-    """Every variant of ``algo``: the sweep's and those run only when named."""
-    return {**VARIANTS.get(algo, {}), **NAMED_ONLY.get(algo, {})}
+    """Every variant of ``algo``: the sweep's, those run only when named, and every env reading of the calibration
+    (``sb3_gcslnf.experiments.readings``) by its name."""
+    readings = {name: {ENV: kwargs} for row in READINGS.values() for name, kwargs in row.items() if name != "default"}
+    return {**readings, **VARIANTS.get(algo, {}), **NAMED_ONLY.get(algo, {})}
 
 
 def specs(

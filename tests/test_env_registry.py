@@ -9,6 +9,7 @@ import pytest
 import sb3_gcslnf  # noqa: F401  (registers the envs)
 from sb3_gcslnf.envs import CORE_ENVIRONMENTS, ENVIRONMENTS, EnvEntry
 from sb3_gcslnf.envs.point_mass import RIGHT
+from sb3_gcslnf.envs.rollout import run_episodes
 from tests.benchmark_scripts import load_benchmark
 
 ENTRIES = list(ENVIRONMENTS.values())
@@ -99,8 +100,8 @@ def test_scripted_policy_acts_in_the_action_space_and_beats_random(entry, envs_b
         assert action_space.contains(action), action
         return action
 
-    scripted = envs_bounds.run_episodes(entry.id, checked_policy, episodes=10, seed=0)["distance"]
-    random = envs_bounds.run_episodes(entry.id, None, episodes=10, seed=0)["distance"]
+    scripted = run_episodes(entry.id, checked_policy, episodes=10, seed=0)["distance"]
+    random = run_episodes(entry.id, None, episodes=10, seed=0)["distance"]
     assert scripted.mean() < 0.75 * random.mean()  # a clear margin (the seeds are fixed, so no flakiness)
 
 

@@ -1,0 +1,189 @@
+"""Calibrating an under-specified env on the paper's baseline columns: every reading the text allows, its cheap
+gates, and (from the sweep's runs) its score.
+
+The paper's text leaves the LiDAR and pusher envs open in places (start pose, goal heading, sensor range; the
+puck's region, the end effector's body); its baseline columns are the only measurements of them. For each
+reading of ``sb3_gcslnf.experiments.readings.READINGS`` this script measures, without any RL:
+
+- the levels of the random, the stay (no-move) and the scripted policy (100 episodes, reset seeds 10_000 + i);
+- LiDAR: behaviour cloning of the scripted policy from (scan, goal scan) with the paper's [400, 300] network
+  (``--episodes`` scripted episodes, 90% to train, ``--steps`` Adam steps): held-out accuracy and the final
+  distances when the clone drives (100 episodes);
+- pusher: the share of random episodes that move the puck by more than 0.01, and the mean displacement.
+
+Then the RL part: ``benchmarks/sweep.py --variants <reading>`` runs GCSL, W-GCSL and HER DQN on each reading
+(3 seeds, the row's budget; results under ``--runs``). The score of a reading, fixed before any run:
+
+    score = mean over the row's metrics m and the columns c in SCORED of |log(ours(m, c) / paper(m, c))|
+
+with ours the mean over seeds of the final distance; lower is better (0: every baseline cell as the paper's).
+Only readings with every scored cell present are scored. GCSL-NF never enters the score.
+
+    python benchmarks/calibration.py --rows lidar pusher [--episodes 300 --steps 3000] [--runs DIR]
+
+Writes benchmarks/results/calibration/<row>.{md,json}.
+"""
+
+from __future__ import annotations
+
+import argparse
+import json
+from pathlib import Path
+from typing import Any
+
+import gymnasium as gym
+import numpy as np
+import torch as th
+import torch.nn.functional as F
+
+from sb3_gcslnf import configure_torch_for_small_networks
+from sb3_gcslnf.common.torch_layers import DEFAULT_NET_ARCH, mlp
+from sb3_gcslnf.common.versions import versions_line
+from sb3_gcslnf.envs import ENVIRONMENTS
+from sb3_gcslnf.envs.point_mass import STAY as PUSHER_STAY
+from sb3_gcslnf.envs.rollout import run_episodes
+from sb3_gcslnf.experiments.readings import READINGS
+from sb3_gcslnf.experiments.report import load_results
+from sb3_gcslnf.experiments.spec import CURVE_SEED
+from sb3_gcslnf.experiments.tables import ROWS
+
+RESULTS = Path(__file__).parent / "results" / "calibration"
+RUNS = Path(__file__).parent / "results" / "sweeps" / "calibration"
+SCORED = ("gcsl", "wgcsl", "her_dqn")  # the baseline columns that calibrate; GCSL-NF never does
+STAY = {"lidar": 4, "pusher": PUSHER_STAY}  # the no-move action of each row's env
+
+
+def levels(row: str, kwargs: dict[str, Any], episodes: int = 100) -> dict[str, dict[str, float]]:
+    """Mean final distances of the random, the stay and the scripted policy on one reading."""
+    entry = ENVIRONMENTS[ROWS[row].env_id]
+    policies = {"random": None, "stay": lambda env, obs: STAY[row], "scripted": entry.scripted_policy}
+    return {name: {key: float(values.mean()) for key, values in run_episodes(entry.id, policy, episodes, CURVE_SEED,
+                                                                             **kwargs).items()}
+            for name, policy in policies.items()}  # fmt: skip
+
+
+def lidar_cloning(kwargs: dict[str, Any], episodes: int, steps: int, seed: int = 0) -> dict[str, float]:
+    """Held-out accuracy of a clone of the scripted policy from (scan, goal scan), and where it drives to."""
+    entry = ENVIRONMENTS["sb3_gcslnf/LidarNav-v0"]
+    env = gym.make(entry.id, **kwargs)
+    inputs, actions = [], []
+    for episode in range(episodes):
+        obs, _ = env.reset(seed=episode)
+        done = False
+        while not done:
+            action = entry.scripted_policy(env.unwrapped, obs)
+            inputs.append(np.concatenate([obs["observation"], obs["desired_goal"]]))
+            actions.append(action)
+            obs, _, terminated, truncated, _ = env.step(action)
+            done = terminated or truncated
+    x, y = th.as_tensor(np.array(inputs, dtype=np.float32)), th.as_tensor(np.array(actions))
+    split = int(0.9 * len(y))
+    th.manual_seed(seed)
+    net = mlp(x.shape[1], 5, DEFAULT_NET_ARCH, th.nn.SiLU)
+    optimizer = th.optim.Adam(net.parameters(), lr=1e-3)
+    rng = np.random.default_rng(seed)
+    for _ in range(steps):
+        rows = th.as_tensor(rng.integers(split, size=256))
+        loss = F.cross_entropy(net(x[rows]), y[rows])
+        optimizer.zero_grad()
+        loss.backward()
+        optimizer.step()
+    with th.no_grad():
+        accuracy = float((net(x[split:]).argmax(1) == y[split:]).float().mean())
+
+    def clone(env: Any, obs: dict[str, np.ndarray]) -> int:
+        with th.no_grad():
+            return int(net(th.as_tensor(np.concatenate([obs["observation"], obs["desired_goal"]]))[None]).argmax())
+
+    finals = run_episodes(entry.id, clone, 100, CURVE_SEED, **kwargs)
+    return {"held_out_accuracy": accuracy, **{f"clone_{key}": float(v.mean()) for key, v in finals.items()}}
+
+
+def puck_moves(kwargs: dict[str, Any], episodes: int = 200, seed: int = 0) -> dict[str, float]:
+    """The share of random episodes that move the puck by more than 0.01, and the mean displacement."""
+    env = gym.make("sb3_gcslnf/Pusher-v0", **kwargs)
+    env.action_space.seed(seed)
+    moved = []
+    for episode in range(episodes):
+        obs, _ = env.reset(seed=CURVE_SEED + episode)
+        start, done = obs["observation"][2:].copy(), False
+        while not done:
+            obs, _, terminated, truncated, _ = env.step(env.action_space.sample())
+            done = terminated or truncated
+        moved.append(float(np.linalg.norm(obs["observation"][2:] - start)))
+    return {"moved_share": float(np.mean(np.array(moved) > 0.01)), "mean_displacement": float(np.mean(moved))}
+
+
+def score(row: str, reading: str, runs: Path) -> tuple[float | None, dict[str, float]]:
+    """The reading's score (None until every scored cell has runs) and our mean of each scored cell."""
+    cells = {}
+    for algo in SCORED:
+        results = load_results(runs / algo) if (runs / algo).exists() else {}
+        found = results.get((row, algo if reading == "default" else f"{algo}-{reading}"), [])
+        for metric in ROWS[row].metrics:
+            if found:
+                cells[f"{algo}/{metric}"] = float(np.mean([run["final"][metric] for run in found]))
+    if len(cells) < len(SCORED) * len(ROWS[row].metrics):
+        return None, cells
+    gaps = [abs(np.log(value / ROWS[row].paper[key.split("/")[1]][key.split("/")[0]].mean)) for key, value in cells.items()]
+    return float(np.mean(gaps)), cells
+
+
+def table(row: str, measured: dict[str, dict[str, Any]]) -> str:
+    metrics = ROWS[row].metrics
+    names = " / ".join(metric.removesuffix("_distance") for metric in metrics)
+    gate = "clone accuracy, clone drives to" if row == "lidar" else "random moves the puck, mean displacement"
+    lines = [f"| reading | env kwargs | random ({names}) | stay | scripted | {gate} | GCSL / W-GCSL / HER DQN | score |",
+             "|---|---|---|---|---|---|---|---|"]  # fmt: skip
+    for reading, m in measured.items():
+        level = {name: " / ".join(f"{m['levels'][name][metric]:.3f}" for metric in metrics) for name in m["levels"]}
+        if row == "lidar":
+            g = m["gate"]
+            gate_cell = f"{g['held_out_accuracy']:.2f}, " + " / ".join(f"{g[f'clone_{metric}']:.3f}" for metric in metrics)
+        else:
+            gate_cell = f"{m['gate']['moved_share']:.2f}, {m['gate']['mean_displacement']:.3f}"
+        cells = m["cells"]
+        ours = "; ".join(" / ".join(f"{cells[f'{algo}/{metric}']:.3f}" if f"{algo}/{metric}" in cells else "—"
+                                    for algo in SCORED) for metric in metrics)  # fmt: skip
+        score_cell = "—" if m["score"] is None else f"{m['score']:.3f}"
+        lines.append(f"| {reading} | `{m['kwargs'] or 'registered'}` | {level['random']} | {level['stay']} | "
+                     f"{level['scripted']} | {gate_cell} | {ours} | {score_cell} |")  # fmt: skip
+    paper = "; ".join(" / ".join(f"{ROWS[row].paper[metric][algo].mean:.3f}" for algo in SCORED) for metric in metrics)
+    lines.append(f"| paper | | | | | | {paper} | 0 |")
+    return "\n".join(lines)
+
+
+def main() -> None:
+    parser = argparse.ArgumentParser(description=__doc__.splitlines()[0])
+    parser.add_argument("--rows", nargs="+", choices=list(READINGS), default=list(READINGS))
+    parser.add_argument("--readings", nargs="+", help="default: every reading of each row")
+    parser.add_argument("--episodes", type=int, default=300, help="LiDAR: scripted episodes to clone")
+    parser.add_argument("--steps", type=int, default=3000, help="LiDAR: Adam steps of the clone")
+    parser.add_argument("--runs", type=Path, default=RUNS, help="the sweep's results of the readings")
+    args = parser.parse_args()
+    configure_torch_for_small_networks(1)
+    RESULTS.mkdir(parents=True, exist_ok=True)
+    for row in args.rows:
+        measured = {}
+        for reading, kwargs in READINGS[row].items():
+            if args.readings and reading not in args.readings:
+                continue
+            gate = lidar_cloning(kwargs, args.episodes, args.steps) if row == "lidar" else puck_moves(kwargs)
+            value, cells = score(row, reading, args.runs)
+            measured[reading] = {"kwargs": kwargs, "levels": levels(row, kwargs), "gate": gate, "cells": cells,
+                                 "score": value}  # fmt: skip
+            print(f"{row} {reading}: {measured[reading]}", flush=True)
+        text = "\n".join([
+            f"# Calibration of the {row} row on the paper's baseline columns", "",
+            f"Generated by `python benchmarks/calibration.py --rows {row} --episodes {args.episodes} --steps {args.steps}`"
+            f" (levels: 100 episodes from reset seed {CURVE_SEED}); the RL cells are the means over the seeds of "
+            f"`benchmarks/sweep.py` runs under `{args.runs}`, score as this script's docstring fixes it.", "",
+            versions_line(), "", table(row, measured), ""])  # fmt: skip
+        (RESULTS / f"{row}.md").write_text(text)
+        (RESULTS / f"{row}.json").write_text(json.dumps({"args": {**vars(args), "runs": str(args.runs)},
+                                                         "readings": measured}, indent=1) + "\n")  # fmt: skip
+        print(text, flush=True)
+
+
+if __name__ == "__main__":
+    main()

@@ -1,0 +1,24 @@
+"""The readings of the under-specified envs that the calibration measures: row -> reading -> the env's keyword
+arguments ("default": the env as registered). Each is a ``gym.make`` keyword set, run through
+``RunSpec(env_overrides=...)``; the baseline columns choose between them (``benchmarks/calibration.py``)."""
+
+from __future__ import annotations
+
+from typing import Any
+
+READINGS: dict[str, dict[str, dict[str, Any]]] = {
+    "lidar": {
+        "default": {},
+        "center_start": {"start": "center"},  # the paper names no start; a fixed one puts HER near its columns
+        "uniform_heading": {"goal_heading": "uniform"},  # "(x, y, a) ... all uniformly sampled"
+        "center_start_uniform_heading": {"start": "center", "goal_heading": "uniform"},
+        "range50": {"max_range": 50.0},  # a sensor of limited range: scans see local structure only
+    },
+    "pusher": {
+        "default": {},
+        "puck_map": {"puck_region": "map"},  # "initial states and goals are uniformly selected from the state space"
+        "ee_body": {"ee_size": 0.05},  # an end effector with a body of one step
+        "puck_map_ee_body": {"puck_region": "map", "ee_size": 0.05},
+        "step0025": {"step_size": 0.025},  # point mass's step scaled to a map half its side
+    },
+}
