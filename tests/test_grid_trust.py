@@ -388,14 +388,19 @@ def _ended(pid: int) -> bool:
 @pytest.mark.slow
 def test_a_tiny_grid_runs_on_a_local_ray_cluster_through_address(tmp_path):
     port = 6391
-    subprocess.run(["ray", "start", "--head", "--node-ip-address", "127.0.0.1", "--port", str(port), "--num-cpus", "1",
-                    "--include-dashboard", "false", "--disable-usage-stats"], check=True, capture_output=True)  # fmt: skip
+    # ``--block`` keeps the cluster's processes under this one, in a session of its own: stopping that session stops
+    # this cluster only (``ray stop`` would stop every Ray on the machine, other grids included)
+    cluster = subprocess.Popen(["ray", "start", "--head", "--block", "--node-ip-address", "127.0.0.1", "--port", str(port),
+                                "--num-cpus", "1", "--include-dashboard", "false", "--disable-usage-stats"],
+                               start_new_session=True, stdout=subprocess.DEVNULL, stderr=subprocess.DEVNULL)  # fmt: skip
     try:
+        time.sleep(10)  # the head node starts
         main(["run", "--algos", "gcslnf", "--rows", "point_mass", "--seeds", "0", "1", "--steps", "300",
               "--eval-freq", "150", "--eval-episodes", "2", "--final-episodes", "3", "--results", str(tmp_path),
               "--address", f"127.0.0.1:{port}"])  # fmt: skip
     finally:
-        subprocess.run(["ray", "stop", "--force"], capture_output=True)
+        os.killpg(cluster.pid, signal.SIGTERM)
+        cluster.wait(timeout=60)
     assert sorted(path.name for path in tmp_path.glob("point_mass/*.json")) == [
         "point_mass__gcslnf__seed0.json",
         "point_mass__gcslnf__seed1.json",
