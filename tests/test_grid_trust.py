@@ -481,3 +481,16 @@ def test_the_final_distance_repeats_for_a_seed():
     np.testing.assert_array_equal(first, second)
     with pytest.raises(ValueError, match="n_episodes must be an integer >= 1, got 0"):
         evaluate_final_distance(model, env, n_episodes=0)
+
+
+def test_every_committed_grid_result_holds_the_current_codes_configuration():
+    """A change that moves a hash by accident (a new option not registered in NEUTRAL_SETTINGS) shows here, before
+    it silently makes the committed grid stale; a default changed on purpose lists its rows until they are rerun."""
+    results = Path(__file__).parents[1] / "experiments" / "results"
+    stale = []
+    for path in sorted(results.glob("*/*__seed0.json")):
+        result = json.loads(path.read_text())
+        current = configuration(RunSpec.of(result["configuration"]))
+        if configuration_hash(current) != result["configuration_hash"]:
+            stale.append(f"{path.name}: {'; '.join(differences(result['configuration'], current))}")
+    assert not stale

@@ -38,7 +38,15 @@ NOT_HASHED = frozenset(
 #: setting at that value is left out of the hash, so adding an option off by default leaves every earlier result
 #: current, and moving its default away from that value makes them stale. Add an entry with every such option.
 NEUTRAL_SETTINGS: dict[str, dict[str, Any]] = {
-    "*": {"env_overrides": []},  # the env reading of a run (RunSpec.env_overrides), none before
+    "*": {
+        "env_overrides": [],  # the env reading of a run (RunSpec.env_overrides), none before
+        # the LiDAR and pusher readings, at the one reading each env had before
+        "env.start": "uniform",
+        "env.goal_heading": "quarter",
+        "env.max_range": None,
+        "env.puck_region": "inside",
+        "env.ee_size": 0.0,
+    },
     "GCSL": {"hyperparameters.future_discount": None},  # uniform hindsight offsets, GCSL's only reading before
     "GCSLNF": {  # the continuous variant's options: inputs unscaled, tanh actor without penalty
         "policy.normalize_inputs": False,
