@@ -494,3 +494,19 @@ def test_every_committed_grid_result_holds_the_current_codes_configuration():
         if configuration_hash(current) != result["configuration_hash"]:
             stale.append(f"{path.name}: {'; '.join(differences(result['configuration'], current))}")
     assert not stale
+
+
+def test_the_zoo_checks_a_yml_files_values_and_refuses_an_empty_one(tmp_path):
+    from sb3_gcslnf.zoo.launcher import zoo_arguments
+
+    bad = tmp_path / "bad.yml"
+    bad.write_text("sb3_gcslnf/PointMass-v0:\n  gamma: 3\n  batch_size: -5\n")
+    for algo in ("gcslnf", "her_dqn"):  # the package's and SB3's classes alike
+        with pytest.raises(SystemExit, match=r"bad\.yml \[sb3_gcslnf/PointMass-v0\]: gamma must be in \[0, 1\], got 3"):
+            zoo_arguments("train", ["--algo", algo, "--env", "sb3_gcslnf/PointMass-v0", "-conf", str(bad)])
+    empty = tmp_path / "empty.yml"
+    empty.write_text("")
+    with pytest.raises(SystemExit, match="holds no settings"):
+        zoo_arguments("train", ["--algo", "gcslnf", "--env", "sb3_gcslnf/PointMass-v0", "-conf", str(empty)])
+    with pytest.raises(SystemExit, match="has no entry for --env sb3_gcslnf/FourRoom-v0"):
+        zoo_arguments("train", ["--algo", "gcslnf", "--env", "sb3_gcslnf/FourRoom-v0", "-conf", str(bad)])
