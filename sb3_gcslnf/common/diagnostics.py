@@ -19,7 +19,7 @@
 
 from __future__ import annotations
 
-from typing import Any
+from typing import TYPE_CHECKING, Any, cast
 
 import gymnasium as gym
 import numpy as np
@@ -29,6 +29,9 @@ from stable_baselines3.common.callbacks import BaseCallback
 from stable_baselines3.common.env_util import make_vec_env
 
 from sb3_gcslnf.common.evaluation import evaluate_final_distance
+
+if TYPE_CHECKING:
+    from sb3_gcslnf.common.goal_algorithm import GoalConditionedAlgorithm
 
 
 class GoalDiagnostics(BaseCallback):
@@ -99,14 +102,16 @@ class GoalDiagnostics(BaseCallback):
         return {"greedy_score": float(np.median(top[:, 0])), "score_margin": float(np.median(top[:, 0] - top[:, 1]))}
 
     def _targets(self, distance: Any) -> dict[str, float]:
-        buffer = self.model.replay_buffer
+        model = cast("GoalConditionedAlgorithm", self.model)  # extras() calls this for models with a distance and buffer
+        buffer = model.replay_buffer
         if buffer.n_finished_episodes == 0:
             return {}
-        rows = buffer.sample_original(512, self.model._vec_normalize_env)
+        rows = buffer.sample_original(512, model._vec_normalize_env)
         with th.no_grad():
             targets = distance.proximity(rows.final_achieved_goals, rows.desired_goals).cpu().numpy()
         ended = (rows.final_achieved_goals - rows.desired_goals).flatten(1).norm(dim=1).cpu().numpy()
-        near = ended < gym.make(self.env_id, **self.env_kwargs).unwrapped.distance_threshold
+        goal_env: Any = gym.make(self.env_id, **self.env_kwargs).unwrapped  # any goal env has a distance_threshold
+        near = ended < goal_env.distance_threshold
         record = {"near_share": float(near.mean())}
         for name, chosen in (("target_near", near), ("target_far", ~near)):
             if chosen.any():

@@ -106,7 +106,7 @@ class StateTransitions(NamedTuple):
 RewardFunction = Callable[[np.ndarray, np.ndarray], np.ndarray]
 
 
-def check_future_discount(discount: float | None) -> None:
+def check_future_discount(discount: Any) -> None:
     """A hindsight goal's offset discount is None (uniform offsets) or lies in (0, 1)."""
     is_number = isinstance(discount, (int, float)) and not isinstance(discount, bool)
     if discount is not None and not (is_number and 0.0 < discount < 1.0):
@@ -172,7 +172,7 @@ class EpisodeReplayBuffer(DictReplayBuffer):
         self.__dict__.update(state)
 
     # ------------------------------------------------------------------ storage
-    def add(
+    def add(  # type: ignore[override]  # dict observations, as SB3's own DictReplayBuffer.add (same ignore there)
         self,
         obs: dict[str, np.ndarray],
         next_obs: dict[str, np.ndarray],
@@ -207,7 +207,7 @@ class EpisodeReplayBuffer(DictReplayBuffer):
             self._episode_firsts.discard(int(start) * self.n_envs + int(env))
             self._firsts_cache = None
 
-    def _close_episode(self, env: int) -> None:
+    def _close_episode(self, env: int | np.integer) -> None:
         start, length = self._current_start[env], self._current_length[env]
         positions = (start + np.arange(length)) % self.buffer_size
         self.episode_start[positions, env] = start

@@ -3,6 +3,7 @@
 from __future__ import annotations
 
 from collections import defaultdict
+from typing import cast
 
 import gymnasium as gym
 import numpy as np
@@ -26,7 +27,8 @@ def evaluate_final_distance(
     if isinstance(n_episodes, bool) or not isinstance(n_episodes, int) or n_episodes < 1:
         raise ValueError(f"n_episodes must be an integer >= 1, got {n_episodes!r}")
     if not isinstance(env, VecEnv):
-        env = DummyVecEnv([lambda: env])
+        single_env = env
+        env = DummyVecEnv([lambda: single_env])
     if seed is not None:
         env.seed(seed)
     targets = np.array([(n_episodes + i) // env.num_envs for i in range(env.num_envs)])
@@ -34,7 +36,7 @@ def evaluate_final_distance(
     finals: dict[str, list[float]] = defaultdict(list)
     observation = env.reset()
     while np.any(counts < targets):
-        action, _ = model.predict(observation, deterministic=deterministic)
+        action, _ = model.predict(cast(np.ndarray | dict[str, np.ndarray], observation), deterministic=deterministic)
         observation, _, dones, infos = env.step(action)
         for column in np.flatnonzero(dones):
             if counts[column] < targets[column]:

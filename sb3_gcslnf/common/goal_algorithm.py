@@ -38,6 +38,7 @@ class GoalConditionedAlgorithm(OffPolicyAlgorithm):
 
     policy: GoalConditionedPolicy
     replay_buffer: EpisodeReplayBuffer
+    observation_space: spaces.Dict  # check_goal_env checks it
 
     def __init__(
         self,
@@ -67,7 +68,7 @@ class GoalConditionedAlgorithm(OffPolicyAlgorithm):
             raise ValueError(f"replay_buffer_class must be an EpisodeReplayBuffer (sub)class, got {replay_buffer_class!r}")
         super().__init__(
             policy,
-            env,
+            env,  # type: ignore[arg-type]  # SB3 annotates GymEnv | str here, but its load() passes None (BaseAlgorithm takes it)
             learning_rate,
             buffer_size=buffer_size,
             learning_starts=learning_starts,

@@ -3,6 +3,7 @@
 from __future__ import annotations
 
 from collections.abc import Iterable
+from typing import cast
 
 import numpy as np
 from gymnasium import spaces
@@ -61,7 +62,7 @@ def check_compute_reward(env: VecEnv, batch_size: int = 3) -> None:
     """``compute_reward`` must exist and map (batch, goal_dim) goals to (batch,) rewards in one call."""
     if not env.has_attr("compute_reward"):
         raise ValueError("a goal env needs a compute_reward(achieved_goal, desired_goal, info) method; this env has none")
-    goal_space = env.observation_space["achieved_goal"]
+    goal_space = cast(spaces.Dict, env.observation_space)["achieved_goal"]  # checked by check_observation_space
     achieved = np.stack([goal_space.sample() for _ in range(batch_size)])
     desired = np.stack([goal_space.sample() for _ in range(batch_size)])
     infos = np.array([{} for _ in range(batch_size)])

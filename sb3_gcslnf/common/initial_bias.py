@@ -10,19 +10,24 @@ algorithm of the package (their policies expose ``action_scores``) and SB3's DQN
 
 from __future__ import annotations
 
+from collections.abc import Callable
+from typing import cast
+
 import numpy as np
 import torch as th
 import torch.nn.functional as F
 from gymnasium import spaces
 from stable_baselines3.common.base_class import BaseAlgorithm
 
+_ScoreFunction = Callable[[dict[str, th.Tensor]], th.Tensor]
+
 
 def _action_scores(model: BaseAlgorithm, observation: dict[str, th.Tensor]) -> th.Tensor:
     policy = model.policy
     if hasattr(policy, "action_scores"):
-        return policy.action_scores(observation)
+        return cast(_ScoreFunction, policy.action_scores)(observation)
     if hasattr(policy, "q_net"):  # SB3 DQN
-        return policy.q_net(observation)
+        return cast(_ScoreFunction, policy.q_net)(observation)
     raise TypeError(f"{type(model).__name__}'s policy exposes neither action_scores nor q_net")
 
 
@@ -47,17 +52,17 @@ def apply_initial_bias(
         raise ValueError(f"the initial bias applies to Discrete action spaces, got {model.action_space}")
     if not 0 <= action < model.action_space.n:
         raise ValueError(f"action must be in [0, {model.action_space.n}), got {action}")
-    space = model.observation_space
+    space = cast(spaces.Dict, model.observation_space)
     target = th.full((batch_size,), action, dtype=th.long, device=model.device)
     optimizer = th.optim.Adam(model.policy.parameters(), lr=learning_rate)
     model.policy.set_training_mode(True)
     for _ in range(gradient_steps):
         batch = {key: np.stack([space[key].sample() for _ in range(batch_size)]) for key in space.spaces}
         observation, _ = model.policy.obs_to_tensor(batch)
-        loss = F.cross_entropy(_action_scores(model, observation), target)
+        loss = F.cross_entropy(_action_scores(model, cast(dict[str, th.Tensor], observation)), target)
         optimizer.zero_grad()
         loss.backward()
         optimizer.step()
     if hasattr(model.policy, "q_net_target"):  # SB3 DQN: its TD targets start from the same biased network
-        model.policy.q_net_target.load_state_dict(model.policy.q_net.state_dict())
+        cast(th.nn.Module, model.policy.q_net_target).load_state_dict(cast(th.nn.Module, model.policy.q_net).state_dict())
     model.policy.set_training_mode(False)

@@ -16,6 +16,10 @@ class RunningNormalizer(nn.Module):
     :param eps: least standard deviation (0.01, the original HER's).
     """
 
+    count: th.Tensor
+    mean: th.Tensor
+    sum_of_squares: th.Tensor
+
     def __init__(self, size: int, clip: float = 5.0, eps: float = 1e-2):
         super().__init__()
         self.clip, self.eps = float(clip), float(eps)
@@ -27,7 +31,7 @@ class RunningNormalizer(nn.Module):
     def update(self, rows: th.Tensor) -> None:
         """Merge the statistics of ``rows`` (batch, size) into the running ones (Chan et al.'s parallel update)."""
         rows = rows.flatten(1).to(th.float64)
-        n, batch_mean = float(len(rows)), rows.mean(dim=0)
+        n, batch_mean = len(rows), rows.mean(dim=0)
         batch_squares = (rows - batch_mean).square().sum(dim=0)
         total = self.count + n
         delta = batch_mean - self.mean

@@ -3,7 +3,7 @@ and the softmax policy of the imitation baselines."""
 
 from __future__ import annotations
 
-from typing import Any, ClassVar
+from typing import Any, ClassVar, cast
 
 import numpy as np
 import torch as th
@@ -12,7 +12,7 @@ from stable_baselines3.common.policies import BasePolicy
 from stable_baselines3.common.type_aliases import PyTorchObs, Schedule
 from torch import nn
 
-from sb3_gcslnf.common.torch_layers import DEFAULT_NET_ARCH, concat_state_goal, default_optimizer_kwargs, mlp
+from sb3_gcslnf.common.torch_layers import DEFAULT_NET_ARCH, OptimizerFactory, concat_state_goal, default_optimizer_kwargs, mlp
 
 
 def check_finite(observation: dict[str, Any]) -> None:
@@ -26,7 +26,7 @@ def check_observation_shapes(observation: dict[str, Any], space: spaces.Space) -
     """Raise a ValueError naming the key that is missing or has another shape than the observation space's (one
     observation, or a batch of them), or the keys whose batch sizes differ. SB3 checks the first key only."""
     assert isinstance(space, spaces.Dict)
-    batch_sizes = {}
+    batch_sizes: dict[str, int | None] = {}
     for key, subspace in space.spaces.items():
         if key not in observation:
             raise ValueError(f"the observation lacks the key {key!r}; it has {', '.join(map(repr, observation))}")
@@ -86,7 +86,8 @@ class GoalConditionedPolicy(BasePolicy):
         return mlp(input_dim, output_dim, self.net_arch, self.activation_fn, squash=squash)
 
     def _make_optimizer(self, module: nn.Module, lr_schedule: Schedule) -> th.optim.Optimizer:
-        return self.optimizer_class(module.parameters(), lr=lr_schedule(1), **self.optimizer_kwargs)
+        optimizer_class = cast(OptimizerFactory, self.optimizer_class)  # Optimizer's own __init__ takes no lr
+        return optimizer_class(module.parameters(), lr=lr_schedule(1), **self.optimizer_kwargs)
 
     @property
     def optimizers(self) -> list[th.optim.Optimizer]:

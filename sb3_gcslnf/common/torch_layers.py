@@ -2,6 +2,7 @@
 
 from __future__ import annotations
 
+from collections.abc import Callable
 from typing import Any
 
 import torch as th
@@ -9,6 +10,9 @@ from stable_baselines3.common.torch_layers import create_mlp
 from torch import nn
 
 DEFAULT_NET_ARCH = [400, 300]  # paper appendix B
+
+# An optimizer class called as ``optimizer_class(params, lr=..., **kwargs)``: the base class's type does not declare lr
+OptimizerFactory = Callable[..., th.optim.Optimizer]
 
 
 def mlp(

@@ -14,6 +14,7 @@ def random_warmup_steps(env: VecEnv | None, random_episodes: int, episode_length
     if random_episodes == 0 or (env is None and episode_length is None):
         return 0
     if episode_length is None:
+        assert env is not None  # excluded by the early return above
         spec = env.get_attr("spec", indices=[0])[0]
         episode_length = getattr(spec, "max_episode_steps", None)
     if episode_length is None:

@@ -7,7 +7,7 @@ buffer's public samplers and ``loss(batch)`` trains it with its own optimizer.
 
 from __future__ import annotations
 
-from typing import Any
+from typing import Any, cast
 
 import torch as th
 from stable_baselines3.common.type_aliases import Schedule
@@ -15,7 +15,7 @@ from stable_baselines3.common.vec_env import VecNormalize
 from torch import nn
 
 from sb3_gcslnf.common.episode_buffer import EpisodeReplayBuffer
-from sb3_gcslnf.common.torch_layers import default_optimizer_kwargs
+from sb3_gcslnf.common.torch_layers import OptimizerFactory, default_optimizer_kwargs
 
 
 class GoalDistance(nn.Module):
@@ -42,7 +42,8 @@ class GoalDistance(nn.Module):
 
     def _make_optimizer(self) -> None:
         """Subclasses call this once their networks exist."""
-        self.optimizer = self.optimizer_class(self.parameters(), lr=self._lr_schedule(1), **self.optimizer_kwargs)
+        optimizer_class = cast(OptimizerFactory, self.optimizer_class)  # Optimizer's own __init__ takes no lr
+        self.optimizer = optimizer_class(self.parameters(), lr=self._lr_schedule(1), **self.optimizer_kwargs)
 
     def proximity(self, x: th.Tensor, x_prime: th.Tensor) -> th.Tensor:
         """p(x, x') in [0, 1] for each row of two (batch, goal_dim) tensors, shape (batch,)."""

@@ -2,7 +2,7 @@
 
 from __future__ import annotations
 
-from typing import Any
+from typing import Any, cast
 
 import torch as th
 import torch.nn.functional as F
@@ -69,7 +69,7 @@ class LearnedDistance(GoalDistance):
             raise ValueError(f"term_weights must be three non-negative weights (D+, D-1, D-2), got {term_weights!r}")
         self.threshold = int(threshold)
         self.pairs_per_step = pairs_per_step
-        self.term_weights = tuple(float(w) for w in term_weights)
+        self.term_weights = cast(tuple[float, float, float], tuple(float(w) for w in term_weights))  # three, checked above
         self.net = mlp(2 * goal_dim, 1, net_arch, activation_fn)
         self.normalize_inputs = bool(normalize_inputs)
         self.input_normalizer = RunningNormalizer(goal_dim) if normalize_inputs else nn.Identity()
@@ -89,6 +89,6 @@ class LearnedDistance(GoalDistance):
     def loss(self, batch: DistancePairs) -> th.Tensor:
         partners = th.cat([batch.near, batch.far, batch.other_episode])
         if self.normalize_inputs:
-            self.input_normalizer.update(th.cat([batch.anchors, partners]))
+            cast(RunningNormalizer, self.input_normalizer).update(th.cat([batch.anchors, partners]))
         near, far, other = self.logits(th.cat([batch.anchors] * 3), partners).split(len(batch.anchors))
         return contrastive_distance_loss(near, far, other, batch.has_far_partner.float(), self.term_weights)

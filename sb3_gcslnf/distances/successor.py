@@ -60,6 +60,8 @@ class SuccessorDistance(GoalDistance):
     :param optimizer: ``optimizer_class`` and ``optimizer_kwargs``, as in ``GoalDistance``.
     """
 
+    m_hat: th.Tensor
+
     def __init__(
         self,
         goal_dim: int,

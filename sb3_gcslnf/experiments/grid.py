@@ -80,7 +80,8 @@ def start_ray(address: str | None) -> Any:
         ray.init(address=address)
         return None
     watchdog = start_watchdog()  # before Ray starts: a driver killed while Ray starts leaves nothing either
-    ray.init(num_cpus=usable_cores(), include_dashboard=False, log_to_driver=False)
+    # "local": a new instance of its own, even where a cluster started by `ray start` runs on this machine
+    ray.init(address="local", num_cpus=usable_cores(), include_dashboard=False, log_to_driver=False)
     return watchdog
 
 

@@ -1,6 +1,7 @@
-"""The report of the grid: Tables 3 and 4 beside the paper's (the paper's columns, then the extra ones, which
-the paper has no figure for), an aggregate over rows (rliable's interquartile mean with 95% stratified bootstrap
-intervals, each row normalised by its random and scripted bounds), and one learning-curve figure per row."""
+"""The report of the grid: a one-table summary (GCSL-NF against the paper and the best column), Tables 3 and 4
+beside the paper's (the paper's columns, then the extra ones, which the paper has no figure for), an aggregate over
+rows (rliable's interquartile mean with 95% stratified bootstrap intervals, each row normalised by its random and
+scripted bounds), and one learning-curve figure per row."""
 
 from __future__ import annotations
 
@@ -293,6 +294,27 @@ def _settings(results: Results) -> str:
             f"{_setting(results, 'eval_freq')} env steps from {_setting(results, 'eval_episodes')} episodes")  # fmt: skip
 
 
+def summary(results: Results, source: Path) -> str:
+    """One line per row and metric: GCSL-NF here (mean ± std, seeds), the paper's GCSL-NF, and the best column
+    here (the paper's and the extra ones), with a line saying where it comes from; what the README shows."""
+    lines = ["| row | metric | GCSL-NF here | GCSL-NF, paper | best column here |", "|---|---|---|---|---|"]
+    for row in ROWS.values():
+        for metric in row.metrics:
+            ours = {algo: finals(results, row.name, algo, metric) for algo in row.all_algorithms}
+            present = {algo: values for algo, values in ours.items() if len(values)}
+            mine = ours["gcslnf"]
+            here = _cell(mine.mean(), mine.std(), False, len(mine)) if len(mine) else "missing"
+            best = min(present, key=lambda algo: present[algo].mean()) if present else None
+            best_cell = f"{ALGORITHMS[best].paper_name} {present[best].mean():.3f}" if best else "missing"
+            paper = row.paper[metric]["gcslnf"]
+            lines.append(
+                f"| {row.name} | {METRIC_NAMES[metric]} | {here} | {paper.mean:.3f} ± {paper.std:.3f} | {best_cell} |"
+            )
+    note = (f"Written by `python -m sb3_gcslnf.experiments report` from the runs in `{source}` (seeds in brackets; "
+            f"{_settings(results)}; {_versions(results)}).")  # fmt: skip
+    return "\n".join([*lines, "", note])
+
+
 def report(results: Path, out: Path, bounds_file: Path = BOUNDS) -> str:
     """Write ``out/tables.md`` and ``out/figures/<row>.png`` from the result files; return the tables' text."""
     grid = load_grid(results)
@@ -330,4 +352,5 @@ def report(results: Path, out: Path, bounds_file: Path = BOUNDS) -> str:
     text = "\n".join(sections) + "\n"
     out.mkdir(parents=True, exist_ok=True)
     (out / "tables.md").write_text(text)
+    (out / "summary.md").write_text(summary(loaded, results) + "\n")
     return text

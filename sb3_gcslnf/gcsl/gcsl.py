@@ -2,9 +2,10 @@
 
 from __future__ import annotations
 
-from typing import Any, ClassVar
+from typing import Any, ClassVar, cast
 
 import torch as th
+from stable_baselines3.common.policies import BasePolicy
 from stable_baselines3.common.type_aliases import GymEnv, Schedule
 
 from sb3_gcslnf.common.episode_buffer import EpisodeReplayBuffer, check_future_discount
@@ -48,7 +49,7 @@ class GCSL(GoalConditionedAlgorithm):
     :param _init_setup_model: build the networks now (False only inside ``load``).
     """
 
-    policy_aliases: ClassVar = {"MultiInputPolicy": MultiInputPolicy}
+    policy_aliases: ClassVar = {"MultiInputPolicy": cast(type[BasePolicy], MultiInputPolicy)}  # __new__ builds a concrete one
     policy: GCSLPolicy
 
     def __init__(

@@ -2,12 +2,13 @@
 
 from __future__ import annotations
 
-from typing import Any, ClassVar
+from typing import Any, ClassVar, cast
 
 import numpy as np
 import torch as th
 from gymnasium import spaces
 from stable_baselines3.common.noise import ActionNoise
+from stable_baselines3.common.policies import BasePolicy
 from stable_baselines3.common.type_aliases import GymEnv, Schedule
 from torch import nn
 
@@ -81,7 +82,7 @@ class GCSLNF(GoalConditionedAlgorithm):
     :param _init_setup_model: build the networks now (False only inside ``load``).
     """
 
-    policy_aliases: ClassVar = {"MultiInputPolicy": MultiInputPolicy}
+    policy_aliases: ClassVar = {"MultiInputPolicy": cast(type[BasePolicy], MultiInputPolicy)}  # __new__ builds a concrete one
     min_episodes_to_train: ClassVar[int] = 2  # D-2 pairs come from two different episodes
     policy: GCSLNFPolicy
     distance: GoalDistance
@@ -195,8 +196,9 @@ class GCSLNF(GoalConditionedAlgorithm):
     # ------------------------------------------------------------------ training
     def _gradient_step(self, batch_size: int) -> dict[str, float]:
         n_original = max(int(batch_size * self.original_batch_fraction), 1)
+        future_discount = cast(float | None, self.future_discount)  # "auto" resolved and checked by _setup_model
         hindsight = self.replay_buffer.sample_hindsight(
-            max(batch_size - n_original, 1), self._vec_normalize_env, self.future_discount
+            max(batch_size - n_original, 1), self._vec_normalize_env, future_discount
         )
         original = self.replay_buffer.sample_original(n_original, self._vec_normalize_env)
         self.policy.update_normalizers(hindsight, original)

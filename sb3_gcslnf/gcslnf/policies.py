@@ -46,6 +46,7 @@ class GCSLNFPolicy(GoalConditionedPolicy):
     """
 
     optimizer_names: ClassVar[tuple[str, ...]] = ("q_optimizer",)
+    q_optimizer: th.optim.Optimizer
 
     def __init__(
         self,

@@ -2,10 +2,12 @@
 
 from __future__ import annotations
 
-from typing import Any, ClassVar
+from typing import Any, ClassVar, cast
 
 import numpy as np
 import torch as th
+from gymnasium import spaces
+from stable_baselines3.common.policies import BasePolicy
 from stable_baselines3.common.type_aliases import GymEnv, Schedule
 
 from sb3_gcslnf.common.episode_buffer import BEHAVIOUR_LOG_PROB, EpisodeReplayBuffer, GoalTransitions
@@ -60,8 +62,9 @@ class HerA2C(GoalTDAlgorithm):
     :param _init_setup_model: build the networks now (False only inside ``load``).
     """
 
-    policy_aliases: ClassVar = {"MultiInputPolicy": MultiInputPolicy}
+    policy_aliases: ClassVar = {"MultiInputPolicy": cast(type[BasePolicy], MultiInputPolicy)}  # __new__ builds a concrete one
     policy: HerA2CPolicy
+    action_space: spaces.Discrete  # its only policy's
 
     def __init__(
         self,
@@ -148,7 +151,8 @@ class HerA2C(GoalTDAlgorithm):
         if self.num_timesteps < self.learning_starts:
             log_probs = np.full(len(infos), -np.log(self.action_space.n))
         else:
-            observation, _ = self.policy.obs_to_tensor(self._last_obs)
+            assert self._last_obs is not None  # collect_rollouts stores transitions after an observation
+            observation = cast(dict[str, th.Tensor], self.policy.obs_to_tensor(self._last_obs)[0])  # a goal env's Dict
             with th.no_grad():
                 log_pi = self.policy.log_policy(observation["observation"], observation["desired_goal"])
                 actions = th.as_tensor(buffer_action, device=self.device)
