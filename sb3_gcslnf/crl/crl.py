@@ -35,8 +35,7 @@ class ContrastiveRL(GoalConditionedAlgorithm):
     :param env: a goal env (Dict observation with ``observation``, ``achieved_goal``, ``desired_goal``), its
         id, or None (only for ``load``).
     :param learning_rate: Adam learning rate of critic and actor, or a schedule. The paper gives its 1e-3 for
-        GCSL-NF only; 3e-4 is the original CRL's and, with ``future_discount=0.5``, reaches the paper's point-mass
-        figure (``benchmarks/results/sweeps/crl_lr1e3_uniform``).
+        GCSL-NF only; 3e-4 is the original CRL's (with ``future_discount=0.5`` the measured choice, the docs' sweeps).
     :param buffer_size: transitions kept, FIFO over whole episodes.
     :param learning_starts: steps taken with uniformly random actions before the policy acts (0).
     :param batch_size: rows of the logits matrix (and of the actor batch); at least 2.

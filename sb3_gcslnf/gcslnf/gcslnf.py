@@ -43,16 +43,12 @@ class GCSLNF(GoalConditionedAlgorithm):
     :param original_batch_fraction: share of the policy's rows with the original goal (0.5; the paper gives no split).
     :param future_discount: how a hindsight goal's offset i - t is drawn from eq. 1's {1..T-t}, which the paper
         does not weight: a discount d in (0, 1), with probability proportional to d^(i-t-1) (nearer goals more
-        often); None: uniform; ``"auto"``: 0.9 with Discrete actions, uniform with Box actions. 0.9 (mean offset
-        about 10 steps) beat uniform over 5 seeds on four-room (0.560 +- 0.069 against 0.644 +- 0.089), the obstacle
-        and point mass (``benchmarks/results/sweeps/gcslnf_uniform_offsets``). On the car point mass uniform offsets
-        reach the paper's Table 4 where 0.9 does not (position / velocity 0.027 / 0.016 against 0.064 / 0.048,
-        3 seeds, ``benchmarks/results/sweeps/gcslnf__car_point_mass_car_four_room__*``): the desired goals are at
-        rest, and later goals are the ones the car has stopped at.
+        often); None: uniform; ``"auto"``: 0.9 with Discrete actions (mean offset about 10 steps), uniform with Box
+        actions, whose goals at rest are the states the agent stops at late in an episode (the sweeps in the docs
+        measured both choices).
     :param gamma: discount of the L_o weight gamma^(T - t) (0.98 = 1 - 1/T at T = 50).
     :param train_freq: collect this many steps (or ``(n, "episode")``) between updates. The paper states no update
-        rate; 4 (one gradient step per 4 env steps) beat one per step on point mass, four-room and the obstacle at a
-        quarter of the compute (``benchmarks/results/sweeps/train_freq1``).
+        rate; the default 4 (one gradient step per 4 env steps) is the measured choice (the docs' sweeps).
     :param gradient_steps: gradient steps per update; -1: one per env step collected.
     :param alpha: weight of the regularising negatives in L+ (0.2, appendix B).
     :param action_noise: Box actions only: noise added to the actor's action when collecting (an SB3

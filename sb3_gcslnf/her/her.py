@@ -56,9 +56,8 @@ def her_ddpg_kwargs(
     """HER DDPG of the paper: Gaussian exploration noise (DDPG's source of exploration), gamma 0.99.
 
     The paper's appendix B gives its network for GCSL-NF only; HER DDPG takes the original HER's actor and
-    critic (3 x 256, ReLU). With GCSL-NF's [400, 300] SiLU and updates from the third episode, the actor's tanh
-    is at its bounds on Fetch Reach after 150 updates and the greedy arm stays at a corner of [-1, 1]^4
-    (benchmarks/results/ddpg_saturation.md, benchmarks/results/sweeps/fetch_reach_10k).
+    critic (3 x 256, ReLU), which keeps its tanh off the bounds on Fetch Reach where GCSL-NF's [400, 300] SiLU
+    saturates (the docs' algorithms page).
 
     :param action_dim: the size of the Box action space (of the noise).
     :param episode_length: T.

@@ -26,8 +26,7 @@ class HerA2C(GoalTDAlgorithm):
     episode (a fraction ``relabel_fraction``, HER's "future" strategy) or the original desired goal.
     Collection samples actions from the softmax policy; ``predict(deterministic=True)`` takes the argmax.
     Each replayed row of eq. 15 is weighed by its importance ratio against the policy that took the action,
-    truncated at 1 (the paper's text has no such weight; without it the softmax collapses to one action and
-    point mass ends at 0.86 instead of 0.10, ``benchmarks/results/sweeps/her_a2c_eq15``).
+    truncated at 1 (the paper's text has no such weight; without it the softmax collapses to one action).
 
     :param policy: ``"MultiInputPolicy"`` or ``HerA2CPolicy``.
     :param env: a goal env with Discrete actions, its id, or None (only for ``load``; training needs the env
