@@ -24,10 +24,10 @@ from pathlib import Path
 
 import numpy as np
 
-from sb3_gcslnf.common.versions import versions_line
 from sb3_gcslnf.experiments.curves import Results, plot_curves
 from sb3_gcslnf.experiments.report import METRIC_NAMES, load_results
 from sb3_gcslnf.experiments.tables import ROWS
+from sb3_gcslnf.instruments.versions import versions_line
 
 RESULTS = Path(__file__).parent / "results"
 ROW_NAMES = ("point_mass", "obstacle", "four_room", "lidar", "pusher", "car_point_mass", "car_four_room")

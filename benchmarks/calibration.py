@@ -38,7 +38,6 @@ import torch.nn.functional as F
 
 from sb3_gcslnf import configure_torch_for_small_networks
 from sb3_gcslnf.common.torch_layers import DEFAULT_NET_ARCH, mlp
-from sb3_gcslnf.common.versions import versions_line
 from sb3_gcslnf.envs import ENVIRONMENTS
 from sb3_gcslnf.envs.point_mass import STAY as PUSHER_STAY
 from sb3_gcslnf.envs.rollout import run_episodes
@@ -46,6 +45,7 @@ from sb3_gcslnf.experiments.readings import READINGS
 from sb3_gcslnf.experiments.report import load_results
 from sb3_gcslnf.experiments.spec import CURVE_SEED
 from sb3_gcslnf.experiments.tables import ROWS
+from sb3_gcslnf.instruments.versions import versions_line
 
 RESULTS = Path(__file__).parent / "results" / "calibration"
 RUNS = Path(__file__).parent / "results" / "sweeps" / "calibration"

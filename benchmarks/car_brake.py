@@ -25,13 +25,13 @@ import gymnasium as gym
 import numpy as np
 
 from sb3_gcslnf import ALGORITHMS, configure_torch_for_small_networks
-from sb3_gcslnf.common.versions import versions, versions_line
 from sb3_gcslnf.envs import ENVIRONMENTS
 from sb3_gcslnf.envs.car import CarPointMassEnv
 from sb3_gcslnf.envs.rollout import run_episodes
 from sb3_gcslnf.experiments.evaluation import evaluate
 from sb3_gcslnf.experiments.spec import FINAL_SEED
 from sb3_gcslnf.experiments.tables import ROWS
+from sb3_gcslnf.instruments.versions import versions, versions_line
 
 CAR_ROWS = ("car_point_mass", "car_four_room")  # the harness rows of the car env, whose env ids ROWS holds
 BOX = gym.spaces.Box(-1.0, 1.0, (4,))

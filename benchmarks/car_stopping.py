@@ -21,9 +21,9 @@ import gymnasium as gym
 import numpy as np
 
 from sb3_gcslnf import ALGORITHMS, configure_torch_for_small_networks
-from sb3_gcslnf.common.versions import versions_line
 from sb3_gcslnf.envs import ENVIRONMENTS
 from sb3_gcslnf.experiments.spec import FINAL_SEED
+from sb3_gcslnf.instruments.versions import versions_line
 
 ENV_ID = "sb3_gcslnf/CarPointMass-v0"
 RESULTS = Path(__file__).parent / "results" / "car_stopping.md"

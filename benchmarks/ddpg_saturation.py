@@ -19,7 +19,7 @@ import torch as th
 from stable_baselines3.common.callbacks import BaseCallback
 
 from sb3_gcslnf import ALGORITHMS, configure_torch_for_small_networks
-from sb3_gcslnf.common.versions import versions_line
+from sb3_gcslnf.instruments.versions import versions_line
 
 ENV_ID = "sb3_gcslnf/FetchReach-v0"
 RESULTS = Path(__file__).parent / "results" / "ddpg_saturation.md"

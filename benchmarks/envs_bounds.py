@@ -28,11 +28,11 @@ from pathlib import Path
 import numpy as np
 
 from sb3_gcslnf import configure_torch_for_small_networks  # importing sb3_gcslnf registers the envs
-from sb3_gcslnf.common.versions import versions, versions_line
 from sb3_gcslnf.envs import ENVIRONMENTS, EnvEntry
 from sb3_gcslnf.envs.registry import ScriptedPolicy
 from sb3_gcslnf.envs.rollout import run_episodes
 from sb3_gcslnf.experiments.report import BOUNDS
+from sb3_gcslnf.instruments.versions import versions, versions_line
 
 RESULTS = Path(__file__).parent / "results" / "envs_bounds.md"
 

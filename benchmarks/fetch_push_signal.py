@@ -29,7 +29,7 @@ from stable_baselines3.common.callbacks import BaseCallback
 from sweep import settings
 
 from sb3_gcslnf import ALGORITHMS, GCSLNF, configure_torch_for_small_networks
-from sb3_gcslnf.common.versions import versions_line
+from sb3_gcslnf.instruments.versions import versions_line
 
 ENV_ID = "sb3_gcslnf/FetchPush-v0"
 AT_BOUND = 0.99

@@ -21,8 +21,8 @@ import numpy as np
 import torch as th
 
 from sb3_gcslnf import ALGORITHMS, configure_torch_for_small_networks
-from sb3_gcslnf.common.versions import versions_line
 from sb3_gcslnf.experiments.spec import CURVE_SEED
+from sb3_gcslnf.instruments.versions import versions_line
 
 ENV_ID = "sb3_gcslnf/FetchReach-v0"
 SUCCESS_RADIUS = 0.05  # Fetch's distance_threshold

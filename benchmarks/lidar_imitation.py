@@ -29,9 +29,9 @@ import torch.nn.functional as F
 
 from sb3_gcslnf import configure_torch_for_small_networks
 from sb3_gcslnf.common.torch_layers import DEFAULT_NET_ARCH, mlp
-from sb3_gcslnf.common.versions import versions_line
 from sb3_gcslnf.envs.lidar_nav import LidarNavEnv, lidar_straight_line
 from sb3_gcslnf.envs.rollout import run_episodes
+from sb3_gcslnf.instruments.versions import versions_line
 
 ENV = "sb3_gcslnf/LidarNav-v0"
 RESULTS = Path(__file__).parent / "results" / "lidar_imitation"

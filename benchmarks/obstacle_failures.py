@@ -32,8 +32,8 @@ import numpy as np
 import torch as th
 
 from sb3_gcslnf import ALGORITHMS, ENVIRONMENTS, configure_torch_for_small_networks
-from sb3_gcslnf.common.diagnostics import top_two_scores
-from sb3_gcslnf.common.versions import versions_line
+from sb3_gcslnf.instruments.diagnostics import top_two_scores
+from sb3_gcslnf.instruments.versions import versions_line
 
 ENV = "sb3_gcslnf/PointMassObstacle-v0"
 RESULTS = Path(__file__).parent / "results" / "obstacle_failures"

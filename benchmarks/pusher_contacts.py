@@ -21,7 +21,7 @@ import numpy as np
 
 from sb3_gcslnf import GCSLNF, configure_torch_for_small_networks
 from sb3_gcslnf.common.episode_buffer import EpisodeReplayBuffer
-from sb3_gcslnf.common.versions import versions_line
+from sb3_gcslnf.instruments.versions import versions_line
 
 ENV = "sb3_gcslnf/Pusher-v0"
 RESULTS = Path(__file__).parent / "results" / "pusher_contacts"

@@ -11,9 +11,9 @@ from __future__ import annotations
 import argparse
 from pathlib import Path
 
-from sb3_gcslnf.common.versions import versions_line
 from sb3_gcslnf.envs import ENVIRONMENTS
 from sb3_gcslnf.envs.rollout import run_episodes
+from sb3_gcslnf.instruments.versions import versions_line
 
 RESULTS = Path(__file__).parent / "results" / "scripted_horizons.md"
 

@@ -26,14 +26,14 @@ import torch as th
 from scipy.stats import spearmanr
 
 from sb3_gcslnf import GCSLNF, configure_torch_for_small_networks
-from sb3_gcslnf.common.diagnostics import _probes
 from sb3_gcslnf.common.episode_buffer import EpisodeReplayBuffer
-from sb3_gcslnf.common.heatmaps import plot_proximity_map
 from sb3_gcslnf.common.torch_layers import minimise
 from sb3_gcslnf.distances import LearnedDistance
 from sb3_gcslnf.envs import ENVIRONMENTS
 from sb3_gcslnf.experiments.curves import plot_curves
 from sb3_gcslnf.experiments.report import load_results
+from sb3_gcslnf.instruments.diagnostics import _probes
+from sb3_gcslnf.instruments.heatmaps import plot_proximity_map
 
 matplotlib.use("Agg")
 from matplotlib import pyplot as plt

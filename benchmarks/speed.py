@@ -39,7 +39,7 @@ from stable_baselines3.common.env_util import make_vec_env
 from sb3_gcslnf import ALGORITHMS, GCSLNF, configure_torch_for_small_networks, evaluate_final_distance
 from sb3_gcslnf.common.episode_buffer import EpisodeReplayBuffer
 from sb3_gcslnf.common.torch_layers import default_optimizer_kwargs, mlp
-from sb3_gcslnf.common.versions import versions, versions_line
+from sb3_gcslnf.instruments.versions import versions, versions_line
 
 RESULTS = Path(__file__).parent / "results" / "speed"
 TARGETS = {"sb3_gcslnf/PointMass-v0": 0.10, "sb3_gcslnf/FourRoom-v0": 0.60}

@@ -20,11 +20,11 @@ import gymnasium as gym
 import numpy as np
 
 from sb3_gcslnf import configure_torch_for_small_networks
-from sb3_gcslnf.common.versions import versions_line
 from sb3_gcslnf.experiments.evaluation import evaluate
 from sb3_gcslnf.experiments.report import load_results
 from sb3_gcslnf.experiments.spec import FINAL_SEED, RunSpec
 from sb3_gcslnf.experiments.tables import ROWS
+from sb3_gcslnf.instruments.versions import versions_line
 
 RESULTS = Path(__file__).parent / "results" / "still_floor"
 FINAL_EPISODES = RunSpec.final_episodes  # the grid's final evaluation

@@ -20,7 +20,7 @@ import time
 from multiprocessing import get_context
 from pathlib import Path
 
-from sb3_gcslnf.common.versions import versions_line
+from sb3_gcslnf.instruments.versions import versions_line
 
 RESULTS = Path(__file__).parent / "results" / "torch_settings"
 SETTINGS = {

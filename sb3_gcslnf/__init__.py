@@ -14,6 +14,7 @@ from sb3_gcslnf.gcsl import GCSL
 from sb3_gcslnf.gcslnf import GCSLNF
 from sb3_gcslnf.her import make_her_ddpg, make_her_dqn, make_her_dqn_tuned, make_her_tqc
 from sb3_gcslnf.her_a2c import HerA2C
+from sb3_gcslnf.instruments.checkpoints import load_latest_checkpoint
 from sb3_gcslnf.wgcsl import WGCSL
 
 register_envs()
@@ -39,6 +40,7 @@ __all__ = [
     "apply_initial_bias",
     "configure_torch_for_small_networks",
     "evaluate_final_distance",
+    "load_latest_checkpoint",
     "make_her_ddpg",
     "make_her_dqn",
     "make_her_dqn_tuned",

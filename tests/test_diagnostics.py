@@ -9,7 +9,7 @@ import numpy as np
 import pytest
 import torch as th
 
-from sb3_gcslnf.common.diagnostics import GoalDiagnostics
+from sb3_gcslnf.instruments.diagnostics import GoalDiagnostics
 from tests.algorithm_checks import small_model
 
 
@@ -65,7 +65,7 @@ def test_diagnostics_of_a_model_without_a_distance_skip_its_parts():
 
 
 def test_the_proximity_map_covers_the_free_map_and_peaks_where_the_distance_does():
-    from sb3_gcslnf.common.heatmaps import plot_proximity_map, proximity_map
+    from sb3_gcslnf.instruments.heatmaps import plot_proximity_map, proximity_map
 
     model = small_model("gcslnf", env=gym.make("sb3_gcslnf/PointMassObstacle-v0")).learn(200)
     env = gym.make("sb3_gcslnf/PointMassObstacle-v0").unwrapped

@@ -9,7 +9,6 @@ from pathlib import Path
 import numpy as np
 import pytest
 
-from sb3_gcslnf.common.checkpoints import checkpoint_steps
 from sb3_gcslnf.experiments import runs
 from sb3_gcslnf.experiments.__main__ import main
 from sb3_gcslnf.experiments.grid import grid, pending
@@ -18,6 +17,7 @@ from sb3_gcslnf.experiments.report import BOUNDS, aggregate, load_results, norma
 from sb3_gcslnf.experiments.runs import run
 from sb3_gcslnf.experiments.spec import RunSpec, build_model
 from sb3_gcslnf.experiments.tables import ROWS, TABLE_3
+from sb3_gcslnf.instruments.checkpoints import checkpoint_steps
 
 TINY = ["--rows", "point_mass", "--seeds", "0", "--steps", "1000", "--eval-freq", "500", "--eval-episodes", "3",
         "--final-episodes", "5"]  # fmt: skip

@@ -18,13 +18,6 @@ import numpy as np
 import pytest
 
 from sb3_gcslnf import ALGORITHMS, GCSLNF, evaluate_final_distance
-from sb3_gcslnf.common.checkpoints import (
-    checkpoint_files,
-    latest_checkpoint,
-    load_latest_checkpoint,
-    save_checkpoint,
-    write_atomically,
-)
 from sb3_gcslnf.experiments import runs
 from sb3_gcslnf.experiments.__main__ import main
 from sb3_gcslnf.experiments.files import RunLock, RunLocked
@@ -35,6 +28,13 @@ from sb3_gcslnf.experiments.ray_watchdog import watch
 from sb3_gcslnf.experiments.report import load_grid, report
 from sb3_gcslnf.experiments.runs import finished_result, run
 from sb3_gcslnf.experiments.spec import RunSpec
+from sb3_gcslnf.instruments.checkpoints import (
+    checkpoint_files,
+    latest_checkpoint,
+    load_latest_checkpoint,
+    save_checkpoint,
+    write_atomically,
+)
 from tests.algorithm_checks import POINT_MASS
 
 TINY = dict(eval_freq=150, eval_episodes=2, final_episodes=3)

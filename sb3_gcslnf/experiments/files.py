@@ -11,7 +11,7 @@ import warnings
 from pathlib import Path
 from typing import Any
 
-from sb3_gcslnf.common.checkpoints import write_atomically
+from sb3_gcslnf.instruments.checkpoints import write_atomically
 
 __all__ = ["DamagedResult", "RunLock", "RunLocked", "load_result", "move_aside", "write_atomically"]
 RESULT_KEYS = ("configuration", "final", "curve")

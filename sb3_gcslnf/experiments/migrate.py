@@ -16,11 +16,11 @@ from dataclasses import replace
 from pathlib import Path
 from typing import Any
 
-from sb3_gcslnf.common.checkpoints import write_atomically
 from sb3_gcslnf.experiments.files import DamagedResult, load_result
 from sb3_gcslnf.experiments.identity import configuration, configuration_hash, current_configuration, differences
 from sb3_gcslnf.experiments.runs import RESULT_FORMAT
 from sb3_gcslnf.experiments.spec import RunSpec
+from sb3_gcslnf.instruments.checkpoints import write_atomically
 
 ASSUMED = "env, policy, replay buffer and distance arguments beyond those recorded: the defaults of the migrating code"
 

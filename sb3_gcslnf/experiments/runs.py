@@ -22,15 +22,15 @@ from stable_baselines3.common.callbacks import BaseCallback
 from stable_baselines3.common.off_policy_algorithm import OffPolicyAlgorithm
 
 from sb3_gcslnf.algorithms import ALGORITHMS
-from sb3_gcslnf.common.checkpoints import latest_checkpoint, save_checkpoint, write_atomically
-from sb3_gcslnf.common.diagnostics import GoalDiagnostics
 from sb3_gcslnf.common.torch_settings import configure_torch_for_small_networks
-from sb3_gcslnf.common.versions import versions
 from sb3_gcslnf.experiments.evaluation import evaluate
 from sb3_gcslnf.experiments.files import DamagedResult, RunLock, load_result, move_aside
 from sb3_gcslnf.experiments.identity import configuration, configuration_hash, differences
 from sb3_gcslnf.experiments.spec import CURVE_SEED, FINAL_SEED, RunSpec, build_model
 from sb3_gcslnf.experiments.tables import ROWS
+from sb3_gcslnf.instruments.checkpoints import latest_checkpoint, save_checkpoint, write_atomically
+from sb3_gcslnf.instruments.diagnostics import GoalDiagnostics
+from sb3_gcslnf.instruments.versions import versions
 
 RESULT_FORMAT = 2  # 1: no configuration hash (``python -m sb3_gcslnf.experiments migrate`` brings it to 2)
 

@@ -5,7 +5,7 @@ on any env that says how positions map to goals (``goal_at``), where it may stan
 large its map is (``map_extent``): point mass, obstacle, four-room and LiDAR (at a fixed heading, through
 the env's scan).
 
-    from sb3_gcslnf.common.heatmaps import plot_proximity_map
+    from sb3_gcslnf.instruments.heatmaps import plot_proximity_map
     plot_proximity_map(model, gym.make("sb3_gcslnf/FourRoom-v0").unwrapped, reference=(-0.6, -0.6))
 """
 
