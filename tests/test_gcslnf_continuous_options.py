@@ -18,6 +18,13 @@ def tensors(module: th.nn.Module) -> list[th.Tensor]:
     return [p.detach().clone() for p in module.parameters()]
 
 
+def actor_inputs(policy, hindsight, original) -> th.Tensor:
+    """concat(s, g) of the hindsight rows, then the original-goal rows, as the actor's step sees them."""
+    return policy.state_goal(
+        th.cat([hindsight.observations, original.observations]), th.cat([hindsight.goals, original.desired_goals])
+    )
+
+
 def changed(before: list[th.Tensor], module: th.nn.Module) -> bool:
     return any(not th.equal(a, b) for a, b in zip(before, module.parameters(), strict=True))
 
@@ -82,9 +89,7 @@ def test_action_l2_adds_the_mean_squared_action_to_eq_11():
     hindsight, original = model.replay_buffer.sample_hindsight(8), model.replay_buffer.sample_original(8)
     policy = model.policy
     with th.no_grad():
-        state_goal = policy.state_goal(
-            th.cat([hindsight.observations, original.observations]), th.cat([hindsight.goals, original.desired_goals])
-        )
+        state_goal = actor_inputs(policy, hindsight, original)
         actions = policy.actor(state_goal)
         expected = -th.sigmoid(policy.q_logits(state_goal, actions)).mean() + 0.5 * actions.square().mean()
     assert policy.actor_step(hindsight, original)["actor_loss"] == pytest.approx(expected.item(), rel=1e-5)
@@ -156,9 +161,7 @@ def test_pre_tanh_l2_adds_the_mean_squared_pre_activation_to_eq_11():
     hindsight, original = model.replay_buffer.sample_hindsight(8), model.replay_buffer.sample_original(8)
     policy = model.policy
     with th.no_grad():
-        state_goal = policy.state_goal(
-            th.cat([hindsight.observations, original.observations]), th.cat([hindsight.goals, original.desired_goals])
-        )
+        state_goal = actor_inputs(policy, hindsight, original)
         pre_activation = policy.actor[:-1](state_goal)
         q = th.sigmoid(policy.q_logits(state_goal, th.tanh(pre_activation)))
         expected = -q.mean() + 0.5 * pre_activation.square().mean()

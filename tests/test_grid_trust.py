@@ -103,7 +103,8 @@ def test_an_option_added_at_its_neutral_value_leaves_earlier_results_current(mon
     assert configuration_hash(added) != configuration_hash(base)
 
 
-def test_a_resume_with_another_spec_restarts_and_never_stitches(tmp_path, monkeypatch):
+def killed_after_the_first_checkpoint(spec: RunSpec, results: Path, monkeypatch: pytest.MonkeyPatch) -> None:
+    """Run ``spec`` until its second curve point, where the process "dies" (after its first checkpoint)."""
     evaluate, calls = runs.evaluate, []
 
     def killed_at_the_second_point(*args, **kwargs):
@@ -112,10 +113,14 @@ def test_a_resume_with_another_spec_restarts_and_never_stitches(tmp_path, monkey
             raise KeyboardInterrupt
         return evaluate(*args, **kwargs)
 
-    monkeypatch.setattr(runs, "evaluate", killed_at_the_second_point)
-    with pytest.raises(KeyboardInterrupt):
-        run(tiny(steps=600), tmp_path)
-    monkeypatch.setattr(runs, "evaluate", evaluate)
+    with monkeypatch.context() as patched:
+        patched.setattr(runs, "evaluate", killed_at_the_second_point)
+        with pytest.raises(KeyboardInterrupt):
+            run(spec, results)
+
+
+def test_a_resume_with_another_spec_restarts_and_never_stitches(tmp_path, monkeypatch):
+    killed_after_the_first_checkpoint(tiny(steps=600), tmp_path, monkeypatch)
     with pytest.warns(UserWarning, match=r"of another configuration \(steps 600 -> 300\): it is removed and the run restarts"):
         result = run(tiny(steps=300), tmp_path)
     assert result["resumed_at_steps"] == [] and [point["steps"] for point in result["curve"]] == [150, 300]
@@ -315,18 +320,7 @@ def test_a_damaged_grid_checkpoint_falls_back_to_the_one_before_with_a_warning(t
 
 
 def test_a_run_whose_checkpoints_are_all_damaged_restarts_with_a_warning(tmp_path, monkeypatch):
-    evaluate, calls = runs.evaluate, []
-
-    def killed_at_the_second_point(*args, **kwargs):
-        calls.append(1)
-        if len(calls) == 2:
-            raise KeyboardInterrupt
-        return evaluate(*args, **kwargs)
-
-    monkeypatch.setattr(runs, "evaluate", killed_at_the_second_point)
-    with pytest.raises(KeyboardInterrupt):
-        run(tiny(), tmp_path)
-    monkeypatch.setattr(runs, "evaluate", evaluate)
+    killed_after_the_first_checkpoint(tiny(), tmp_path, monkeypatch)
     for buffer in tiny().checkpoint_folder(tmp_path).glob("*replay_buffer*"):
         buffer.unlink()
     with pytest.warns(UserWarning, match=r"holds no whole checkpoint: point_mass__gcslnf__seed0 restarts"):
