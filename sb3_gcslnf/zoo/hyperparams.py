@@ -1,4 +1,4 @@
-"""The rl-zoo3 files ``hyperparams/<algo>.yml``, generated from the registries with the paper's settings.
+"""The rl-zoo3 files ``sb3_gcslnf/zoo/hyperparams/<algo>.yml`` (shipped inside the package), generated from the registries with the paper's settings.
 
 One entry per registered env id that the algorithm supports: appendix A and B's settings (and DESIGN.md's
 defaults where the paper is silent; rl-zoo3's own for the extra columns ``her_dqn_tuned`` and ``her_tqc``),
@@ -6,7 +6,7 @@ the row's step budget as ``n_timesteps``, and ``monitor_kwargs`` so that rl-zoo3
 success rate see ``is_success`` and ``distance``. Strings that rl-zoo3 evaluates name only what its
 ``exp_manager`` module can see (``nn``, ``HerReplayBuffer``).
 
-    python -m sb3_gcslnf.zoo.hyperparams [--out hyperparams]   # rewrites the files
+    python -m sb3_gcslnf.zoo.hyperparams [--out FOLDER]   # rewrites the files (default: the package's)
 """
 
 from __future__ import annotations
@@ -126,7 +126,7 @@ def file_text(name: str) -> str:
 
 def main() -> None:
     parser = argparse.ArgumentParser(description=__doc__.splitlines()[0])
-    parser.add_argument("--out", type=Path, default=Path(__file__).parents[2] / "hyperparams")
+    parser.add_argument("--out", type=Path, default=Path(__file__).with_name("hyperparams"))
     args = parser.parse_args()
     args.out.mkdir(parents=True, exist_ok=True)
     for name in ALGORITHMS:

@@ -13,7 +13,7 @@ from sb3_gcslnf.common.hyperparameters import check_hyperparameters
 from sb3_gcslnf.common.torch_settings import configure_torch_for_small_networks
 
 COMMANDS = ("train", "enjoy", "record_video", "optimize")
-HYPERPARAMS = Path(sb3_gcslnf.__file__).parents[1] / "hyperparams"  # the repository's rl-zoo3 files
+HYPERPARAMS = Path(__file__).with_name("hyperparams")  # the package's rl-zoo3 files (shipped inside it)
 USAGE = f"usage: python -m sb3_gcslnf.zoo {{{','.join(COMMANDS)}}} [rl-zoo3 arguments, e.g. --algo gcslnf --env ID]"
 
 
@@ -79,7 +79,7 @@ def check_zoo_file(config: Path, env_id: str | None) -> None:
 
 def zoo_arguments(command: str, arguments: Sequence[str]) -> list[str]:
     """rl-zoo3's arguments for ``command``: ``optimize`` is ``train -optimize``, and training reads
-    ``hyperparams/<algo>.yml`` of this repository unless ``-conf`` names another file, whose entry for ``--env``
+    the package's ``sb3_gcslnf/zoo/hyperparams/<algo>.yml`` unless ``-conf`` names another file, whose entry for ``--env``
     is checked first."""
     arguments = list(arguments)
     if command in ("train", "optimize"):
