@@ -1,4 +1,5 @@
-"""The rl-zoo3 files ``sb3_gcslnf/zoo/hyperparams/<algo>.yml`` (shipped inside the package), generated from the registries with the paper's settings.
+"""The rl-zoo3 files ``sb3_gcslnf/zoo/hyperparams/<algo>.yml`` (shipped inside the package), generated from the
+registries with the paper's settings.
 
 One entry per registered env id that the algorithm supports: appendix A and B's settings (and DESIGN.md's
 defaults where the paper is silent; rl-zoo3's own for the extra columns ``her_dqn_tuned`` and ``her_tqc``),

@@ -7,7 +7,7 @@ import sys
 from collections.abc import Sequence
 from pathlib import Path
 
-import sb3_gcslnf  # registers the envs, in this process and in subprocess workers that import this module
+import sb3_gcslnf  # noqa: F401  # registers the envs, here and in subprocess workers that import this module
 from sb3_gcslnf.algorithms import ALGORITHMS
 from sb3_gcslnf.common.hyperparameters import check_hyperparameters
 from sb3_gcslnf.common.torch_settings import configure_torch_for_small_networks
