@@ -2,10 +2,11 @@
 
 from __future__ import annotations
 
+import inspect
 import io
 import pathlib
 import warnings
-from collections import defaultdict
+from collections import defaultdict, deque
 from typing import Any, ClassVar, TypeVar
 
 import numpy as np
@@ -14,6 +15,7 @@ from gymnasium import spaces
 from stable_baselines3.common.off_policy_algorithm import OffPolicyAlgorithm
 from stable_baselines3.common.policies import BasePolicy
 from stable_baselines3.common.type_aliases import GymEnv, MaybeCallback, Schedule
+from stable_baselines3.common.utils import safe_mean
 
 from sb3_gcslnf.common.episode_buffer import EpisodeReplayBuffer
 from sb3_gcslnf.common.goal_env_checks import check_action_noise, check_goal_env
@@ -21,6 +23,25 @@ from sb3_gcslnf.common.hyperparameters import check_hyperparameters
 from sb3_gcslnf.common.policies import ActionSpaceSelector, GoalConditionedPolicy
 
 SelfGoalAlgorithm = TypeVar("SelfGoalAlgorithm", bound="GoalConditionedAlgorithm")
+
+
+#: HerReplayBuffer's arguments, and where this package's algorithms take what they do
+HER_KWARGS_HINT = {
+    "n_sampled_goal": "the share of relabelled rows: GCSLNF(original_batch_fraction=...), WGCSL/HerA2C(relabel_fraction=...)",
+    "goal_selection_strategy": "how far ahead relabelled goals lie: GCSLNF/GCSL/ContrastiveRL(future_discount=...)",
+    "copy_info_dict": "nothing: the package's algorithms compute no reward from infos",
+}
+
+
+def check_buffer_kwargs(buffer_class: type[EpisodeReplayBuffer], kwargs: dict[str, Any]) -> None:
+    """Refuse ``replay_buffer_kwargs`` the buffer does not take, naming this package's equivalent of HER's."""
+    accepted = set(inspect.signature(buffer_class).parameters) - {"self", "buffer_size", "observation_space",
+                                                                            "action_space", "device", "n_envs"}  # fmt: skip
+    for key in kwargs:
+        if key in HER_KWARGS_HINT:
+            raise ValueError(f"replay_buffer_kwargs {key!r} is HerReplayBuffer's; here it is {HER_KWARGS_HINT[key]}")
+        if key not in accepted:
+            raise ValueError(f"replay_buffer_kwargs {key!r}: {buffer_class.__name__} takes {', '.join(sorted(accepted))}")
 
 
 class GoalConditionedAlgorithm(OffPolicyAlgorithm):
@@ -66,6 +87,7 @@ class GoalConditionedAlgorithm(OffPolicyAlgorithm):
         replay_buffer_class = replay_buffer_class or EpisodeReplayBuffer
         if not (isinstance(replay_buffer_class, type) and issubclass(replay_buffer_class, EpisodeReplayBuffer)):
             raise ValueError(f"replay_buffer_class must be an EpisodeReplayBuffer (sub)class, got {replay_buffer_class!r}")
+        check_buffer_kwargs(replay_buffer_class, replay_buffer_kwargs or {})
         super().__init__(
             policy,
             env,  # type: ignore[arg-type]  # SB3 annotates GymEnv | str here, but its load() passes None (BaseAlgorithm takes it)
@@ -135,6 +157,8 @@ class GoalConditionedAlgorithm(OffPolicyAlgorithm):
         if self.replay_buffer is not None and (reset_num_timesteps or self._last_obs is None):
             # The env is about to be reset: the episodes it was running will never finish.
             self._discard_unfinished_episodes("learn() resets the env")
+        if reset_num_timesteps or not hasattr(self, "ep_distance_buffers"):
+            self.ep_distance_buffers: dict[str, deque[float]] = {}  # info key -> the latest episodes' final values
         return super()._setup_learn(total_timesteps, callback, reset_num_timesteps, tb_log_name, progress_bar)
 
     def load_replay_buffer(self, path: str | pathlib.Path | io.BufferedIOBase, truncate_last_traj: bool = True) -> None:
@@ -170,6 +194,27 @@ class GoalConditionedAlgorithm(OffPolicyAlgorithm):
         """SB3's ``learn``; the TensorBoard run is named after the algorithm unless ``tb_log_name`` is given."""
         tb_log_name = tb_log_name or type(self).__name__
         return super().learn(total_timesteps, callback, log_interval, tb_log_name, reset_num_timesteps, progress_bar)
+
+    def _update_info_buffer(self, infos: list[dict[str, Any]], dones: np.ndarray | None = None) -> None:
+        """SB3's episode statistics, and the paper's metric: each finished episode's final ``*distance`` info."""
+        super()._update_info_buffer(infos, dones)
+        if dones is None:
+            return
+        for info, done in zip(infos, dones, strict=True):
+            for key, value in info.items():
+                if done and key.endswith("distance"):
+                    buffer = self.ep_distance_buffers.setdefault(key, deque(maxlen=self._stats_window_size))
+                    buffer.append(float(value))
+
+    def dump_logs(self) -> None:
+        """SB3's logs, with ``rollout/final_<key>``: the mean final ``distance`` (and every ``*_distance``) of the
+        latest ``stats_window_size`` episodes, the paper's metric."""
+        for key, values in getattr(self, "ep_distance_buffers", {}).items():
+            self.logger.record(f"rollout/final_{key}", safe_mean(values))
+        super().dump_logs()
+
+    def _excluded_save_params(self) -> list[str]:
+        return [*super()._excluded_save_params(), "ep_distance_buffers"]
 
     def _optimizers(self) -> list[th.optim.Optimizer]:
         """Every optimizer of the model (their learning rates follow the schedule)."""

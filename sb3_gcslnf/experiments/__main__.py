@@ -19,6 +19,7 @@ from pathlib import Path
 from sb3_gcslnf.algorithms import ALGORITHMS
 from sb3_gcslnf.experiments.spec import RunSpec
 from sb3_gcslnf.experiments.tables import ROWS
+from sb3_gcslnf.extras import require
 
 RESULTS = Path("experiments/results")
 
@@ -96,6 +97,8 @@ def run_grid(args: argparse.Namespace) -> None:
 
 def main(argv: list[str] | None = None) -> None:
     args = parser().parse_args(argv)
+    for module in {"run": ("ray",), "report": ("rliable", "matplotlib")}.get(args.command, ()):
+        require(module, "experiments")
     if args.command == "run":
         run_grid(args)
     elif args.command == "report":

@@ -16,6 +16,7 @@ from sb3_gcslnf.experiments.identity import configuration, configuration_hash
 from sb3_gcslnf.experiments.runs import finished_result, run
 from sb3_gcslnf.experiments.spec import RunSpec
 from sb3_gcslnf.experiments.tables import ROWS
+from sb3_gcslnf.extras import require
 
 
 def _unique(values: Iterable[Any]) -> list[Any]:
@@ -69,10 +70,7 @@ def pending(specs: Iterable[RunSpec], results: Path) -> tuple[list[RunSpec], dic
 def start_ray(address: str | None) -> Any:
     """Join the cluster at ``address`` (or ``RAY_ADDRESS``), or start Ray here with one worker per usable core and
     a watchdog; returns the watchdog process (None on a cluster)."""
-    try:
-        import ray
-    except ImportError as error:
-        raise ImportError("the experiment grid runs on Ray: pip install 'sb3-gcslnf[experiments]'") from error
+    ray = require("ray", "experiments")
     from sb3_gcslnf.experiments.ray_watchdog import start_watchdog
 
     address = address or os.environ.get("RAY_ADDRESS")

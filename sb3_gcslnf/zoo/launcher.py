@@ -11,6 +11,7 @@ import sb3_gcslnf  # noqa: F401  # registers the envs, here and in subprocess wo
 from sb3_gcslnf.algorithms import ALGORITHMS
 from sb3_gcslnf.common.hyperparameters import check_hyperparameters
 from sb3_gcslnf.common.torch_settings import configure_torch_for_small_networks
+from sb3_gcslnf.extras import require
 
 COMMANDS = ("train", "enjoy", "record_video", "optimize")
 HYPERPARAMS = Path(__file__).with_name("hyperparams")  # the package's rl-zoo3 files (shipped inside it)
@@ -107,6 +108,7 @@ def main(argv: Sequence[str] | None = None) -> None:
     if not argv or argv[0] not in COMMANDS:
         raise SystemExit(USAGE)
     command = argv[0]
+    require("rl_zoo3", "zoo")
     configure_torch_for_small_networks(1)  # one thread per run; rl-zoo3's --num-threads overrides it
     register_with_zoo()
     sys.argv = [f"sb3_gcslnf.zoo {command}", *zoo_arguments(command, argv[1:])]
