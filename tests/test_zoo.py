@@ -38,7 +38,16 @@ def test_train_saves_the_model_checkpoints_evaluations_and_a_monitor_with_distan
     model = GCSLNF.load(trained / "sb3_gcslnf-PointMass-v0.zip")
     assert model.num_timesteps == 500 and model.policy.net_arch == [32, 32]
     assert {path.name for path in trained.glob("rl_model_*_steps.zip")} == {"rl_model_250_steps.zip", "rl_model_500_steps.zip"}
-    assert np.load(trained / "evaluations.npz")["timesteps"].tolist() == [250, 500]
+    evaluations = np.load(trained / "evaluations.npz")
+    assert evaluations["timesteps"].tolist() == [250, 500] and evaluations["final_distance"].shape == (2, 2)
+    np.testing.assert_array_equal(evaluations["results"], -evaluations["final_distance"])  # rl-zoo3 maximises
+    assert (trained / "best_model.zip").exists()  # the closest of the evaluations
+
+
+def test_plot_draws_the_runs_curves_by_final_distance(trained):
+    output = zoo("plot", "--algo", "gcslnf", "--env", ENV, "-f", str(trained.parents[1]), cwd=trained)
+    assert "sb3_gcslnf-PointMass-v0_1: final distance" in output
+    assert (trained.parents[1] / "gcslnf_sb3_gcslnf-PointMass-v0_final_distance.png").stat().st_size > 0
     monitor = pd.read_csv(trained / "0.monitor.csv", skiprows=1)
     assert {"is_success", "distance"} <= set(monitor.columns) and len(monitor) == 10
 
@@ -75,6 +84,12 @@ def test_a_subprocess_vec_env_trains(tmp_path):
         "n_envs:2", cwd=tmp_path)  # fmt: skip
     model = GCSLNF.load(tmp_path / "gcslnf" / "sb3_gcslnf-PointMass-v0_1" / "sb3_gcslnf-PointMass-v0.zip")
     assert model.num_timesteps == 240 and model.n_envs == 2 and model._n_updates > 0
+
+
+def test_help_exits_cleanly_and_names_every_command(capsys):
+    main(["--help"])
+    shown = capsys.readouterr().out
+    assert all(command in shown for command in ("train", "enjoy", "record_video", "optimize", "plot"))
 
 
 def test_unknown_commands_and_algorithms_are_refused():

@@ -1,9 +1,10 @@
 """rl-zoo3 for every algorithm of the package.
 
     python -m sb3_gcslnf.zoo train|enjoy|record_video|optimize [rl-zoo3's own arguments]
+    python -m sb3_gcslnf.zoo plot --algo ALGO --env ID -f logs   # curves by final distance
 
 (or the console script ``sb3_gcslnf.zoo``) registers ``sb3_gcslnf.ALGORITHMS``, their Optuna samplers and
-a final-distance objective with rl-zoo3, then runs rl-zoo3's own entry point.
+the final-distance evaluations (best model, search objective) with rl-zoo3, then runs rl-zoo3's own entry point.
 """
 
 from sb3_gcslnf.zoo.launcher import COMMANDS, main, register_with_zoo

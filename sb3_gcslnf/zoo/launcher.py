@@ -1,4 +1,5 @@
-"""Registers the package with rl-zoo3 and runs rl-zoo3's train, enjoy, record_video or hyperparameter search."""
+"""Registers the package with rl-zoo3 and runs rl-zoo3's train, enjoy, record_video or hyperparameter search, or
+plots the runs' curves by final distance."""
 
 from __future__ import annotations
 
@@ -13,19 +14,20 @@ from sb3_gcslnf.common.hyperparameters import check_hyperparameters
 from sb3_gcslnf.common.torch_settings import configure_torch_for_small_networks
 from sb3_gcslnf.extras import require
 
-COMMANDS = ("train", "enjoy", "record_video", "optimize")
+COMMANDS = ("train", "enjoy", "record_video", "optimize", "plot")
 HYPERPARAMS = Path(__file__).with_name("hyperparams")  # the package's rl-zoo3 files (shipped inside it)
 USAGE = f"usage: python -m sb3_gcslnf.zoo {{{','.join(COMMANDS)}}} [rl-zoo3 arguments, e.g. --algo gcslnf --env ID]"
 
 
 def register_with_zoo() -> None:
-    """Add every registered algorithm, its Optuna sampler and converter, and the final-distance objective to
-    rl-zoo3 (its modules share one ``ALGOS`` dict, so adding to it reaches them all)."""
+    """Add every registered algorithm, its Optuna sampler and converter, and the final-distance evaluations (the
+    best model and the search's objective) to rl-zoo3 (its modules share one ``ALGOS`` dict, so adding to it
+    reaches them all)."""
     import rl_zoo3.exp_manager
     import rl_zoo3.hyperparams_opt
     import rl_zoo3.utils
 
-    from sb3_gcslnf.zoo.objective import FinalDistanceTrialEvalCallback
+    from sb3_gcslnf.zoo.objective import FinalDistanceEvalCallback, FinalDistanceTrialEvalCallback
     from sb3_gcslnf.zoo.samplers import CONVERTERS, SAMPLERS
 
     for name, entry in ALGORITHMS.items():
@@ -33,6 +35,7 @@ def register_with_zoo() -> None:
     rl_zoo3.hyperparams_opt.HYPERPARAMS_SAMPLER.update(SAMPLERS)
     rl_zoo3.hyperparams_opt.HYPERPARAMS_CONVERTER.update(CONVERTERS)
     rl_zoo3.exp_manager.TrialEvalCallback = FinalDistanceTrialEvalCallback  # type: ignore[misc]
+    rl_zoo3.exp_manager.EvalCallback = FinalDistanceEvalCallback  # type: ignore[misc]
 
 
 def _option(arguments: Sequence[str], *names: str) -> str | None:
@@ -108,6 +111,11 @@ def main(argv: Sequence[str] | None = None) -> None:
     if not argv or argv[0] not in COMMANDS:
         raise SystemExit(USAGE)
     command = argv[0]
+    if command == "plot":  # by final distance, from the runs' evaluations.npz
+        from sb3_gcslnf.zoo.plots import main as plot
+
+        plot(argv[1:])
+        return
     require("rl_zoo3", "zoo")
     configure_torch_for_small_networks(1)  # one thread per run; rl-zoo3's --num-threads overrides it
     register_with_zoo()

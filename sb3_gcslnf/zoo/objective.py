@@ -1,10 +1,55 @@
-"""The objective of rl-zoo3's hyperparameter search for goal envs: the paper's greedy final distance."""
+"""rl-zoo3's evaluations for goal envs by the paper's metric, the greedy final distance to the goal: the
+training runs' evaluation callback (best model and ``evaluations.npz``) and the hyperparameter search's."""
 
 from __future__ import annotations
 
+import os
+
+import numpy as np
 from rl_zoo3.callbacks import TrialEvalCallback
+from stable_baselines3.common.callbacks import EvalCallback
+from stable_baselines3.common.vec_env import sync_envs_normalization
 
 from sb3_gcslnf.common.evaluation import evaluate_final_distance
+
+
+class FinalDistanceEvalCallback(EvalCallback):
+    """SB3's ``EvalCallback`` by the mean final distance to the goal over ``n_eval_episodes`` greedy episodes
+    instead of the return: the best model is the closest one; ``eval/final_distance`` and ``eval/success_rate``
+    are logged; ``evaluations.npz`` holds ``final_distance`` (per evaluation and episode) and, for rl-zoo3's own
+    plots, ``results`` = minus the distance (rl-zoo3 maximises)."""
+
+    def _on_step(self) -> bool:
+        if self.eval_freq <= 0 or self.n_calls % self.eval_freq != 0:
+            return True
+        if self.model.get_vec_normalize_env() is not None:
+            sync_envs_normalization(self.training_env, self.eval_env)
+        finals = evaluate_final_distance(self.model, self.eval_env, self.n_eval_episodes, self.deterministic)
+        distances, success = finals["distance"], finals.get("is_success", np.zeros(0))
+        if self.log_path is not None:
+            self.evaluations_timesteps.append(self.num_timesteps)
+            self.evaluations_results.append(list(-distances))
+            self.evaluations_successes.append(list(success))
+            results = np.array(self.evaluations_results)
+            np.savez(self.log_path, timesteps=self.evaluations_timesteps, results=results, final_distance=-results,
+                     successes=self.evaluations_successes)  # fmt: skip
+        distance = float(distances.mean())
+        self.last_mean_reward = -distance
+        self.logger.record("eval/final_distance", distance)
+        if len(success):
+            self.logger.record("eval/success_rate", float(success.mean()))
+        self.logger.record("time/total_timesteps", self.num_timesteps, exclude="tensorboard")
+        self.logger.dump(self.num_timesteps)
+        continue_training = True
+        if -distance > self.best_mean_reward:
+            self.best_mean_reward = -distance
+            if self.best_model_save_path is not None:
+                self.model.save(os.path.join(self.best_model_save_path, "best_model"))
+            if self.callback_on_new_best is not None:
+                continue_training = self.callback_on_new_best.on_step()
+        if self.callback is not None:
+            continue_training = continue_training and self._on_event()
+        return continue_training
 
 
 class FinalDistanceTrialEvalCallback(TrialEvalCallback):
