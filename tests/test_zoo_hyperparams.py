@@ -18,9 +18,10 @@ from stable_baselines3 import HerReplayBuffer
 from stable_baselines3.common.env_util import make_vec_env
 
 from sb3_gcslnf import ALGORITHMS, ENVIRONMENTS
+from sb3_gcslnf.common.torch_layers import DEFAULT_NET_ARCH
 from sb3_gcslnf.her import her_ddpg_kwargs, her_dqn_kwargs, her_dqn_tuned_kwargs, her_tqc_kwargs
 from sb3_gcslnf.zoo import register_with_zoo
-from sb3_gcslnf.zoo.hyperparams import COMMON, HER_SETTINGS, SETTINGS, file_text
+from sb3_gcslnf.zoo.hyperparams import HER_SETTINGS, LISTED, action_space_of, file_text
 from sb3_gcslnf.zoo.launcher import HYPERPARAMS
 from sb3_gcslnf.zoo.objective import FinalDistanceTrialEvalCallback
 from sb3_gcslnf.zoo.samplers import CONVERTERS, SAMPLERS
@@ -47,10 +48,8 @@ def test_each_file_is_what_the_registries_generate(name):
 @pytest.mark.parametrize("name", ALGORITHMS)
 def test_each_file_covers_every_env_of_its_action_type(name):
     settings = yaml.safe_load((HYPERPARAMS / f"{name}.yml").read_text())
-    discrete_only = name in ("wgcsl", "her_a2c", "her_dqn", "her_dqn_tuned")
-    expected = [env_id for env_id in ENVIRONMENTS if ("Car" in env_id or "Fetch" in env_id) != discrete_only]
-    if name in ("gcslnf", "gcsl", "crl"):
-        expected = list(ENVIRONMENTS)
+    expected = [env_id for env_id in ENVIRONMENTS if ALGORITHMS[name].supports(action_space_of(env_id))]
+    assert expected  # every algorithm has an env
     assert list(settings) == expected
     for entry in settings.values():
         assert entry["monitor_kwargs"] == "dict(info_keywords=('is_success', 'distance'))"
@@ -65,27 +64,31 @@ def test_every_entry_builds_its_model_in_rl_zoo3(name, env_id, tmp_path):
     model, _ = manager.setup_experiment()
     assert type(model) is ALGORITHMS[name].model_class
     settings = yaml.safe_load((HYPERPARAMS / f"{name}.yml").read_text())[env_id]
-    described = ("batch_size", "gamma", "learning_starts", "alpha", "random_episodes", "tau", "relabel_fraction", "ent_coef",
-                 "buffer_size", "target_update_interval", "exploration_fraction", "exploration_final_eps")  # fmt: skip
+    structured = ("learning_rate", "train_freq", "future_discount", "distance_class", "distance_kwargs")  # resolved or text
+    described = [key for key in LISTED if key not in structured]
+    described += ["target_update_interval", "exploration_fraction", "exploration_final_eps"]  # the HER baselines'
     for key in (key for key in described if key in settings):
         assert getattr(model, key) == settings[key], key
     assert model.lr_schedule(1.0) == settings["learning_rate"]  # rl-zoo3 makes it a ConstantSchedule
     helper = HELPERS.get(name)
-    policy_kwargs = helper(ENVIRONMENTS[env_id].max_episode_steps)["policy_kwargs"] if helper else {"net_arch": [400, 300]}
+    policy_kwargs = (
+        helper(ENVIRONMENTS[env_id].max_episode_steps)["policy_kwargs"] if helper else {"net_arch": DEFAULT_NET_ARCH}
+    )
     assert {key: model.policy_kwargs[key] for key in policy_kwargs} == policy_kwargs
     if helper:
         assert isinstance(model.replay_buffer, HerReplayBuffer) and model.replay_buffer.n_sampled_goal == 4
     model.env.close()
 
 
-@pytest.mark.parametrize("name", SETTINGS)
-def test_the_zoo_settings_are_the_constructors_defaults(name):
-    """The zoo lists each algorithm's settings by hand: a default changed in the constructor must change here."""
+@pytest.mark.parametrize("name", [name for name in ALGORITHMS if name not in HER_SETTINGS])
+def test_the_zoo_entries_of_the_package_algorithms_are_their_constructors_defaults(name):
+    """Nothing restated by hand: every listed argument the constructor has, at its default."""
     parameters = inspect.signature(ALGORITHMS[name].model_class.__init__).parameters
-    structured = {"policy", "policy_kwargs", "distance_class", "distance_kwargs"}  # rl-zoo3 text or a registry name
-    listed = {key: value for key, value in {**COMMON, **SETTINGS[name]}.items() if key not in structured}
-    assert set(listed) <= set(parameters)
-    assert listed == {key: parameters[key].default for key in listed}
+    for env_id, entry in yaml.safe_load((HYPERPARAMS / f"{name}.yml").read_text()).items():
+        listed = {key: entry[key] for key in LISTED if key in entry and key not in ("distance_class", "distance_kwargs")}
+        assert listed == {key: parameters[key].default for key in LISTED if key in parameters and key in listed}, env_id
+        assert set(LISTED) & set(parameters) <= set(entry), env_id
+        assert entry["policy_kwargs"].startswith(f"dict(net_arch={list(DEFAULT_NET_ARCH)}, activation_fn=nn.SiLU")
 
 
 def test_every_her_baseline_has_its_helpers_settings_and_the_papers_reward():

@@ -1,8 +1,9 @@
 """The rl-zoo3 files ``sb3_gcslnf/zoo/hyperparams/<algo>.yml`` (shipped inside the package), generated from the
 registries with the paper's settings.
 
-One entry per registered env id that the algorithm supports: appendix A and B's settings (and DESIGN.md's
-defaults where the paper is silent; rl-zoo3's own for the extra columns ``her_dqn_tuned`` and ``her_tqc``),
+One entry per registered env id that the algorithm supports: the package's algorithms at their constructors'
+defaults (the paper's settings, and the measured choices where it is silent), the HER baselines at their helpers'
+(rl-zoo3's own for the extra columns ``her_dqn_tuned`` and ``her_tqc``),
 the row's step budget as ``n_timesteps``, and ``monitor_kwargs`` so that rl-zoo3's ``monitor.csv`` and
 success rate see ``is_success`` and ``distance``. Strings that rl-zoo3 evaluates name only what its
 ``exp_manager`` module can see (``nn``, ``HerReplayBuffer``).
@@ -15,6 +16,7 @@ from __future__ import annotations
 import argparse
 import copy
 import functools
+import inspect
 from collections.abc import Callable
 from pathlib import Path
 from typing import Any
@@ -24,27 +26,20 @@ import yaml
 from torch import nn
 
 from sb3_gcslnf.algorithms import ALGORITHMS
+from sb3_gcslnf.common.torch_layers import DEFAULT_NET_ARCH
+from sb3_gcslnf.distances import DISTANCES
 from sb3_gcslnf.envs import ENVIRONMENTS
+from sb3_gcslnf.experiments.identity import resolved_arguments
 from sb3_gcslnf.experiments.tables import ROWS
 from sb3_gcslnf.her import her_ddpg_kwargs, her_dqn_kwargs, her_dqn_tuned_kwargs, her_tqc_kwargs
 
-PAPER_NETWORKS = "dict(net_arch=[400, 300], activation_fn=nn.SiLU)"  # appendix B
 MONITOR = "dict(info_keywords=('is_success', 'distance'))"
-COMMON = {"policy": "MultiInputPolicy", "learning_rate": 0.001, "batch_size": 256, "buffer_size": 1_000_000,
-          "train_freq": 1, "gradient_steps": -1, "policy_kwargs": PAPER_NETWORKS}  # fmt: skip
-# Each algorithm's settings beyond COMMON (paper appendix A; DESIGN.md where the paper is silent).
-SETTINGS: dict[str, dict[str, Any]] = {
-    "gcslnf": {"learning_starts": 0, "train_freq": 4, "gradient_steps": 1, "future_discount": "auto", "gamma": 0.98,
-               "alpha": 0.2, "beta_plus": 1.0, "beta_original": 1.0,
-               "distance_class": "learned", "distance_kwargs": {"threshold": 5}},
-    "gcsl": {"random_episodes": 200},
-    "wgcsl": {"random_episodes": 200, "gamma": 0.99, "clip_max": 10.0, "max_percentile": 80.0, "low_weight": 0.05,
-              "relabel_fraction": 1.0, "tau": 0.05},
-    "her_a2c": {"learning_starts": 0, "gamma": 0.99, "reward_type": "inverse_l2", "relabel_fraction": 0.8, "tau": 0.05,
-                "ent_coef": 0.0, "importance_clip": 1.0, "normalize_advantage": False},
-    "crl": {"learning_starts": 0, "learning_rate": 3e-4, "future_discount": 0.5,
-            "policy_kwargs": "dict(net_arch=[400, 300], activation_fn=nn.SiLU, representation_dim=64)"},
-}  # fmt: skip
+# The constructor arguments an entry of the package's algorithms lists, in this order, each at its constructor's
+# default: the files restate no default by hand, so a changed default changes its file (and the test that checks it).
+LISTED = ("learning_rate", "batch_size", "buffer_size", "learning_starts", "train_freq", "gradient_steps", "random_episodes",
+          "gamma", "tau", "alpha", "beta_plus", "beta_original", "future_discount", "clip_max", "max_percentile",
+          "low_weight", "relabel_fraction", "reward_type", "ent_coef", "importance_clip", "normalize_advantage",
+          "logsumexp_coef", "distance_class", "distance_kwargs")  # fmt: skip
 # The HER baselines: T -> the helper's keyword arguments (DDPG's noise object is built for 4 action dimensions;
 # rl-zoo3 rebuilds it for the env's from noise_type and noise_std).
 HER_SETTINGS: dict[str, Callable[[int], dict[str, Any]]] = {
@@ -96,9 +91,30 @@ def her_settings(name: str, env_id: str) -> dict[str, Any]:
     return {"policy": "MultiInputPolicy", **settings}
 
 
+def defaults(function: Any) -> dict[str, Any]:
+    """The keyword arguments of ``function`` that have defaults, with them."""
+    return {p.name: p.default for p in inspect.signature(function).parameters.values() if p.default is not p.empty}
+
+
+def package_settings(name: str, env_id: str) -> dict[str, Any]:
+    """The package's algorithm ``name`` at its constructor's defaults (``LISTED``), with its policy's network and,
+    for GCSL-NF, its distance by registry name and neighbourhood, in rl-zoo3's words."""
+    model_class = ALGORITHMS[name].model_class
+    found = defaults(model_class.__init__)
+    settings: dict[str, Any] = {key: found[key] for key in LISTED if key in found}
+    if "distance_class" in settings:
+        distance = settings["distance_class"]
+        settings["distance_class"] = next(key for key, cls in DISTANCES.items() if cls is distance)
+        settings["distance_kwargs"] = {"threshold": defaults(distance.__init__)["threshold"]}
+    policy = model_class.policy_aliases["MultiInputPolicy"].policy_class_for(action_space_of(env_id))  # type: ignore[attr-defined]
+    network = {"net_arch": list(DEFAULT_NET_ARCH), "activation_fn": nn.SiLU}
+    network.update({key: value for key, value in resolved_arguments(policy, {}).items() if key == "representation_dim"})
+    return {"policy": "MultiInputPolicy", **settings, "policy_kwargs": python_text(network)}
+
+
 def entry(name: str, env_id: str) -> dict[str, Any]:
     """The rl-zoo3 entry of algorithm ``name`` on ``env_id``."""
-    settings = her_settings(name, env_id) if name in HER_SETTINGS else {**COMMON, **SETTINGS[name]}
+    settings = her_settings(name, env_id) if name in HER_SETTINGS else package_settings(name, env_id)
     env_kwargs = ALGORITHMS[name].env_kwargs
     return {"n_timesteps": budget(env_id), **({"env_kwargs": dict(env_kwargs)} if env_kwargs else {}), **settings,
             "monitor_kwargs": MONITOR}  # fmt: skip

@@ -28,12 +28,13 @@ def register_with_zoo() -> None:
     import rl_zoo3.utils
 
     from sb3_gcslnf.zoo.objective import FinalDistanceEvalCallback, FinalDistanceTrialEvalCallback
-    from sb3_gcslnf.zoo.samplers import CONVERTERS, SAMPLERS
+    from sb3_gcslnf.zoo.samplers import sampler_and_converter
 
     for name, entry in ALGORITHMS.items():
         rl_zoo3.utils.ALGOS[name] = entry.model_class
-    rl_zoo3.hyperparams_opt.HYPERPARAMS_SAMPLER.update(SAMPLERS)
-    rl_zoo3.hyperparams_opt.HYPERPARAMS_CONVERTER.update(CONVERTERS)
+        sampler, converter = sampler_and_converter(name)
+        rl_zoo3.hyperparams_opt.HYPERPARAMS_SAMPLER[name] = sampler
+        rl_zoo3.hyperparams_opt.HYPERPARAMS_CONVERTER[name] = converter
     rl_zoo3.exp_manager.TrialEvalCallback = FinalDistanceTrialEvalCallback  # type: ignore[misc]
     rl_zoo3.exp_manager.EvalCallback = FinalDistanceEvalCallback  # type: ignore[misc]
 

@@ -14,7 +14,9 @@ import optuna
 from rl_zoo3.hyperparams_opt import convert_offpolicy_params, sample_dqn_params, sample_td3_params, sample_tqc_params
 from torch import nn
 
-NET_ARCHS = {"small": [64, 64], "medium": [256, 256], "paper": [400, 300], "big": [512, 512]}
+from sb3_gcslnf.common.torch_layers import DEFAULT_NET_ARCH
+
+NET_ARCHS = {"small": [64, 64], "medium": [256, 256], "paper": list(DEFAULT_NET_ARCH), "big": [512, 512]}
 Params = dict[str, Any]
 
 
@@ -145,3 +147,12 @@ HER_SAMPLERS = {"her_dqn": sample_dqn_params, "her_ddpg": sample_td3_params, "he
                 "her_tqc": sample_tqc_params}  # fmt: skip
 SAMPLERS = {**{name: _sampler(*space) for name, space in SPACES.items()}, **HER_SAMPLERS}
 CONVERTERS = {**{name: convert for name, (_, convert) in SPACES.items()}, **dict.fromkeys(HER_SAMPLERS, convert_her_params)}
+# a registered algorithm without a search space of its own: what every algorithm here has (rate, batch, network)
+COMMON_SPACE = (_suggest_common, _convert_common)
+
+
+def sampler_and_converter(name: str) -> tuple[Callable, Callable]:
+    """The Optuna sampler and converter of algorithm ``name``: its own, else ``COMMON_SPACE``."""
+    if name in SAMPLERS:
+        return SAMPLERS[name], CONVERTERS[name]
+    return _sampler(*COMMON_SPACE), COMMON_SPACE[1]

@@ -8,11 +8,12 @@ sb3_gcslnf/PointMass-v0:
   learning_rate: 0.0003
   batch_size: 256
   buffer_size: 1000000
+  learning_starts: 0
   train_freq: 1
   gradient_steps: -1
-  policy_kwargs: dict(net_arch=[400, 300], activation_fn=nn.SiLU, representation_dim=64)
-  learning_starts: 0
   future_discount: 0.5
+  logsumexp_coef: 0.0
+  policy_kwargs: dict(net_arch=[400, 300], activation_fn=nn.SiLU, representation_dim=64)
   monitor_kwargs: dict(info_keywords=('is_success', 'distance'))
 
 sb3_gcslnf/PointMassObstacle-v0:
@@ -21,11 +22,12 @@ sb3_gcslnf/PointMassObstacle-v0:
   learning_rate: 0.0003
   batch_size: 256
   buffer_size: 1000000
+  learning_starts: 0
   train_freq: 1
   gradient_steps: -1
-  policy_kwargs: dict(net_arch=[400, 300], activation_fn=nn.SiLU, representation_dim=64)
-  learning_starts: 0
   future_discount: 0.5
+  logsumexp_coef: 0.0
+  policy_kwargs: dict(net_arch=[400, 300], activation_fn=nn.SiLU, representation_dim=64)
   monitor_kwargs: dict(info_keywords=('is_success', 'distance'))
 
 sb3_gcslnf/FourRoom-v0:
@@ -34,11 +36,12 @@ sb3_gcslnf/FourRoom-v0:
   learning_rate: 0.0003
   batch_size: 256
   buffer_size: 1000000
+  learning_starts: 0
   train_freq: 1
   gradient_steps: -1
-  policy_kwargs: dict(net_arch=[400, 300], activation_fn=nn.SiLU, representation_dim=64)
-  learning_starts: 0
   future_discount: 0.5
+  logsumexp_coef: 0.0
+  policy_kwargs: dict(net_arch=[400, 300], activation_fn=nn.SiLU, representation_dim=64)
   monitor_kwargs: dict(info_keywords=('is_success', 'distance'))
 
 sb3_gcslnf/LidarNav-v0:
@@ -47,11 +50,12 @@ sb3_gcslnf/LidarNav-v0:
   learning_rate: 0.0003
   batch_size: 256
   buffer_size: 1000000
+  learning_starts: 0
   train_freq: 1
   gradient_steps: -1
-  policy_kwargs: dict(net_arch=[400, 300], activation_fn=nn.SiLU, representation_dim=64)
-  learning_starts: 0
   future_discount: 0.5
+  logsumexp_coef: 0.0
+  policy_kwargs: dict(net_arch=[400, 300], activation_fn=nn.SiLU, representation_dim=64)
   monitor_kwargs: dict(info_keywords=('is_success', 'distance'))
 
 sb3_gcslnf/Pusher-v0:
@@ -60,11 +64,12 @@ sb3_gcslnf/Pusher-v0:
   learning_rate: 0.0003
   batch_size: 256
   buffer_size: 1000000
+  learning_starts: 0
   train_freq: 1
   gradient_steps: -1
-  policy_kwargs: dict(net_arch=[400, 300], activation_fn=nn.SiLU, representation_dim=64)
-  learning_starts: 0
   future_discount: 0.5
+  logsumexp_coef: 0.0
+  policy_kwargs: dict(net_arch=[400, 300], activation_fn=nn.SiLU, representation_dim=64)
   monitor_kwargs: dict(info_keywords=('is_success', 'distance'))
 
 sb3_gcslnf/CarPointMass-v0:
@@ -73,11 +78,12 @@ sb3_gcslnf/CarPointMass-v0:
   learning_rate: 0.0003
   batch_size: 256
   buffer_size: 1000000
+  learning_starts: 0
   train_freq: 1
   gradient_steps: -1
-  policy_kwargs: dict(net_arch=[400, 300], activation_fn=nn.SiLU, representation_dim=64)
-  learning_starts: 0
   future_discount: 0.5
+  logsumexp_coef: 0.0
+  policy_kwargs: dict(net_arch=[400, 300], activation_fn=nn.SiLU, representation_dim=64)
   monitor_kwargs: dict(info_keywords=('is_success', 'distance'))
 
 sb3_gcslnf/CarFourRoom-v0:
@@ -86,11 +92,12 @@ sb3_gcslnf/CarFourRoom-v0:
   learning_rate: 0.0003
   batch_size: 256
   buffer_size: 1000000
+  learning_starts: 0
   train_freq: 1
   gradient_steps: -1
-  policy_kwargs: dict(net_arch=[400, 300], activation_fn=nn.SiLU, representation_dim=64)
-  learning_starts: 0
   future_discount: 0.5
+  logsumexp_coef: 0.0
+  policy_kwargs: dict(net_arch=[400, 300], activation_fn=nn.SiLU, representation_dim=64)
   monitor_kwargs: dict(info_keywords=('is_success', 'distance'))
 
 sb3_gcslnf/FetchReach-v0:
@@ -99,11 +106,12 @@ sb3_gcslnf/FetchReach-v0:
   learning_rate: 0.0003
   batch_size: 256
   buffer_size: 1000000
+  learning_starts: 0
   train_freq: 1
   gradient_steps: -1
-  policy_kwargs: dict(net_arch=[400, 300], activation_fn=nn.SiLU, representation_dim=64)
-  learning_starts: 0
   future_discount: 0.5
+  logsumexp_coef: 0.0
+  policy_kwargs: dict(net_arch=[400, 300], activation_fn=nn.SiLU, representation_dim=64)
   monitor_kwargs: dict(info_keywords=('is_success', 'distance'))
 
 sb3_gcslnf/FetchPush-v0:
@@ -112,9 +120,10 @@ sb3_gcslnf/FetchPush-v0:
   learning_rate: 0.0003
   batch_size: 256
   buffer_size: 1000000
+  learning_starts: 0
   train_freq: 1
   gradient_steps: -1
-  policy_kwargs: dict(net_arch=[400, 300], activation_fn=nn.SiLU, representation_dim=64)
-  learning_starts: 0
   future_discount: 0.5
+  logsumexp_coef: 0.0
+  policy_kwargs: dict(net_arch=[400, 300], activation_fn=nn.SiLU, representation_dim=64)
   monitor_kwargs: dict(info_keywords=('is_success', 'distance'))

@@ -10,8 +10,10 @@ sb3_gcslnf/PointMass-v0:
   buffer_size: 1000000
   train_freq: 1
   gradient_steps: -1
-  policy_kwargs: dict(net_arch=[400, 300], activation_fn=nn.SiLU)
   random_episodes: 200
+  gamma: 0.99
+  future_discount: null
+  policy_kwargs: dict(net_arch=[400, 300], activation_fn=nn.SiLU)
   monitor_kwargs: dict(info_keywords=('is_success', 'distance'))
 
 sb3_gcslnf/PointMassObstacle-v0:
@@ -22,8 +24,10 @@ sb3_gcslnf/PointMassObstacle-v0:
   buffer_size: 1000000
   train_freq: 1
   gradient_steps: -1
-  policy_kwargs: dict(net_arch=[400, 300], activation_fn=nn.SiLU)
   random_episodes: 200
+  gamma: 0.99
+  future_discount: null
+  policy_kwargs: dict(net_arch=[400, 300], activation_fn=nn.SiLU)
   monitor_kwargs: dict(info_keywords=('is_success', 'distance'))
 
 sb3_gcslnf/FourRoom-v0:
@@ -34,8 +38,10 @@ sb3_gcslnf/FourRoom-v0:
   buffer_size: 1000000
   train_freq: 1
   gradient_steps: -1
-  policy_kwargs: dict(net_arch=[400, 300], activation_fn=nn.SiLU)
   random_episodes: 200
+  gamma: 0.99
+  future_discount: null
+  policy_kwargs: dict(net_arch=[400, 300], activation_fn=nn.SiLU)
   monitor_kwargs: dict(info_keywords=('is_success', 'distance'))
 
 sb3_gcslnf/LidarNav-v0:
@@ -46,8 +52,10 @@ sb3_gcslnf/LidarNav-v0:
   buffer_size: 1000000
   train_freq: 1
   gradient_steps: -1
-  policy_kwargs: dict(net_arch=[400, 300], activation_fn=nn.SiLU)
   random_episodes: 200
+  gamma: 0.99
+  future_discount: null
+  policy_kwargs: dict(net_arch=[400, 300], activation_fn=nn.SiLU)
   monitor_kwargs: dict(info_keywords=('is_success', 'distance'))
 
 sb3_gcslnf/Pusher-v0:
@@ -58,8 +66,10 @@ sb3_gcslnf/Pusher-v0:
   buffer_size: 1000000
   train_freq: 1
   gradient_steps: -1
-  policy_kwargs: dict(net_arch=[400, 300], activation_fn=nn.SiLU)
   random_episodes: 200
+  gamma: 0.99
+  future_discount: null
+  policy_kwargs: dict(net_arch=[400, 300], activation_fn=nn.SiLU)
   monitor_kwargs: dict(info_keywords=('is_success', 'distance'))
 
 sb3_gcslnf/CarPointMass-v0:
@@ -70,8 +80,10 @@ sb3_gcslnf/CarPointMass-v0:
   buffer_size: 1000000
   train_freq: 1
   gradient_steps: -1
-  policy_kwargs: dict(net_arch=[400, 300], activation_fn=nn.SiLU)
   random_episodes: 200
+  gamma: 0.99
+  future_discount: null
+  policy_kwargs: dict(net_arch=[400, 300], activation_fn=nn.SiLU)
   monitor_kwargs: dict(info_keywords=('is_success', 'distance'))
 
 sb3_gcslnf/CarFourRoom-v0:
@@ -82,8 +94,10 @@ sb3_gcslnf/CarFourRoom-v0:
   buffer_size: 1000000
   train_freq: 1
   gradient_steps: -1
-  policy_kwargs: dict(net_arch=[400, 300], activation_fn=nn.SiLU)
   random_episodes: 200
+  gamma: 0.99
+  future_discount: null
+  policy_kwargs: dict(net_arch=[400, 300], activation_fn=nn.SiLU)
   monitor_kwargs: dict(info_keywords=('is_success', 'distance'))
 
 sb3_gcslnf/FetchReach-v0:
@@ -94,8 +108,10 @@ sb3_gcslnf/FetchReach-v0:
   buffer_size: 1000000
   train_freq: 1
   gradient_steps: -1
-  policy_kwargs: dict(net_arch=[400, 300], activation_fn=nn.SiLU)
   random_episodes: 200
+  gamma: 0.99
+  future_discount: null
+  policy_kwargs: dict(net_arch=[400, 300], activation_fn=nn.SiLU)
   monitor_kwargs: dict(info_keywords=('is_success', 'distance'))
 
 sb3_gcslnf/FetchPush-v0:
@@ -106,6 +122,8 @@ sb3_gcslnf/FetchPush-v0:
   buffer_size: 1000000
   train_freq: 1
   gradient_steps: -1
-  policy_kwargs: dict(net_arch=[400, 300], activation_fn=nn.SiLU)
   random_episodes: 200
+  gamma: 0.99
+  future_discount: null
+  policy_kwargs: dict(net_arch=[400, 300], activation_fn=nn.SiLU)
   monitor_kwargs: dict(info_keywords=('is_success', 'distance'))

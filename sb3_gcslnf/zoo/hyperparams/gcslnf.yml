@@ -8,18 +8,19 @@ sb3_gcslnf/PointMass-v0:
   learning_rate: 0.001
   batch_size: 256
   buffer_size: 1000000
+  learning_starts: 0
   train_freq: 4
   gradient_steps: 1
-  policy_kwargs: dict(net_arch=[400, 300], activation_fn=nn.SiLU)
-  learning_starts: 0
-  future_discount: auto
   gamma: 0.98
+  tau: 1.0
   alpha: 0.2
   beta_plus: 1.0
   beta_original: 1.0
+  future_discount: auto
   distance_class: learned
   distance_kwargs:
     threshold: 5
+  policy_kwargs: dict(net_arch=[400, 300], activation_fn=nn.SiLU)
   monitor_kwargs: dict(info_keywords=('is_success', 'distance'))
 
 sb3_gcslnf/PointMassObstacle-v0:
@@ -28,18 +29,19 @@ sb3_gcslnf/PointMassObstacle-v0:
   learning_rate: 0.001
   batch_size: 256
   buffer_size: 1000000
+  learning_starts: 0
   train_freq: 4
   gradient_steps: 1
-  policy_kwargs: dict(net_arch=[400, 300], activation_fn=nn.SiLU)
-  learning_starts: 0
-  future_discount: auto
   gamma: 0.98
+  tau: 1.0
   alpha: 0.2
   beta_plus: 1.0
   beta_original: 1.0
+  future_discount: auto
   distance_class: learned
   distance_kwargs:
     threshold: 5
+  policy_kwargs: dict(net_arch=[400, 300], activation_fn=nn.SiLU)
   monitor_kwargs: dict(info_keywords=('is_success', 'distance'))
 
 sb3_gcslnf/FourRoom-v0:
@@ -48,18 +50,19 @@ sb3_gcslnf/FourRoom-v0:
   learning_rate: 0.001
   batch_size: 256
   buffer_size: 1000000
+  learning_starts: 0
   train_freq: 4
   gradient_steps: 1
-  policy_kwargs: dict(net_arch=[400, 300], activation_fn=nn.SiLU)
-  learning_starts: 0
-  future_discount: auto
   gamma: 0.98
+  tau: 1.0
   alpha: 0.2
   beta_plus: 1.0
   beta_original: 1.0
+  future_discount: auto
   distance_class: learned
   distance_kwargs:
     threshold: 5
+  policy_kwargs: dict(net_arch=[400, 300], activation_fn=nn.SiLU)
   monitor_kwargs: dict(info_keywords=('is_success', 'distance'))
 
 sb3_gcslnf/LidarNav-v0:
@@ -68,18 +71,19 @@ sb3_gcslnf/LidarNav-v0:
   learning_rate: 0.001
   batch_size: 256
   buffer_size: 1000000
+  learning_starts: 0
   train_freq: 4
   gradient_steps: 1
-  policy_kwargs: dict(net_arch=[400, 300], activation_fn=nn.SiLU)
-  learning_starts: 0
-  future_discount: auto
   gamma: 0.98
+  tau: 1.0
   alpha: 0.2
   beta_plus: 1.0
   beta_original: 1.0
+  future_discount: auto
   distance_class: learned
   distance_kwargs:
     threshold: 5
+  policy_kwargs: dict(net_arch=[400, 300], activation_fn=nn.SiLU)
   monitor_kwargs: dict(info_keywords=('is_success', 'distance'))
 
 sb3_gcslnf/Pusher-v0:
@@ -88,18 +92,19 @@ sb3_gcslnf/Pusher-v0:
   learning_rate: 0.001
   batch_size: 256
   buffer_size: 1000000
+  learning_starts: 0
   train_freq: 4
   gradient_steps: 1
-  policy_kwargs: dict(net_arch=[400, 300], activation_fn=nn.SiLU)
-  learning_starts: 0
-  future_discount: auto
   gamma: 0.98
+  tau: 1.0
   alpha: 0.2
   beta_plus: 1.0
   beta_original: 1.0
+  future_discount: auto
   distance_class: learned
   distance_kwargs:
     threshold: 5
+  policy_kwargs: dict(net_arch=[400, 300], activation_fn=nn.SiLU)
   monitor_kwargs: dict(info_keywords=('is_success', 'distance'))
 
 sb3_gcslnf/CarPointMass-v0:
@@ -108,18 +113,19 @@ sb3_gcslnf/CarPointMass-v0:
   learning_rate: 0.001
   batch_size: 256
   buffer_size: 1000000
+  learning_starts: 0
   train_freq: 4
   gradient_steps: 1
-  policy_kwargs: dict(net_arch=[400, 300], activation_fn=nn.SiLU)
-  learning_starts: 0
-  future_discount: auto
   gamma: 0.98
+  tau: 1.0
   alpha: 0.2
   beta_plus: 1.0
   beta_original: 1.0
+  future_discount: auto
   distance_class: learned
   distance_kwargs:
     threshold: 5
+  policy_kwargs: dict(net_arch=[400, 300], activation_fn=nn.SiLU)
   monitor_kwargs: dict(info_keywords=('is_success', 'distance'))
 
 sb3_gcslnf/CarFourRoom-v0:
@@ -128,18 +134,19 @@ sb3_gcslnf/CarFourRoom-v0:
   learning_rate: 0.001
   batch_size: 256
   buffer_size: 1000000
+  learning_starts: 0
   train_freq: 4
   gradient_steps: 1
-  policy_kwargs: dict(net_arch=[400, 300], activation_fn=nn.SiLU)
-  learning_starts: 0
-  future_discount: auto
   gamma: 0.98
+  tau: 1.0
   alpha: 0.2
   beta_plus: 1.0
   beta_original: 1.0
+  future_discount: auto
   distance_class: learned
   distance_kwargs:
     threshold: 5
+  policy_kwargs: dict(net_arch=[400, 300], activation_fn=nn.SiLU)
   monitor_kwargs: dict(info_keywords=('is_success', 'distance'))
 
 sb3_gcslnf/FetchReach-v0:
@@ -148,18 +155,19 @@ sb3_gcslnf/FetchReach-v0:
   learning_rate: 0.001
   batch_size: 256
   buffer_size: 1000000
+  learning_starts: 0
   train_freq: 4
   gradient_steps: 1
-  policy_kwargs: dict(net_arch=[400, 300], activation_fn=nn.SiLU)
-  learning_starts: 0
-  future_discount: auto
   gamma: 0.98
+  tau: 1.0
   alpha: 0.2
   beta_plus: 1.0
   beta_original: 1.0
+  future_discount: auto
   distance_class: learned
   distance_kwargs:
     threshold: 5
+  policy_kwargs: dict(net_arch=[400, 300], activation_fn=nn.SiLU)
   monitor_kwargs: dict(info_keywords=('is_success', 'distance'))
 
 sb3_gcslnf/FetchPush-v0:
@@ -168,16 +176,17 @@ sb3_gcslnf/FetchPush-v0:
   learning_rate: 0.001
   batch_size: 256
   buffer_size: 1000000
+  learning_starts: 0
   train_freq: 4
   gradient_steps: 1
-  policy_kwargs: dict(net_arch=[400, 300], activation_fn=nn.SiLU)
-  learning_starts: 0
-  future_discount: auto
   gamma: 0.98
+  tau: 1.0
   alpha: 0.2
   beta_plus: 1.0
   beta_original: 1.0
+  future_discount: auto
   distance_class: learned
   distance_kwargs:
     threshold: 5
+  policy_kwargs: dict(net_arch=[400, 300], activation_fn=nn.SiLU)
   monitor_kwargs: dict(info_keywords=('is_success', 'distance'))

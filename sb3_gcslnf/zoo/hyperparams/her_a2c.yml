@@ -8,17 +8,17 @@ sb3_gcslnf/PointMass-v0:
   learning_rate: 0.001
   batch_size: 256
   buffer_size: 1000000
+  learning_starts: 0
   train_freq: 1
   gradient_steps: -1
-  policy_kwargs: dict(net_arch=[400, 300], activation_fn=nn.SiLU)
-  learning_starts: 0
   gamma: 0.99
-  reward_type: inverse_l2
-  relabel_fraction: 0.8
   tau: 0.05
+  relabel_fraction: 0.8
+  reward_type: inverse_l2
   ent_coef: 0.0
   importance_clip: 1.0
   normalize_advantage: false
+  policy_kwargs: dict(net_arch=[400, 300], activation_fn=nn.SiLU)
   monitor_kwargs: dict(info_keywords=('is_success', 'distance'))
 
 sb3_gcslnf/PointMassObstacle-v0:
@@ -27,17 +27,17 @@ sb3_gcslnf/PointMassObstacle-v0:
   learning_rate: 0.001
   batch_size: 256
   buffer_size: 1000000
+  learning_starts: 0
   train_freq: 1
   gradient_steps: -1
-  policy_kwargs: dict(net_arch=[400, 300], activation_fn=nn.SiLU)
-  learning_starts: 0
   gamma: 0.99
-  reward_type: inverse_l2
-  relabel_fraction: 0.8
   tau: 0.05
+  relabel_fraction: 0.8
+  reward_type: inverse_l2
   ent_coef: 0.0
   importance_clip: 1.0
   normalize_advantage: false
+  policy_kwargs: dict(net_arch=[400, 300], activation_fn=nn.SiLU)
   monitor_kwargs: dict(info_keywords=('is_success', 'distance'))
 
 sb3_gcslnf/FourRoom-v0:
@@ -46,17 +46,17 @@ sb3_gcslnf/FourRoom-v0:
   learning_rate: 0.001
   batch_size: 256
   buffer_size: 1000000
+  learning_starts: 0
   train_freq: 1
   gradient_steps: -1
-  policy_kwargs: dict(net_arch=[400, 300], activation_fn=nn.SiLU)
-  learning_starts: 0
   gamma: 0.99
-  reward_type: inverse_l2
-  relabel_fraction: 0.8
   tau: 0.05
+  relabel_fraction: 0.8
+  reward_type: inverse_l2
   ent_coef: 0.0
   importance_clip: 1.0
   normalize_advantage: false
+  policy_kwargs: dict(net_arch=[400, 300], activation_fn=nn.SiLU)
   monitor_kwargs: dict(info_keywords=('is_success', 'distance'))
 
 sb3_gcslnf/LidarNav-v0:
@@ -65,17 +65,17 @@ sb3_gcslnf/LidarNav-v0:
   learning_rate: 0.001
   batch_size: 256
   buffer_size: 1000000
+  learning_starts: 0
   train_freq: 1
   gradient_steps: -1
-  policy_kwargs: dict(net_arch=[400, 300], activation_fn=nn.SiLU)
-  learning_starts: 0
   gamma: 0.99
-  reward_type: inverse_l2
-  relabel_fraction: 0.8
   tau: 0.05
+  relabel_fraction: 0.8
+  reward_type: inverse_l2
   ent_coef: 0.0
   importance_clip: 1.0
   normalize_advantage: false
+  policy_kwargs: dict(net_arch=[400, 300], activation_fn=nn.SiLU)
   monitor_kwargs: dict(info_keywords=('is_success', 'distance'))
 
 sb3_gcslnf/Pusher-v0:
@@ -84,15 +84,15 @@ sb3_gcslnf/Pusher-v0:
   learning_rate: 0.001
   batch_size: 256
   buffer_size: 1000000
+  learning_starts: 0
   train_freq: 1
   gradient_steps: -1
-  policy_kwargs: dict(net_arch=[400, 300], activation_fn=nn.SiLU)
-  learning_starts: 0
   gamma: 0.99
-  reward_type: inverse_l2
-  relabel_fraction: 0.8
   tau: 0.05
+  relabel_fraction: 0.8
+  reward_type: inverse_l2
   ent_coef: 0.0
   importance_clip: 1.0
   normalize_advantage: false
+  policy_kwargs: dict(net_arch=[400, 300], activation_fn=nn.SiLU)
   monitor_kwargs: dict(info_keywords=('is_success', 'distance'))

@@ -10,14 +10,14 @@ sb3_gcslnf/PointMass-v0:
   buffer_size: 1000000
   train_freq: 1
   gradient_steps: -1
-  policy_kwargs: dict(net_arch=[400, 300], activation_fn=nn.SiLU)
   random_episodes: 200
   gamma: 0.99
+  tau: 0.05
   clip_max: 10.0
   max_percentile: 80.0
   low_weight: 0.05
   relabel_fraction: 1.0
-  tau: 0.05
+  policy_kwargs: dict(net_arch=[400, 300], activation_fn=nn.SiLU)
   monitor_kwargs: dict(info_keywords=('is_success', 'distance'))
 
 sb3_gcslnf/PointMassObstacle-v0:
@@ -28,14 +28,14 @@ sb3_gcslnf/PointMassObstacle-v0:
   buffer_size: 1000000
   train_freq: 1
   gradient_steps: -1
-  policy_kwargs: dict(net_arch=[400, 300], activation_fn=nn.SiLU)
   random_episodes: 200
   gamma: 0.99
+  tau: 0.05
   clip_max: 10.0
   max_percentile: 80.0
   low_weight: 0.05
   relabel_fraction: 1.0
-  tau: 0.05
+  policy_kwargs: dict(net_arch=[400, 300], activation_fn=nn.SiLU)
   monitor_kwargs: dict(info_keywords=('is_success', 'distance'))
 
 sb3_gcslnf/FourRoom-v0:
@@ -46,14 +46,14 @@ sb3_gcslnf/FourRoom-v0:
   buffer_size: 1000000
   train_freq: 1
   gradient_steps: -1
-  policy_kwargs: dict(net_arch=[400, 300], activation_fn=nn.SiLU)
   random_episodes: 200
   gamma: 0.99
+  tau: 0.05
   clip_max: 10.0
   max_percentile: 80.0
   low_weight: 0.05
   relabel_fraction: 1.0
-  tau: 0.05
+  policy_kwargs: dict(net_arch=[400, 300], activation_fn=nn.SiLU)
   monitor_kwargs: dict(info_keywords=('is_success', 'distance'))
 
 sb3_gcslnf/LidarNav-v0:
@@ -64,14 +64,14 @@ sb3_gcslnf/LidarNav-v0:
   buffer_size: 1000000
   train_freq: 1
   gradient_steps: -1
-  policy_kwargs: dict(net_arch=[400, 300], activation_fn=nn.SiLU)
   random_episodes: 200
   gamma: 0.99
+  tau: 0.05
   clip_max: 10.0
   max_percentile: 80.0
   low_weight: 0.05
   relabel_fraction: 1.0
-  tau: 0.05
+  policy_kwargs: dict(net_arch=[400, 300], activation_fn=nn.SiLU)
   monitor_kwargs: dict(info_keywords=('is_success', 'distance'))
 
 sb3_gcslnf/Pusher-v0:
@@ -82,12 +82,12 @@ sb3_gcslnf/Pusher-v0:
   buffer_size: 1000000
   train_freq: 1
   gradient_steps: -1
-  policy_kwargs: dict(net_arch=[400, 300], activation_fn=nn.SiLU)
   random_episodes: 200
   gamma: 0.99
+  tau: 0.05
   clip_max: 10.0
   max_percentile: 80.0
   low_weight: 0.05
   relabel_fraction: 1.0
-  tau: 0.05
+  policy_kwargs: dict(net_arch=[400, 300], activation_fn=nn.SiLU)
   monitor_kwargs: dict(info_keywords=('is_success', 'distance'))
