@@ -26,9 +26,9 @@ import gymnasium as gym
 import numpy as np
 import torch as th
 from stable_baselines3.common.callbacks import BaseCallback
-from sweep import settings
 
 from sb3_gcslnf import ALGORITHMS, GCSLNF, configure_torch_for_small_networks
+from sb3_gcslnf.experiments.variants import settings
 from sb3_gcslnf.instruments.versions import versions_line
 
 ENV_ID = "sb3_gcslnf/FetchPush-v0"

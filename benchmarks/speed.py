@@ -39,10 +39,10 @@ from stable_baselines3.common.env_util import make_vec_env
 from sb3_gcslnf import ALGORITHMS, GCSLNF, configure_torch_for_small_networks, evaluate_final_distance
 from sb3_gcslnf.common.episode_buffer import EpisodeReplayBuffer
 from sb3_gcslnf.common.torch_layers import default_optimizer_kwargs, mlp
+from sb3_gcslnf.experiments.tables import TIME_TO_TARGET
 from sb3_gcslnf.instruments.versions import versions, versions_line
 
 RESULTS = Path(__file__).parent / "results" / "speed"
-TARGETS = {"sb3_gcslnf/PointMass-v0": 0.10, "sb3_gcslnf/FourRoom-v0": 0.60}
 CONTENDERS = ("gcslnf", "her_dqn")
 
 
@@ -57,12 +57,12 @@ def build(algo: str, env_id: str, seed: int, **overrides):
 def time_to_target(algo: str, env_id: str, seed: int, every: int, cap: int = 60_000) -> dict:
     """Env steps and training seconds until the greedy final distance reaches the env's target (or the cap)."""
     model, seconds, distance = build(algo, env_id, seed), 0.0, float("inf")
-    while model.num_timesteps < cap and distance > TARGETS[env_id]:
+    while model.num_timesteps < cap and distance > TIME_TO_TARGET[env_id]:
         started = time.perf_counter()
         model.learn(every, reset_num_timesteps=False)
         seconds += time.perf_counter() - started
         distance = float(evaluate_final_distance(model, make_vec_env(env_id, n_envs=1, seed=10_000), 50)["distance"].mean())
-    reached = distance <= TARGETS[env_id]
+    reached = distance <= TIME_TO_TARGET[env_id]
     return {"algo": algo, "env_id": env_id, "seed": seed, "reached": reached, "steps": model.num_timesteps,
             "seconds": seconds, "final_distance": distance}  # fmt: skip
 
@@ -223,7 +223,7 @@ def main() -> None:
 
     if not args.skip_time_to_target:
         figures["time_to_target"] = []
-        for env_id in TARGETS:
+        for env_id in TIME_TO_TARGET:
             for algo in CONTENDERS:
                 for seed in args.seeds:
                     figures["time_to_target"].append(time_to_target(algo, env_id, seed, args.eval_every))
@@ -277,7 +277,7 @@ def report(figures: dict) -> str:
             "| env | GCSL-NF median seconds (reached) | DQN + HER median seconds (reached) | ratio |",
             "|---|---|---|---|",
         ]
-        for env_id in TARGETS:
+        for env_id in TIME_TO_TARGET:
             medians = {algo: median_seconds(runs, env_id, algo) for algo in CONTENDERS}
             cells = [f"{seconds:.0f} ({reached})" for seconds, reached in medians.values()]
             lines.append(
