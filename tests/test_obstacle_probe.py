@@ -1,4 +1,4 @@
-"""``benchmarks/obstacle_failures.py``'s split of the obstacle's episodes: the straight line blocked or free, and
+"""``benchmarks/probes/obstacle_failures.py``'s split of the obstacle's episodes: the straight line blocked or free, and
 among the blocked ones whether an axis-first path misses the disc or only a detour does."""
 
 from __future__ import annotations

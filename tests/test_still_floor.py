@@ -1,4 +1,4 @@
-"""benchmarks/still_floor.py: the zero-action policy under the grid's final evaluation, and the table beside it."""
+"""benchmarks/probes/still_floor.py: the zero-action policy under the grid's final evaluation, and the table beside it."""
 
 import numpy as np
 import pytest

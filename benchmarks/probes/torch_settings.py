@@ -6,7 +6,7 @@ one after the other, on the same seed: torch's defaults, one thread only, denorm
 and both (what ``configure_torch_for_small_networks(1)`` sets). Steps/s is reported per window
 of ``--window`` env steps, because denormals appear only once the logistic outputs saturate.
 
-    python benchmarks/torch_settings.py [--steps 30000] [--window 5000] [--seed 0]
+    python benchmarks/probes/torch_settings.py [--steps 30000] [--window 5000] [--seed 0]
 
 Prints a markdown table and writes it, with the raw numbers, to benchmarks/results/torch_settings.{md,json}.
 """
@@ -22,7 +22,7 @@ from pathlib import Path
 
 from sb3_gcslnf.instruments.versions import versions_line
 
-RESULTS = Path(__file__).parent / "results" / "torch_settings"
+RESULTS = Path(__file__).parents[1] / "results" / "torch_settings"
 SETTINGS = {
     "torch defaults": dict(threads=None, flush_denormal=False),
     "1 thread": dict(threads=1, flush_denormal=False),

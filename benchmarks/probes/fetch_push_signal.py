@@ -9,7 +9,7 @@ how far the taken action a_t is from eq. 10's negative pi(s_t, g') (largest axis
 each: when the two coincide, eq. 10 can only teach Q(a_t) = 1 / (1 + alpha) there, and its loss is at least
 ln(1 + alpha) + alpha ln((1 + alpha) / alpha) (0.541 at alpha = 0.2).
 
-    python benchmarks/fetch_push_signal.py [--steps 10000] [--every 1000] [--seed 0] [--algos gcslnf gcsl her_ddpg]
+    python benchmarks/probes/fetch_push_signal.py [--steps 10000] [--every 1000] [--seed 0] [--algos gcslnf gcsl her_ddpg]
         [--variant NAME]
 
 ``--variant`` trains each algorithm with that variant of ``benchmarks/sweep.py`` instead of its defaults. Writes
@@ -35,7 +35,7 @@ ENV_ID = "sb3_gcslnf/FetchPush-v0"
 AT_BOUND = 0.99
 PUCK_MOVED = 1e-3  # metres in one step
 CRITIC_KEYS = ("taken_negative_gap", "q_taken", "q_negative")
-RESULTS = Path(__file__).parent / "results" / "fetch_push_signal"
+RESULTS = Path(__file__).parents[1] / "results" / "fetch_push_signal"
 
 
 def taken_and_negative(model: GCSLNF, batch_size: int = 256) -> dict[str, float]:
@@ -98,7 +98,7 @@ def main() -> None:
     results_path = RESULTS.with_name(f"{RESULTS.name}_{args.variant}") if args.variant else RESULTS
     configure_torch_for_small_networks(1)
     command = (
-        f"python benchmarks/fetch_push_signal.py --steps {args.steps} --every {args.every} --seed {args.seed}"
+        f"python benchmarks/probes/fetch_push_signal.py --steps {args.steps} --every {args.every} --seed {args.seed}"
         f" --algos {' '.join(args.algos)}" + (f" --variant {args.variant}" if args.variant else "")
     )
     lines = [

@@ -5,7 +5,7 @@ reads the episodes collected in that block from the replay buffer and reports th
 than 0.01 and more than 0.1 from where it started, and the mean displacement; the same for 200 episodes of the
 random policy (reset seeds 0..199). Hindsight goals can only teach pushing from episodes in which the puck moved.
 
-    python benchmarks/pusher_contacts.py --steps 15000 --every 5000 --seed 0
+    python benchmarks/probes/pusher_contacts.py --steps 15000 --every 5000 --seed 0
 
 Writes benchmarks/results/pusher_contacts.{md,json}.
 """
@@ -24,7 +24,7 @@ from sb3_gcslnf.common.episode_buffer import EpisodeReplayBuffer
 from sb3_gcslnf.instruments.versions import versions_line
 
 ENV = "sb3_gcslnf/Pusher-v0"
-RESULTS = Path(__file__).parent / "results" / "pusher_contacts"
+RESULTS = Path(__file__).parents[1] / "results" / "pusher_contacts"
 
 
 def displacements_summary(moved: np.ndarray) -> dict[str, float]:
@@ -78,7 +78,7 @@ def main() -> None:
     lines = [
         "# Does GCSL-NF touch the puck? (pusher_contacts.py)",
         "",
-        f"`python benchmarks/pusher_contacts.py --steps {args.steps} --every {args.every} --seed {args.seed}`; "
+        f"`python benchmarks/probes/pusher_contacts.py --steps {args.steps} --every {args.every} --seed {args.seed}`; "
         f"{versions_line()}.",
         "",
         "| policy, episodes collected | episodes | puck moved > 0.01 | puck moved > 0.1 | mean displacement |",

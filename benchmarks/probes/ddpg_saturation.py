@@ -4,7 +4,7 @@ Trains HER DDPG on Fetch Reach with its settings before 57e2c47 (GCSL-NF's [400,
 from the third episode) and with today's defaults (the original HER's 3 x 256 ReLU network, 20 random episodes),
 and every ``--every`` env steps reports the actor's mean |action| per axis on 256 replay-buffer states.
 
-    python benchmarks/ddpg_saturation.py [--steps 2000] [--every 250] [--seed 0]
+    python benchmarks/probes/ddpg_saturation.py [--steps 2000] [--every 250] [--seed 0]
 
 Writes benchmarks/results/ddpg_saturation.md.
 """
@@ -22,7 +22,7 @@ from sb3_gcslnf import ALGORITHMS, configure_torch_for_small_networks
 from sb3_gcslnf.instruments.versions import versions_line
 
 ENV_ID = "sb3_gcslnf/FetchReach-v0"
-RESULTS = Path(__file__).parent / "results" / "ddpg_saturation.md"
+RESULTS = Path(__file__).parents[1] / "results" / "ddpg_saturation.md"
 SETTINGS = {
     "before 57e2c47": {"learning_starts": 100, "policy_kwargs": {"net_arch": [400, 300], "activation_fn": th.nn.SiLU}},
     "defaults": {},
@@ -55,7 +55,7 @@ def main() -> None:
     lines = [
         "# HER DDPG on Fetch Reach: mean |action| of the actor on replay states",
         "",
-        f"`python benchmarks/ddpg_saturation.py --steps {args.steps} --every {args.every} --seed {args.seed}` "
+        f"`python benchmarks/probes/ddpg_saturation.py --steps {args.steps} --every {args.every} --seed {args.seed}` "
         f"({versions_line()}). 1.00 on an axis: the tanh output is at its bound.",
         "",
         "| settings | env steps | updates | mean abs(action) x, y, z, gripper |",

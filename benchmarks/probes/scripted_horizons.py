@@ -1,6 +1,6 @@
 """How many steps an env's scripted policy needs: its final distances at several horizons T.
 
-    python benchmarks/scripted_horizons.py [--env sb3_gcslnf/Pusher-v0] [--horizons 50 75 100 200] [--episodes 100]
+    python benchmarks/probes/scripted_horizons.py [--env sb3_gcslnf/Pusher-v0] [--horizons 50 75 100 200] [--episodes 100]
 
 Uses the policies and episodes of ``envs_bounds.py``; prints a markdown table and writes it to
 benchmarks/results/scripted_horizons.md.
@@ -15,7 +15,7 @@ from sb3_gcslnf.envs import ENVIRONMENTS
 from sb3_gcslnf.envs.rollout import run_episodes
 from sb3_gcslnf.instruments.versions import versions_line
 
-RESULTS = Path(__file__).parent / "results" / "scripted_horizons.md"
+RESULTS = Path(__file__).parents[1] / "results" / "scripted_horizons.md"
 
 
 def main() -> None:

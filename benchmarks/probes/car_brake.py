@@ -8,7 +8,7 @@ policies of ``envs_bounds.py``) and, with ``--train-seeds``, trains each of ``--
 defaults on ``brake="stop"`` at the row's budget, evaluated as the experiment harness does (100 greedy episodes,
 fixed seeds), on each of ``--rows`` (default the car point mass). Seeds already trained are not trained again.
 
-    python benchmarks/car_brake.py [--rows car_point_mass car_four_room] [--train-seeds 0 1 2] [--algos gcslnf her_ddpg]
+    python benchmarks/probes/car_brake.py [--rows car_point_mass car_four_room] [--train-seeds 0 1 2] [--algos gcslnf her_ddpg]
 
 Writes benchmarks/results/car_brake.md (every row trained so far), and one JSON per trained seed to
 benchmarks/results/car_brake/<row>/.
@@ -36,7 +36,7 @@ from sb3_gcslnf.instruments.versions import versions, versions_line
 CAR_ROWS = ("car_point_mass", "car_four_room")  # the harness rows of the car env, whose env ids ROWS holds
 BOX = gym.spaces.Box(-1.0, 1.0, (4,))
 STOP = {"brake": "stop"}  # the other reading, trained on and evaluated on
-RESULTS = Path(__file__).parent / "results"
+RESULTS = Path(__file__).parents[1] / "results"
 
 
 def train(env_id: str, algo: str, seed: int, steps: int) -> dict:

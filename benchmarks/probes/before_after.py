@@ -1,7 +1,7 @@
 """GCSL-NF's learning curves before and after issue 11's changes of its defaults: one PNG per row, and a table
 of the final distances.
 
-    python benchmarks/before_after.py [--seeds 0 1 2]
+    python benchmarks/probes/before_after.py [--seeds 0 1 2]
 
 It trains nothing: it reads the committed result files of GCSL-NF's runs under three sets of defaults, where
 a row has them:
@@ -29,7 +29,7 @@ from sb3_gcslnf.experiments.report import METRIC_NAMES, load_results
 from sb3_gcslnf.experiments.tables import ROWS
 from sb3_gcslnf.instruments.versions import versions_line
 
-RESULTS = Path(__file__).parent / "results"
+RESULTS = Path(__file__).parents[1] / "results"
 ROW_NAMES = ("point_mass", "obstacle", "four_room", "lidar", "pusher", "car_point_mass", "car_four_room")
 SOURCES = (  # (folder under benchmarks/results, run label), oldest first
     ("sweeps/train_freq1", "gcslnf"),
@@ -73,7 +73,7 @@ def main() -> None:
     parser.add_argument("--seeds", type=int, nargs="+", default=[0, 1, 2])
     args = parser.parse_args()
     text = [
-        f"# GCSL-NF before and after issue 11's defaults ({Path(__file__).name})",
+        f"# GCSL-NF before and after the defaults' changes ({Path(__file__).name})",
         "",
         f"Final evaluation (100 greedy episodes with fixed seeds) at each row's budget, mean ± std over seeds "
         f"{', '.join(map(str, args.seeds))} (their number in brackets); {versions_line()}. One PNG per row in "

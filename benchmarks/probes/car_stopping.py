@@ -7,7 +7,7 @@ Trains GCSL-NF with its defaults on the car point mass, then reports:
   the share of episodes that end within 0.1 of the goal but faster than 0.05 (arrived, still moving);
 - the same rollouts for the PD controller of ``envs_bounds.py``.
 
-    python benchmarks/car_stopping.py [--steps 50000] [--seed 0] [--episodes 100]
+    python benchmarks/probes/car_stopping.py [--steps 50000] [--seed 0] [--episodes 100]
 
 Writes benchmarks/results/car_stopping.md.
 """
@@ -26,7 +26,7 @@ from sb3_gcslnf.experiments.spec import FINAL_SEED
 from sb3_gcslnf.instruments.versions import versions_line
 
 ENV_ID = "sb3_gcslnf/CarPointMass-v0"
-RESULTS = Path(__file__).parent / "results" / "car_stopping.md"
+RESULTS = Path(__file__).parents[1] / "results" / "car_stopping.md"
 
 
 def rollouts(act, episodes: int) -> tuple[np.ndarray, np.ndarray]:
@@ -75,7 +75,7 @@ def main() -> None:
     lines = [
         f"# Does GCSL-NF's car stop? ({Path(__file__).name})",
         "",
-        f"`python benchmarks/car_stopping.py --steps {args.steps} --seed {args.seed} --episodes {args.episodes}`; "
+        f"`python benchmarks/probes/car_stopping.py --steps {args.steps} --seed {args.seed} --episodes {args.episodes}`; "
         f"{versions_line()}.",
         "",
         f"Stored states (hindsight goals' pool, {len(stored)}): speed < 0.02 in {np.mean(stored_speed < 0.02):.3f}, "

@@ -8,7 +8,7 @@ of steps that do not move while away from the goal (stuck, staying), and the clo
 (state, goal) pairs: the median greedy logit of Q and its median gap to the runner-up (Q's sigmoids saturate
 at 0 where logits fall far below it, and BCE's gradient, sigmoid(x) - y, vanishes there).
 
-    python benchmarks/obstacle_failures.py --steps 15000 --seed 0
+    python benchmarks/probes/obstacle_failures.py --steps 15000 --seed 0
 
 Blocked episodes are also split by whether a monotone path exists: with the four moves every path that never steps
 away from the goal is as short as the L1 distance, and such a path misses the disc unless both axis-first
@@ -36,7 +36,7 @@ from sb3_gcslnf.instruments.diagnostics import top_two_scores
 from sb3_gcslnf.instruments.versions import versions_line
 
 ENV = "sb3_gcslnf/PointMassObstacle-v0"
-RESULTS = Path(__file__).parent / "results" / "obstacle_failures"
+RESULTS = Path(__file__).parents[1] / "results" / "obstacle_failures"
 GCSLNF_VARIANTS = {
     "default": {},
     "threshold25": {"distance_kwargs": {"threshold": 25}},

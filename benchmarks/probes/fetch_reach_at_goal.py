@@ -5,7 +5,7 @@ seeds) reports the final distance, the least distance of each episode and the me
 states within Fetch's 0.05 success radius. At those states it compares GCSL-NF's critic sigma(Q(a | s, g)) at the
 actor's action, at the same action with x, y, z set to 0 (stay), and at uniform random actions.
 
-    python benchmarks/fetch_reach_at_goal.py [--steps 20000] [--seed 0] [--episodes 20]
+    python benchmarks/probes/fetch_reach_at_goal.py [--steps 20000] [--seed 0] [--episodes 20]
 
 Writes benchmarks/results/fetch_reach_at_goal.md and .json.
 """
@@ -26,7 +26,7 @@ from sb3_gcslnf.instruments.versions import versions_line
 
 ENV_ID = "sb3_gcslnf/FetchReach-v0"
 SUCCESS_RADIUS = 0.05  # Fetch's distance_threshold
-RESULTS = Path(__file__).parent / "results" / "fetch_reach_at_goal"
+RESULTS = Path(__file__).parents[1] / "results" / "fetch_reach_at_goal"
 
 
 def critic_at(model, obs: dict[str, np.ndarray], action: np.ndarray, n_random: int = 256) -> dict[str, float]:
@@ -94,7 +94,7 @@ def main() -> None:
     lines = [
         "# Fetch Reach: does GCSL-NF's arm stop at the goal?",
         "",
-        f"`python benchmarks/fetch_reach_at_goal.py --steps {args.steps} --seed {args.seed} --episodes {args.episodes}`"
+        f"`python benchmarks/probes/fetch_reach_at_goal.py --steps {args.steps} --seed {args.seed} --episodes {args.episodes}`"
         f" (each algorithm's defaults, {args.episodes} greedy episodes from reset seed {CURVE_SEED}; {versions_line()}).",
         "",
         "| | final distance | least distance in the episode | states within 0.05 | mean abs(action) x, y, z there |",
