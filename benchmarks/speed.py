@@ -12,6 +12,7 @@ One run prints and writes:
   ``DictReplayBuffer.sample(256)`` on the same buffers, and the bytes per stored transition.
 
     python benchmarks/speed.py [--seed 0] [--seeds 0 1 2] [--skip-time-to-target]
+    python benchmarks/speed.py --from-json   # the report of the committed figures, with each target's pass or fail
 
 Each part runs alone on one torch thread (``configure_torch_for_small_networks``); run it on an idle machine.
 Per-step figures that are compared (sampler sizes, gradient step and its floor, env steps/s) are timed in turns,
@@ -198,7 +199,13 @@ def main() -> None:
     parser.add_argument("--seeds", type=int, nargs="+", default=[0, 1, 2], help="seeds of the time-to-target runs")
     parser.add_argument("--eval-every", type=int, default=2_500)
     parser.add_argument("--skip-time-to-target", action="store_true")
+    parser.add_argument("--from-json", action="store_true", help="rewrite the report of the committed figures, timing nothing")
     args = parser.parse_args()
+    if args.from_json:
+        text = report(json.loads(RESULTS.with_suffix(".json").read_text()))
+        print(text)
+        RESULTS.with_suffix(".md").write_text(text)
+        return
     configure_torch_for_small_networks(1)
     figures: dict = {"versions": versions(), "seed": args.seed}
 
@@ -283,7 +290,29 @@ def report(figures: dict) -> str:
             lines.append(
                 f"| {env_id.split('/')[1]} | {' | '.join(cells)} | {medians['gcslnf'][0] / medians['her_dqn'][0]:.2f} |"
             )
+    lines += ["", "| target | measured | |", "|---|---|---|"]
+    lines += [f"| {name} | {value} | {'pass' if passed else 'fail'} |" for name, value, passed in targets(figures)]
     return "\n".join(lines) + "\n"
+
+
+SAMPLER_SLACK_US = 25.0  # the sampler may grow from 1e4 to 1e6 stored by its gather floor's growth plus this
+
+
+def targets(figures: dict) -> list[tuple[str, str, bool]]:
+    """Each speed target: what it asks, what this run measured, and whether it passes."""
+    sampler, floor = figures["sampler_ms"], figures["gather_floor_ms"]
+    growth, floor_growth = (1000 * (times["1e6"] - times["1e4"]) for times in (sampler, floor))
+    step_ratio = figures["gradient_step_ms"] / figures["torch_floor_ms"]
+    found = [
+        (f"sampler growth 1e4 -> 1e6 <= gather floor's growth + {SAMPLER_SLACK_US:.0f} µs",
+         f"{growth:.0f} µs against {floor_growth:.0f} + {SAMPLER_SLACK_US:.0f} µs", growth <= floor_growth + SAMPLER_SLACK_US),
+        ("gradient step <= 1.3x its pure-torch floor", f"{step_ratio:.2f}x", step_ratio <= 1.3),
+    ]  # fmt: skip
+    runs = figures.get("time_to_target", [])
+    for env_id in TIME_TO_TARGET if runs else ():
+        ratio = median_seconds(runs, env_id, "gcslnf")[0] / median_seconds(runs, env_id, "her_dqn")[0]
+        found.append((f"time to target on {env_id.split('/')[1]} <= 1.0x DQN + HER", f"{ratio:.2f}x", ratio <= 1.0))
+    return found
 
 
 def median_seconds(runs: list[dict], env_id: str, algo: str) -> tuple[float, str]:
