@@ -32,7 +32,8 @@ from sb3_gcslnf.distances import LearnedDistance
 from sb3_gcslnf.envs import ENVIRONMENTS
 from sb3_gcslnf.experiments.curves import plot_curves
 from sb3_gcslnf.experiments.report import load_results
-from sb3_gcslnf.instruments.diagnostics import _probes
+from sb3_gcslnf.experiments.spec import CURVE_SEED
+from sb3_gcslnf.instruments.diagnostics import probe_observations
 from sb3_gcslnf.instruments.heatmaps import plot_proximity_map
 
 matplotlib.use("Agg")
@@ -52,10 +53,10 @@ def rank_correlations(distance: object, env_id: str = FOUR_ROOM, pairs: int = 51
     and over pairs whose x' is uniform within ``LOCAL_RADIUS`` of x per coordinate ("local"), where a local
     distance is meant to rank."""
     env = gym.make(env_id)
-    probes = _probes(env_id, pairs, seed=10_000)
+    probes = probe_observations(env_id, pairs, seed=CURVE_SEED)
     x = probes["achieved_goal"]
     space = env.observation_space["achieved_goal"]
-    offsets = np.random.default_rng(10_000).uniform(-LOCAL_RADIUS, LOCAL_RADIUS, x.shape)
+    offsets = np.random.default_rng(CURVE_SEED).uniform(-LOCAL_RADIUS, LOCAL_RADIUS, x.shape)
     partners = {"all pairs": probes["desired_goal"], "local": np.clip(x + offsets, space.low, space.high).astype(np.float32)}
     numbers = {}
     for name, x_prime in partners.items():

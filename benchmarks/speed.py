@@ -40,6 +40,7 @@ from stable_baselines3.common.env_util import make_vec_env
 from sb3_gcslnf import ALGORITHMS, GCSLNF, configure_torch_for_small_networks, evaluate_final_distance
 from sb3_gcslnf.common.episode_buffer import EpisodeReplayBuffer
 from sb3_gcslnf.common.torch_layers import default_optimizer_kwargs, mlp
+from sb3_gcslnf.experiments.spec import CURVE_SEED
 from sb3_gcslnf.experiments.tables import TIME_TO_TARGET
 from sb3_gcslnf.instruments.versions import versions, versions_line
 
@@ -62,7 +63,9 @@ def time_to_target(algo: str, env_id: str, seed: int, every: int, cap: int = 60_
         started = time.perf_counter()
         model.learn(every, reset_num_timesteps=False)
         seconds += time.perf_counter() - started
-        distance = float(evaluate_final_distance(model, make_vec_env(env_id, n_envs=1, seed=10_000), 50)["distance"].mean())
+        distance = float(
+            evaluate_final_distance(model, make_vec_env(env_id, n_envs=1, seed=CURVE_SEED), 50)["distance"].mean()
+        )
     reached = distance <= TIME_TO_TARGET[env_id]
     return {"algo": algo, "env_id": env_id, "seed": seed, "reached": reached, "steps": model.num_timesteps,
             "seconds": seconds, "final_distance": distance}  # fmt: skip

@@ -31,11 +31,12 @@ from sb3_gcslnf import configure_torch_for_small_networks
 from sb3_gcslnf.common.torch_layers import DEFAULT_NET_ARCH, mlp
 from sb3_gcslnf.envs.lidar_nav import LidarNavEnv, lidar_straight_line
 from sb3_gcslnf.envs.rollout import run_episodes
+from sb3_gcslnf.experiments.spec import CURVE_SEED
 from sb3_gcslnf.instruments.versions import versions_line
 
 ENV = "sb3_gcslnf/LidarNav-v0"
 RESULTS = Path(__file__).parents[1] / "results" / "lidar_imitation"
-EVAL_SEED = 10_000
+EVAL_SEED = CURVE_SEED  # the grid's curve episodes
 
 
 def pose_features(env: LidarNavEnv) -> np.ndarray:

@@ -32,6 +32,7 @@ import numpy as np
 import torch as th
 
 from sb3_gcslnf import ALGORITHMS, ENVIRONMENTS, configure_torch_for_small_networks
+from sb3_gcslnf.experiments.spec import FINAL_SEED
 from sb3_gcslnf.instruments.diagnostics import top_two_scores
 from sb3_gcslnf.instruments.versions import versions_line
 
@@ -98,7 +99,7 @@ def train(variant: str, steps: int, seed: int):
     return model.learn(steps)
 
 
-def play(model, episodes: int = 200, seed: int = 20_000) -> dict[str, dict[str, float]]:
+def play(model, episodes: int = 200, seed: int = FINAL_SEED) -> dict[str, dict[str, float]]:
     env = gym.make(ENV)
     scripted = ENVIRONMENTS[ENV].scripted_policy
     rows = []

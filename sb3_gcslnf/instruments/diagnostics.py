@@ -55,7 +55,7 @@ class GoalDiagnostics(BaseCallback):
         super().__init__()
         self.env_id, self.eval_freq, self.n_episodes, self.seed = env_id, eval_freq, n_episodes, seed
         self.env_kwargs = dict(env_kwargs or {})
-        self.probes = _probes(env_id, n_probes, seed, self.env_kwargs)
+        self.probes = probe_observations(env_id, n_probes, seed, self.env_kwargs)
         self.history: list[dict[str, Any]] = []
         self._previous_actions: np.ndarray | None = None
 
@@ -136,7 +136,7 @@ def top_two_scores(policy: Any, observations: dict[str, np.ndarray]) -> np.ndarr
         return policy.action_scores(observation).topk(2, dim=1).values.cpu().numpy()
 
 
-def _probes(env_id: str, n: int, seed: int, env_kwargs: dict[str, Any] | None = None) -> dict[str, np.ndarray]:
+def probe_observations(env_id: str, n: int, seed: int, env_kwargs: dict[str, Any] | None = None) -> dict[str, np.ndarray]:
     """``n`` (observation, goal) pairs from seeded resets: start and goal drawn as the env draws them."""
     env = gym.make(env_id, **(env_kwargs or {}))
     observations = [env.reset(seed=seed + i)[0] for i in range(n)]
