@@ -1,0 +1,76 @@
+"""Pretrained GCSL-NF agents, one per environment, in rl-zoo3's folder layout under ``pretrained/``.
+
+Each is ``python -m sb3_gcslnf.zoo train --algo gcslnf --env ENV --seed 0`` at the zoo file's settings (the
+package's defaults and the grid row's budget), without checkpoints, evaluations or its replay buffer; then 100
+greedy episodes from the grid's final reset seeds give its final distance. ``pretrained/README.md`` lists each
+agent's size and final distance. Play one with
+
+    python -m sb3_gcslnf.zoo enjoy --algo gcslnf --env sb3_gcslnf/FourRoom-v0 -f pretrained --no-render
+
+    python benchmarks/pretrained.py [--envs sb3_gcslnf/PointMass-v0 ...]
+"""
+
+from __future__ import annotations
+
+import argparse
+import shutil
+import subprocess
+import sys
+from pathlib import Path
+
+import gymnasium as gym
+from sb3_gcslnf.common.versions import versions_line
+
+from sb3_gcslnf import ALGORITHMS, ENVIRONMENTS, GCSLNF, evaluate_final_distance
+from sb3_gcslnf.experiments.spec import FINAL_SEED
+from sb3_gcslnf.zoo.hyperparams import action_space_of
+
+FOLDER = Path(__file__).parents[1] / "pretrained"
+KEPT = ("args.yml", "config.yml", "command.txt")  # what rl-zoo3's enjoy reads beside the model, and how it was made
+
+
+def run_folder(env_id: str) -> Path:
+    return FOLDER / "gcslnf" / f"{env_id.replace('/', '-')}_1"
+
+
+def train(env_id: str) -> Path:
+    """Train the agent of ``env_id`` afresh; keep the model and rl-zoo3's settings files only."""
+    shutil.rmtree(run_folder(env_id), ignore_errors=True)
+    command = [sys.executable, "-m", "sb3_gcslnf.zoo", "train", "--algo", "gcslnf", "--env", env_id, "--seed", "0",
+               "-f", str(FOLDER), "--eval-freq", "-1", "--save-freq", "-1"]  # fmt: skip
+    subprocess.run(command, check=True, capture_output=True)
+    folder = run_folder(env_id)
+    name = env_id.replace("/", "-")
+    for path in folder.rglob("*"):
+        if path.is_file() and path.name != f"{name}.zip" and path.name not in KEPT:
+            path.unlink()
+    return folder / f"{name}.zip"
+
+
+def main() -> None:
+    parser = argparse.ArgumentParser(description=__doc__.splitlines()[0])
+    supported = [env_id for env_id in ENVIRONMENTS if ALGORITHMS["gcslnf"].supports(action_space_of(env_id))]
+    parser.add_argument("--envs", nargs="+", choices=supported, default=supported)
+    args = parser.parse_args()
+    rows = []
+    for env_id in args.envs:
+        model_file = train(env_id)
+        model = GCSLNF.load(model_file)
+        finals = evaluate_final_distance(model, gym.make(env_id), n_episodes=100, seed=FINAL_SEED)
+        distances = "; ".join(f"{key} {values.mean():.3f}" for key, values in finals.items() if key != "is_success")
+        rows.append(f"| `{env_id}` | {model.num_timesteps} | {model_file.stat().st_size / 2**20:.1f} MB | {distances} | "
+                    f"{finals['is_success'].mean():.2f} |")  # fmt: skip
+        print(rows[-1], flush=True)
+    text = "\n".join([
+        "# Pretrained GCSL-NF agents", "",
+        "One agent per environment, in rl-zoo3's layout (`gcslnf/<env>_1/<env>.zip` with its `config.yml`), trained by "
+        "`python benchmarks/pretrained.py` (seed 0, the zoo file's settings: the package's defaults and the grid row's "
+        f"budget). Final distance and success over 100 greedy episodes from reset seed {FINAL_SEED}; {versions_line()}.",
+        "", "    python -m sb3_gcslnf.zoo enjoy --algo gcslnf --env sb3_gcslnf/FourRoom-v0 -f pretrained --no-render", "",
+        "| env | env steps | size | final distance | success |", "|---|---|---|---|---|", *rows, ""])  # fmt: skip
+    (FOLDER / "README.md").write_text(text)
+    print(text)
+
+
+if __name__ == "__main__":
+    main()
