@@ -19,7 +19,7 @@ import sys
 from pathlib import Path
 
 import gymnasium as gym
-from sb3_gcslnf.common.versions import versions_line
+from sb3_gcslnf.instruments.versions import versions_line
 
 from sb3_gcslnf import ALGORITHMS, ENVIRONMENTS, GCSLNF, evaluate_final_distance
 from sb3_gcslnf.experiments.spec import FINAL_SEED
