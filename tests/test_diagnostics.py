@@ -79,3 +79,15 @@ def test_the_proximity_map_covers_the_free_map_and_peaks_where_the_distance_does
     lidar = gym.make("sb3_gcslnf/LidarNav-v0").unwrapped
     lidar_model = small_model("gcslnf", env=gym.make("sb3_gcslnf/LidarNav-v0")).learn(110)
     assert proximity_map(lidar_model, lidar, reference=(100, 100), resolution=8, heading_index=1).shape == (8, 8)
+
+
+def test_the_saturation_of_a_box_actor_is_recorded_for_any_algorithm():
+    from sb3_gcslnf import make_her_ddpg
+
+    env_id = "sb3_gcslnf/CarPointMass-v0"
+    model = make_her_ddpg(gym.make(env_id, reward_type="l2"), seed=0)
+    diagnostics = GoalDiagnostics(env_id, n_probes=32)
+    diagnostics.init_callback(model)
+    with th.no_grad():  # push the actor's last layer far out: every component at a bound
+        model.policy.actor.mu[-2].bias.fill_(50.0)
+    assert diagnostics.extras() == {"action_saturation": 1.0}

@@ -1,11 +1,13 @@
-"""Instruments for goal-reaching training: what to look at when seeds end well and badly (issue 11).
+"""Instruments for goal-reaching training: what to look at when seeds end well and badly.
 
 ``GoalDiagnostics`` is a callback; every ``eval_freq`` env steps it records, into the SB3 logger
 (``diagnostics/...``) and its ``history``:
 
 - ``success_rate`` and ``final_distance`` of ``n_episodes`` greedy episodes with fixed seeds;
 - ``action_share_<a>``: how often each action is greedy on fixed probe (observation, goal) pairs, and
-  ``action_changed``: the share of probes whose greedy action changed since the previous evaluation;
+  ``action_changed``: the share of probes whose greedy action changed since the previous evaluation; with Box
+  actions instead ``action_saturation``: the share of the greedy action components on the probes at the bounds
+  (beyond 0.99 of the half-range), for any algorithm (a saturated actor's gradient vanishes);
 - for a policy with per-action scores (``action_scores``: GCSL-NF's Q logits), ``greedy_score``: the median
   over the probes of the greedy action's score, and ``score_margin``: the median gap to the runner-up (Q logits
   far below 0 with small margins: sigmoids saturated at 0, where BCE no longer moves them);
@@ -84,6 +86,8 @@ class GoalDiagnostics(BaseCallback):
         return record
 
     def _action_statistics(self) -> dict[str, float]:
+        if isinstance(self.model.action_space, gym.spaces.Box):
+            return self._saturation(self.model.action_space)
         if not isinstance(self.model.action_space, gym.spaces.Discrete):
             return {}
         actions = self.model.predict(self.probes, deterministic=True)[0]
@@ -94,6 +98,13 @@ class GoalDiagnostics(BaseCallback):
             record["action_changed"] = float(np.mean(actions != self._previous_actions))
         self._previous_actions = actions
         return record
+
+    def _saturation(self, space: gym.spaces.Box) -> dict[str, float]:
+        """Box actions, any algorithm: the share of the greedy action components on the probes that lie at the
+        bounds (beyond 0.99 of the half-range from the centre)."""
+        actions = np.asarray(self.model.predict(self.probes, deterministic=True)[0], dtype=np.float64)
+        scaled = 2.0 * (actions - space.low) / (space.high - space.low) - 1.0
+        return {"action_saturation": float(np.mean(np.abs(scaled) > 0.99))}
 
     def _scores(self) -> dict[str, float]:
         if not hasattr(self.model.policy, "action_scores"):
