@@ -19,10 +19,10 @@ import sys
 from pathlib import Path
 
 import gymnasium as gym
-from sb3_gcslnf.instruments.versions import versions_line
 
 from sb3_gcslnf import ALGORITHMS, ENVIRONMENTS, GCSLNF, evaluate_final_distance
 from sb3_gcslnf.experiments.spec import FINAL_SEED
+from sb3_gcslnf.instruments.versions import versions_line
 from sb3_gcslnf.zoo.hyperparams import action_space_of
 
 FOLDER = Path(__file__).parents[1] / "pretrained"
