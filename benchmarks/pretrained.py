@@ -7,7 +7,9 @@ agent's size and final distance. Play one with
 
     python -m sb3_gcslnf.zoo enjoy --algo gcslnf --env sb3_gcslnf/FourRoom-v0 -f pretrained --no-render
 
-    python benchmarks/pretrained.py [--envs sb3_gcslnf/PointMass-v0 ...]
+    python benchmarks/pretrained.py [--envs sb3_gcslnf/PointMass-v0 ...] [--retrain]
+
+An agent already there is kept unless ``--retrain``; the README lists every agent there, written after each one.
 """
 
 from __future__ import annotations
@@ -33,34 +35,32 @@ def run_folder(env_id: str) -> Path:
     return FOLDER / "gcslnf" / f"{env_id.replace('/', '-')}_1"
 
 
+def model_file(env_id: str) -> Path:
+    return run_folder(env_id) / f"{env_id.replace('/', '-')}.zip"
+
+
 def train(env_id: str) -> Path:
     """Train the agent of ``env_id`` afresh; keep the model and rl-zoo3's settings files only."""
     shutil.rmtree(run_folder(env_id), ignore_errors=True)
     command = [sys.executable, "-m", "sb3_gcslnf.zoo", "train", "--algo", "gcslnf", "--env", env_id, "--seed", "0",
                "-f", str(FOLDER), "--eval-freq", "-1", "--save-freq", "-1"]  # fmt: skip
     subprocess.run(command, check=True, capture_output=True)
-    folder = run_folder(env_id)
-    name = env_id.replace("/", "-")
-    for path in folder.rglob("*"):
-        if path.is_file() and path.name != f"{name}.zip" and path.name not in KEPT:
+    for path in run_folder(env_id).rglob("*"):
+        if path.is_file() and path != model_file(env_id) and path.name not in KEPT:
             path.unlink()
-    return folder / f"{name}.zip"
+    return model_file(env_id)
 
 
-def main() -> None:
-    parser = argparse.ArgumentParser(description=__doc__.splitlines()[0])
-    supported = [env_id for env_id in ENVIRONMENTS if ALGORITHMS["gcslnf"].supports(action_space_of(env_id))]
-    parser.add_argument("--envs", nargs="+", choices=supported, default=supported)
-    args = parser.parse_args()
-    rows = []
-    for env_id in args.envs:
-        model_file = train(env_id)
-        model = GCSLNF.load(model_file)
-        finals = evaluate_final_distance(model, gym.make(env_id), n_episodes=100, seed=FINAL_SEED)
-        distances = "; ".join(f"{key} {values.mean():.3f}" for key, values in finals.items() if key != "is_success")
-        rows.append(f"| `{env_id}` | {model.num_timesteps} | {model_file.stat().st_size / 2**20:.1f} MB | {distances} | "
-                    f"{finals['is_success'].mean():.2f} |")  # fmt: skip
-        print(rows[-1], flush=True)
+def table_row(env_id: str) -> str:
+    """The agent's row: env steps, file size, and its final distance and success over 100 greedy episodes."""
+    model = GCSLNF.load(model_file(env_id))
+    finals = evaluate_final_distance(model, gym.make(env_id), n_episodes=100, seed=FINAL_SEED)
+    distances = "; ".join(f"{key} {values.mean():.3f}" for key, values in finals.items() if key != "is_success")
+    size = model_file(env_id).stat().st_size / 2**20
+    return f"| `{env_id}` | {model.num_timesteps} | {size:.1f} MB | {distances} | {finals['is_success'].mean():.2f} |"
+
+
+def write_readme(rows: list[str]) -> str:
     text = "\n".join([
         "# Pretrained GCSL-NF agents", "",
         "One agent per environment, in rl-zoo3's layout (`gcslnf/<env>_1/<env>.zip` with its `config.yml`), trained by "
@@ -69,6 +69,22 @@ def main() -> None:
         "", "    python -m sb3_gcslnf.zoo enjoy --algo gcslnf --env sb3_gcslnf/FourRoom-v0 -f pretrained --no-render", "",
         "| env | env steps | size | final distance | success |", "|---|---|---|---|---|", *rows, ""])  # fmt: skip
     (FOLDER / "README.md").write_text(text)
+    return text
+
+
+def main() -> None:
+    parser = argparse.ArgumentParser(description=__doc__.splitlines()[0])
+    supported = [env_id for env_id in ENVIRONMENTS if ALGORITHMS["gcslnf"].supports(action_space_of(env_id))]
+    parser.add_argument("--envs", nargs="+", choices=supported, default=supported)
+    parser.add_argument("--retrain", action="store_true", help="train afresh an agent that is already there")
+    args = parser.parse_args()
+    rows = {env_id: table_row(env_id) for env_id in supported if env_id not in args.envs and model_file(env_id).exists()}
+    for env_id in args.envs:
+        if args.retrain or not model_file(env_id).exists():
+            train(env_id)
+        rows[env_id] = table_row(env_id)
+        print(rows[env_id], flush=True)
+        text = write_readme([rows[other] for other in supported if other in rows])
     print(text)
 
 
