@@ -21,7 +21,16 @@ from stable_baselines3.common.base_class import BaseAlgorithm
 from sb3_gcslnf.crl import ContrastiveRL
 from sb3_gcslnf.gcsl import GCSL
 from sb3_gcslnf.gcslnf import GCSLNF
-from sb3_gcslnf.her import make_her_ddpg, make_her_dqn, make_her_dqn_tuned, make_her_tqc
+from sb3_gcslnf.her import (
+    LearnedRewardDDPG,
+    LearnedRewardDQN,
+    make_her_ddpg,
+    make_her_ddpg_learned_reward,
+    make_her_dqn,
+    make_her_dqn_learned_reward,
+    make_her_dqn_tuned,
+    make_her_tqc,
+)
 from sb3_gcslnf.her_a2c import HerA2C
 from sb3_gcslnf.wgcsl import WGCSL
 
@@ -69,5 +78,12 @@ ALGORITHMS: dict[str, AlgorithmEntry] = {
         # extra columns, not the paper's: what a user of the SB3 ecosystem would pick (rl-zoo3's settings)
         AlgorithmEntry("her_dqn_tuned", "HER DQN (tuned)", DQN, make_her_dqn_tuned, (spaces.Discrete,), {"reward_type": "l2"}),
         AlgorithmEntry("her_tqc", "TQC + HER", TQC, make_her_tqc, (spaces.Box,), {"reward_type": "l2"}),
+        # HER rewarded by the learned distance p_phi instead of -||s - g||: the env's reward is never read
+        AlgorithmEntry(
+            "her_dqn_learned", "HER DQN (p_phi reward)", LearnedRewardDQN, make_her_dqn_learned_reward, (spaces.Discrete,)
+        ),
+        AlgorithmEntry(
+            "her_ddpg_learned", "HER DDPG (p_phi reward)", LearnedRewardDDPG, make_her_ddpg_learned_reward, (spaces.Box,)
+        ),
     )
 }

@@ -29,8 +29,17 @@ SMALL_EXTRA = {
     "her_dqn_tuned": dict(buffer_size=10_000, learning_starts=100, train_freq=2),
     "her_tqc": dict(buffer_size=10_000, learning_starts=100),
     "her_ddpg": dict(learning_starts=2 * CONTINUOUS_HORIZON),  # 2 episodes, not the default's 20 random ones
+    "her_dqn_learned": dict(replay_buffer_kwargs=dict(distance_kwargs=dict(net_arch=[32, 32]))),
+    "her_ddpg_learned": dict(
+        learning_starts=2 * CONTINUOUS_HORIZON, replay_buffer_kwargs=dict(distance_kwargs=dict(net_arch=[32, 32]))
+    ),
 }
-NEEDS_EPISODE_LENGTH = ("gcsl", "her_ddpg", "her_tqc")  # on ContinuousPointEnv, which has no TimeLimit spec
+NEEDS_EPISODE_LENGTH = (
+    "gcsl",
+    "her_ddpg",
+    "her_tqc",
+    "her_ddpg_learned",
+)  # on ContinuousPointEnv, which has no TimeLimit spec
 # (algorithm, action space kind) for every registered algorithm and every kind it supports
 CASES = [
     (name, kind)

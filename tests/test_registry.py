@@ -9,6 +9,7 @@ from stable_baselines3 import DDPG, DQN
 
 from sb3_gcslnf import ALGORITHMS, ENVIRONMENTS, GCSL, GCSLNF, WGCSL, ContrastiveRL, HerA2C
 from sb3_gcslnf.experiments.tables import EXTRA_3, EXTRA_4, ROWS, TABLE_3, TABLE_4
+from sb3_gcslnf.her import LearnedRewardDDPG, LearnedRewardDQN
 
 
 def test_every_algorithm_of_the_paper_and_the_extra_columns_is_registered_once():
@@ -16,6 +17,7 @@ def test_every_algorithm_of_the_paper_and_the_extra_columns_is_registered_once()
     assert classes == {
         "gcslnf": GCSLNF, "gcsl": GCSL, "wgcsl": WGCSL, "her_a2c": HerA2C, "crl": ContrastiveRL,
         "her_dqn": DQN, "her_ddpg": DDPG, "her_dqn_tuned": DQN, "her_tqc": TQC,
+        "her_dqn_learned": LearnedRewardDQN, "her_ddpg_learned": LearnedRewardDDPG,
     }  # fmt: skip
     assert all(name == entry.name for name, entry in ALGORITHMS.items())
     assert ALGORITHMS["her_dqn_tuned"].paper_name == "HER DQN (tuned)" and ALGORITHMS["her_tqc"].paper_name == "TQC + HER"

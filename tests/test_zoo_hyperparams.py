@@ -19,7 +19,16 @@ from stable_baselines3.common.env_util import make_vec_env
 
 from sb3_gcslnf import ALGORITHMS, ENVIRONMENTS
 from sb3_gcslnf.common.torch_layers import DEFAULT_NET_ARCH
-from sb3_gcslnf.her import her_ddpg_kwargs, her_dqn_kwargs, her_dqn_tuned_kwargs, her_tqc_kwargs
+from sb3_gcslnf.her import (
+    LearnedRewardHerReplayBuffer,
+    her_ddpg_kwargs,
+    her_ddpg_learned_reward_kwargs,
+    her_dqn_kwargs,
+    her_dqn_learned_reward_kwargs,
+    her_dqn_tuned_kwargs,
+    her_tqc_kwargs,
+)
+from sb3_gcslnf.her.learned_reward_models import SAVING_P_PHI
 from sb3_gcslnf.zoo import register_with_zoo
 from sb3_gcslnf.zoo.hyperparams import HER_SETTINGS, LISTED, action_space_of, file_text
 from sb3_gcslnf.zoo.launcher import HYPERPARAMS
@@ -30,7 +39,8 @@ from tests.algorithm_checks import POINT_MASS, small_model
 ENTRIES = [(name, env_id) for name in ALGORITHMS for env_id in yaml.safe_load((HYPERPARAMS / f"{name}.yml").read_text())]
 # the HER baselines' helpers: T -> their settings (DDPG's noise for 4 action dimensions)
 HELPERS = {"her_dqn": her_dqn_kwargs, "her_ddpg": functools.partial(her_ddpg_kwargs, 4), "her_dqn_tuned": her_dqn_tuned_kwargs,
-           "her_tqc": her_tqc_kwargs}  # fmt: skip
+           "her_tqc": her_tqc_kwargs, "her_dqn_learned": her_dqn_learned_reward_kwargs,
+           "her_ddpg_learned": functools.partial(her_ddpg_learned_reward_kwargs, 4)}  # fmt: skip
 # the extra columns' rl-zoo3 entries: rl-zoo3's file, its entry
 RL_ZOO3_SOURCES = {"her_dqn_tuned": ("dqn.yml", "LunarLander-v3"), "her_tqc": ("tqc.yml", "FetchPush-v1")}
 
@@ -62,7 +72,8 @@ def test_every_entry_builds_its_model_in_rl_zoo3(name, env_id, tmp_path):
     config = str(HYPERPARAMS / f"{name}.yml")
     manager = ExperimentManager(argparse.Namespace(), name, env_id, str(tmp_path), n_timesteps=1, verbose=0, config=config)
     model, _ = manager.setup_experiment()
-    assert type(model) is ALGORITHMS[name].model_class
+    registered = ALGORITHMS[name].model_class
+    assert type(model) is SAVING_P_PHI.get(registered, registered)  # SB3's classes as those that save p_phi
     settings = yaml.safe_load((HYPERPARAMS / f"{name}.yml").read_text())[env_id]
     structured = ("learning_rate", "train_freq", "future_discount", "distance_class", "distance_kwargs")  # resolved or text
     described = [key for key in LISTED if key not in structured]
@@ -77,6 +88,8 @@ def test_every_entry_builds_its_model_in_rl_zoo3(name, env_id, tmp_path):
     assert {key: model.policy_kwargs[key] for key in policy_kwargs} == policy_kwargs
     if helper:
         assert isinstance(model.replay_buffer, HerReplayBuffer) and model.replay_buffer.n_sampled_goal == 4
+        learned = helper(ENVIRONMENTS[env_id].max_episode_steps)["replay_buffer_class"] is LearnedRewardHerReplayBuffer
+        assert isinstance(model.replay_buffer, LearnedRewardHerReplayBuffer) == learned
     model.env.close()
 
 
@@ -92,8 +105,10 @@ def test_the_zoo_entries_of_the_package_algorithms_are_their_constructors_defaul
 
 
 def test_every_her_baseline_has_its_helpers_settings_and_the_papers_reward():
-    assert set(HER_SETTINGS) == set(HELPERS) == {name for name, entry in ALGORITHMS.items() if entry.env_kwargs}
-    assert all(ALGORITHMS[name].env_kwargs == {"reward_type": "l2"} for name in HELPERS)
+    assert set(HER_SETTINGS) == set(HELPERS)
+    env_rewarded = {name for name in HELPERS if HELPERS[name](50)["replay_buffer_class"] is HerReplayBuffer}
+    assert env_rewarded == {name for name, entry in ALGORITHMS.items() if entry.env_kwargs}  # p_phi's never read it
+    assert all(ALGORITHMS[name].env_kwargs == {"reward_type": "l2"} for name in env_rewarded)
 
 
 @pytest.mark.parametrize("name", HELPERS)
@@ -103,7 +118,7 @@ def test_the_her_entries_hold_the_helpers_settings(name):
         plain = {key: value for key, value in expected.items() if isinstance(value, (int, float, str))}
         assert {key: entry[key] for key in plain} == plain, env_id
         assert entry["replay_buffer_kwargs"] == "dict(n_sampled_goal=4, goal_selection_strategy='future')"
-        assert entry["env_kwargs"] == {"reward_type": "l2"}
+        assert entry.get("env_kwargs") == (ALGORITHMS[name].env_kwargs or None)
 
 
 @pytest.mark.parametrize("name", RL_ZOO3_SOURCES)

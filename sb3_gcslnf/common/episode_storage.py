@@ -209,7 +209,7 @@ class EpisodeStorage(DictReplayBuffer):
 
     def _observation_and_action(self, index: EpisodeIndex, env: VecNormalize | None) -> tuple[np.ndarray, np.ndarray]:
         observations = self.observations["observation"][index.position, index.env]
-        return _normalised(observations, "observation", env), self.actions[index.position, index.env]
+        return normalised(observations, "observation", env), self.actions[index.position, index.env]
 
     def _uniform_states(self, index: EpisodeIndex) -> np.ndarray:
         """A state uniform over {0..T} of each sampled episode."""
@@ -230,14 +230,14 @@ class EpisodeStorage(DictReplayBuffer):
 
     def _goals(self, goals: np.ndarray, env: VecNormalize | None) -> np.ndarray:
         """Goals as the networks see them: normalised like the desired goal when ``env`` normalises it."""
-        return _normalised(goals, "desired_goal", env)
+        return normalised(goals, "desired_goal", env)
 
     def _to_samples(self, samples_class: type[Samples], *arrays: np.ndarray) -> Samples:
         """The typed batch, each numpy array converted to a tensor once (as SB3's ``to_torch``)."""
         return samples_class(*(self.to_torch(array, copy=False) for array in arrays))
 
 
-def _normalised(array: np.ndarray, key: str, env: VecNormalize | None) -> np.ndarray:
+def normalised(array: np.ndarray, key: str, env: VecNormalize | None) -> np.ndarray:
     """``array`` normalised with the statistics of observation key ``key`` when ``env`` normalises that key."""
     if env is None or not env.norm_obs or key not in (env.norm_obs_keys or ()):
         return array

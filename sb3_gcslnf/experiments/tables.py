@@ -14,8 +14,8 @@ from typing import Any, NamedTuple
 
 TABLE_3 = ("gcslnf", "gcsl", "her_dqn", "her_a2c", "wgcsl", "crl")  # discrete envs, the paper's column order
 TABLE_4 = ("gcslnf", "gcsl", "her_ddpg", "crl")  # continuous envs
-EXTRA_3 = ("her_dqn_tuned",)  # extra columns after the paper's, not in the paper
-EXTRA_4 = ("her_tqc",)
+EXTRA_3 = ("her_dqn_tuned", "her_dqn_learned")  # extra columns after the paper's, not in the paper
+EXTRA_4 = ("her_tqc", "her_ddpg_learned")
 EXTRAS = {TABLE_3: EXTRA_3, TABLE_4: EXTRA_4}  # the paper's columns -> the extra ones after them
 # env -> the greedy final distance the speed benchmark and the sweeps' time-to-target tables time the runs to
 TIME_TO_TARGET = {"sb3_gcslnf/PointMass-v0": 0.10, "sb3_gcslnf/FourRoom-v0": 0.60}

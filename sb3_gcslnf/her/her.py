@@ -24,6 +24,8 @@ from stable_baselines3.common.vec_env import VecCheckNan, VecEnv
 
 from sb3_gcslnf.common.hyperparameters import check_hyperparameters
 from sb3_gcslnf.common.torch_layers import DEFAULT_NET_ARCH
+from sb3_gcslnf.her.learned_reward import LearnedRewardHerReplayBuffer
+from sb3_gcslnf.her.learned_reward_models import LearnedRewardDDPG, LearnedRewardDQN
 
 HER_KWARGS = dict(n_sampled_goal=4, goal_selection_strategy="future")
 Model = TypeVar("Model", bound=BaseAlgorithm)
@@ -136,6 +138,22 @@ def her_tqc_kwargs(episode_length: int = 50) -> dict[str, Any]:
     )
 
 
+def with_learned_reward(settings: dict[str, Any]) -> dict[str, Any]:
+    """A HER baseline's ``settings`` with p_phi's reward: SB3's relabelling kept, every reward from p_phi trained
+    online (``LearnedRewardHerReplayBuffer``, its reward form and p_phi at their defaults)."""
+    return {**settings, "replay_buffer_class": LearnedRewardHerReplayBuffer}
+
+
+def her_dqn_learned_reward_kwargs(episode_length: int = 50) -> dict[str, Any]:
+    """HER DQN of the paper (``her_dqn_kwargs``), rewarded by p_phi instead of -||s - g||."""
+    return with_learned_reward(her_dqn_kwargs(episode_length))
+
+
+def her_ddpg_learned_reward_kwargs(action_dim: int, episode_length: int = 50) -> dict[str, Any]:
+    """HER DDPG of the paper (``her_ddpg_kwargs``), rewarded by p_phi instead of -||s - g||."""
+    return with_learned_reward(her_ddpg_kwargs(action_dim, episode_length))
+
+
 def _episode_length(env: gym.Env | VecEnv, episode_length: int | None) -> int:
     """``episode_length`` if given, else the env's ``spec.max_episode_steps``."""
     if episode_length is not None:
@@ -211,3 +229,26 @@ def make_her_tqc(env: GymEnv | str, episode_length: int | None = None, **overrid
     :param overrides: any TQC keyword argument, replacing rl-zoo3's.
     """
     return _her_model(TQC, her_tqc_kwargs, env, episode_length, overrides)
+
+
+def make_her_dqn_learned_reward(env: GymEnv | str, episode_length: int | None = None, **overrides: Any) -> DQN:
+    """HER DQN with the paper's settings, rewarded by p_phi (``LearnedRewardHerReplayBuffer``): the env needs no
+    reward function; p_phi is saved with the model.
+
+    :param env: a goal env with Discrete actions, or its id.
+    :param episode_length: T (target net copy interval, learning starts); None reads the env's spec.
+    :param overrides: any DQN keyword argument (``replay_buffer_kwargs=dict(reward_form=...)``, ...).
+    """
+    return _her_model(LearnedRewardDQN, her_dqn_learned_reward_kwargs, env, episode_length, overrides)
+
+
+def make_her_ddpg_learned_reward(env: GymEnv | str, episode_length: int | None = None, **overrides: Any) -> DDPG:
+    """HER DDPG with the paper's settings, rewarded by p_phi (``LearnedRewardHerReplayBuffer``).
+
+    :param env: a goal env with Box actions, or its id.
+    :param episode_length: T (learning starts); None reads the env's spec.
+    :param overrides: any DDPG keyword argument, replacing the paper's.
+    """
+    env = gym.make(env) if isinstance(env, str) else env
+    settings = functools.partial(her_ddpg_learned_reward_kwargs, gym.spaces.flatdim(env.action_space))
+    return _her_model(LearnedRewardDDPG, settings, env, episode_length, overrides)

@@ -6,7 +6,8 @@ defaults (the paper's settings, and the measured choices where it is silent), th
 (rl-zoo3's own for the extra columns ``her_dqn_tuned`` and ``her_tqc``),
 the row's step budget as ``n_timesteps``, and ``monitor_kwargs`` so that rl-zoo3's ``monitor.csv`` and
 success rate see ``is_success`` and ``distance``. Strings that rl-zoo3 evaluates name only what its
-``exp_manager`` module can see (``nn``, ``HerReplayBuffer``).
+``exp_manager`` module can see (``nn``, ``HerReplayBuffer``, and ``LearnedRewardHerReplayBuffer``, which the
+launcher adds to it).
 
     python -m sb3_gcslnf.zoo.hyperparams [--out FOLDER]   # rewrites the files (default: the package's)
 """
@@ -31,7 +32,14 @@ from sb3_gcslnf.distances import DISTANCES
 from sb3_gcslnf.envs import ENVIRONMENTS
 from sb3_gcslnf.experiments.identity import resolved_arguments
 from sb3_gcslnf.experiments.tables import ROWS
-from sb3_gcslnf.her import her_ddpg_kwargs, her_dqn_kwargs, her_dqn_tuned_kwargs, her_tqc_kwargs
+from sb3_gcslnf.her import (
+    her_ddpg_kwargs,
+    her_ddpg_learned_reward_kwargs,
+    her_dqn_kwargs,
+    her_dqn_learned_reward_kwargs,
+    her_dqn_tuned_kwargs,
+    her_tqc_kwargs,
+)
 
 MONITOR = "dict(info_keywords=('is_success', 'distance'))"
 # The constructor arguments an entry of the package's algorithms lists, in this order, each at its constructor's
@@ -47,10 +55,14 @@ HER_SETTINGS: dict[str, Callable[[int], dict[str, Any]]] = {
     "her_ddpg": functools.partial(her_ddpg_kwargs, 4),
     "her_dqn_tuned": her_dqn_tuned_kwargs,
     "her_tqc": her_tqc_kwargs,
+    "her_dqn_learned": her_dqn_learned_reward_kwargs,
+    "her_ddpg_learned": functools.partial(her_ddpg_learned_reward_kwargs, 4),
 }
 # Where each file's settings come from, for its header (default: the paper's).
 ORIGINS = {"her_dqn_tuned": "rl-zoo3's tuned DQN settings (its LunarLander-v3), an extra column beside the paper's",
-           "her_tqc": "rl-zoo3's TQC settings for Fetch (its FetchPush-v1), an extra column beside the paper's"}  # fmt: skip
+           "her_tqc": "rl-zoo3's TQC settings for Fetch (its FetchPush-v1), an extra column beside the paper's",
+           "her_dqn_learned": "the paper's HER DQN rewarded by the learned distance p_phi, an extra column",
+           "her_ddpg_learned": "the paper's HER DDPG rewarded by the learned distance p_phi, an extra column"}  # fmt: skip
 PAPERS = "the paper's (appendix A, B)"
 
 

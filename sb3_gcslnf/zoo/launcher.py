@@ -13,6 +13,8 @@ from sb3_gcslnf.algorithms import ALGORITHMS
 from sb3_gcslnf.common.hyperparameters import check_hyperparameters
 from sb3_gcslnf.common.torch_settings import configure_torch_for_small_networks
 from sb3_gcslnf.extras import require
+from sb3_gcslnf.her import LearnedRewardHerReplayBuffer
+from sb3_gcslnf.her.learned_reward_models import SAVING_P_PHI
 
 COMMANDS = ("train", "enjoy", "record_video", "optimize", "plot")
 HYPERPARAMS = Path(__file__).with_name("hyperparams")  # the package's rl-zoo3 files (shipped inside it)
@@ -20,9 +22,9 @@ USAGE = f"usage: python -m sb3_gcslnf.zoo {{{','.join(COMMANDS)}}} [rl-zoo3 argu
 
 
 def register_with_zoo() -> None:
-    """Add every registered algorithm, its Optuna sampler and converter, and the final-distance evaluations (the
-    best model and the search's objective) to rl-zoo3 (its modules share one ``ALGOS`` dict, so adding to it
-    reaches them all)."""
+    """Add every registered algorithm, its Optuna sampler and converter, the final-distance evaluations (the
+    best model and the search's objective) and the learned-reward replay buffer to rl-zoo3 (its modules share one
+    ``ALGOS`` dict, so adding to it reaches them all)."""
     import rl_zoo3.exp_manager
     import rl_zoo3.hyperparams_opt
     import rl_zoo3.utils
@@ -30,11 +32,13 @@ def register_with_zoo() -> None:
     from sb3_gcslnf.zoo.objective import FinalDistanceEvalCallback, FinalDistanceTrialEvalCallback
     from sb3_gcslnf.zoo.samplers import sampler_and_converter
 
-    for name, entry in ALGORITHMS.items():
-        rl_zoo3.utils.ALGOS[name] = entry.model_class
+    for name, entry in ALGORITHMS.items():  # SB3's off-policy classes as those that save a learned reward's p_phi
+        rl_zoo3.utils.ALGOS[name] = SAVING_P_PHI.get(entry.model_class, entry.model_class)
         sampler, converter = sampler_and_converter(name)
         rl_zoo3.hyperparams_opt.HYPERPARAMS_SAMPLER[name] = sampler
         rl_zoo3.hyperparams_opt.HYPERPARAMS_CONVERTER[name] = converter
+    # a zoo file's replay_buffer_class is evaluated in exp_manager's namespace
+    rl_zoo3.exp_manager.LearnedRewardHerReplayBuffer = LearnedRewardHerReplayBuffer  # type: ignore[attr-defined]
     rl_zoo3.exp_manager.TrialEvalCallback = FinalDistanceTrialEvalCallback  # type: ignore[misc]
     rl_zoo3.exp_manager.EvalCallback = FinalDistanceEvalCallback  # type: ignore[misc]
 

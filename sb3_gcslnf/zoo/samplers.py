@@ -144,7 +144,8 @@ def convert_her_params(params: Params) -> Params:
 
 # the HER baselines: SB3's classes (and sb3-contrib's TQC) with rl-zoo3's own search space of their class
 HER_SAMPLERS = {"her_dqn": sample_dqn_params, "her_ddpg": sample_td3_params, "her_dqn_tuned": sample_dqn_params,
-                "her_tqc": sample_tqc_params}  # fmt: skip
+                "her_tqc": sample_tqc_params, "her_dqn_learned": sample_dqn_params,
+                "her_ddpg_learned": sample_td3_params}  # fmt: skip
 SAMPLERS = {**{name: _sampler(*space) for name, space in SPACES.items()}, **HER_SAMPLERS}
 CONVERTERS = {**{name: convert for name, (_, convert) in SPACES.items()}, **dict.fromkeys(HER_SAMPLERS, convert_her_params)}
 # a registered algorithm without a search space of its own: what every algorithm here has (rate, batch, network)

@@ -22,7 +22,7 @@ class DistancePairSampler(EpisodeStorage):
         index = self.sample_transitions(batch_size)
         anchor = self._uniform_states(index)
         near = np.clip(np.rint(np.random.triangular(-threshold, 0.0, threshold, batch_size) + anchor), 0, index.length)
-        far, has_far = _far_states(anchor, index.length + 1, threshold)
+        far, has_far = far_states(anchor, index.length + 1, threshold)
         other = self._other_episodes(index)
         return self._to_samples(
             DistancePairs,
@@ -48,7 +48,7 @@ class DistancePairSampler(EpisodeStorage):
         return self.to_torch(self._goals(self.achieved_goals(index, self._uniform_states(index)), env), copy=False)
 
 
-def _far_states(anchor: np.ndarray, n_states: np.ndarray, threshold: int) -> tuple[np.ndarray, np.ndarray]:
+def far_states(anchor: np.ndarray, n_states: np.ndarray, threshold: int) -> tuple[np.ndarray, np.ndarray]:
     """A state j uniform over {0..n_states-1} with |anchor - j| > threshold, and whether one exists."""
     below = np.maximum(anchor - threshold, 0)  # states 0 .. anchor - threshold - 1
     above = np.maximum(n_states - anchor - threshold - 1, 0)  # states anchor + threshold + 1 ..

@@ -5,7 +5,7 @@ from __future__ import annotations
 import numpy as np
 from stable_baselines3.common.vec_env import VecNormalize
 
-from sb3_gcslnf.common.episode_storage import EpisodeStorage, _normalised
+from sb3_gcslnf.common.episode_storage import EpisodeStorage, normalised
 from sb3_gcslnf.common.samples import GoalTransitions, RewardFunction, StateTransitions
 
 
@@ -31,7 +31,7 @@ class TransitionSampler(EpisodeStorage):
             GoalTransitions,
             observations,
             actions,
-            _normalised(next_observations, "observation", env),
+            normalised(next_observations, "observation", env),
             self._goals(goals, env),
             self._goals(next_achieved_goals, env),
             rewards if env is None else env.normalize_reward(rewards).astype(np.float32),

@@ -1,0 +1,190 @@
+"""The paper's learned distance p_phi (eq. 6-9) as the reward of SB3's HER: ``LearnedRewardHerReplayBuffer``.
+
+SB3's ``HerReplayBuffer`` asks the env's ``compute_reward(achieved, desired, info)`` for the reward of every
+relabelled transition, and keeps the env's reward for the others. This buffer asks p_phi instead, for both:
+r = reward(p_phi(next achieved goal, desired goal)), so the env needs no reward function at all. p_phi trains
+online, one gradient step of eq. 9 per ``sample`` call (one per gradient step of DQN, DDPG, SAC or TQC), on
+the pairs GCSL-NF draws (eq. 6-8) from the buffer's finished episodes, with GCSL-NF's network and rate.
+"""
+
+from __future__ import annotations
+
+from collections.abc import Callable
+from typing import Any
+
+import numpy as np
+import torch as th
+import torch.nn.functional as F
+from gymnasium import spaces
+from stable_baselines3 import HerReplayBuffer
+from stable_baselines3.common.type_aliases import DictReplayBufferSamples
+from stable_baselines3.common.utils import ConstantSchedule
+from stable_baselines3.common.vec_env import VecEnv, VecNormalize
+
+from sb3_gcslnf.common.episode_storage import normalised
+from sb3_gcslnf.common.samplers.distance_pairs import far_states
+from sb3_gcslnf.common.samples import DistancePairs
+from sb3_gcslnf.common.torch_layers import minimise
+from sb3_gcslnf.distances.learned import LearnedDistance
+
+
+def proximity_minus_one(logits: th.Tensor) -> th.Tensor:
+    """r = p - 1, in [-1, 0]: 0 at the goal, -1 far from it, as SB3's sparse reward but graded."""
+    return th.sigmoid(logits) - 1.0
+
+
+def log_proximity(logits: th.Tensor) -> th.Tensor:
+    """r = log p, in (-inf, 0]: far pairs are told apart by how far."""
+    return F.logsigmoid(logits)
+
+
+def proximity_threshold(logits: th.Tensor) -> th.Tensor:
+    """r = -1 where p < 1/2, else 0: SB3's sparse reward with p_phi's own decision boundary."""
+    return -(logits < 0).float()
+
+
+REWARD_FORMS: dict[str, Callable[[th.Tensor], th.Tensor]] = {
+    "proximity_minus_one": proximity_minus_one,
+    "log_proximity": log_proximity,
+    "threshold": proximity_threshold,
+}
+
+
+class LearnedRewardHerReplayBuffer(HerReplayBuffer):
+    """SB3's ``HerReplayBuffer`` whose rewards, original and relabelled, come from p_phi trained online.
+
+    Use it as ``replay_buffer_class`` of DQN, DDPG, SAC or TQC; the package's ``LearnedRewardDQN`` (``...DDPG``,
+    ``...SAC``, ``...TQC``) save p_phi with the model and log its loss.
+
+    :param reward_form: how the proximity p becomes a reward: ``"proximity_minus_one"`` (p - 1),
+        ``"log_proximity"`` (log p) or ``"threshold"`` (-1 where p < 1/2, else 0); ``REWARD_FORMS``.
+    :param distance_kwargs: keyword arguments of ``LearnedDistance`` (threshold n = 5, ``net_arch``,
+        ``pairs_per_step``, ...).
+    :param distance_learning_rate: Adam's rate for p_phi (GCSL-NF's 1e-3).
+    :param buffer_size, observation_space, action_space, device, n_envs, env, goal_selection_strategy,
+        n_sampled_goal, copy_info_dict, optimize_memory_usage, handle_timeout_termination: as SB3's
+        ``HerReplayBuffer`` (the algorithm passes the first ones and ``env``).
+    """
+
+    def __init__(
+        self,
+        buffer_size: int,
+        observation_space: spaces.Dict,
+        action_space: spaces.Space,
+        env: VecEnv,
+        device: th.device | str = "auto",
+        n_envs: int = 1,
+        optimize_memory_usage: bool = False,
+        handle_timeout_termination: bool = True,
+        n_sampled_goal: int = 4,
+        goal_selection_strategy: str = "future",
+        copy_info_dict: bool = False,
+        reward_form: str = "proximity_minus_one",
+        distance_kwargs: dict[str, Any] | None = None,
+        distance_learning_rate: float = 1e-3,
+    ):
+        if reward_form not in REWARD_FORMS:
+            raise ValueError(f"reward_form must be one of {', '.join(REWARD_FORMS)}, got {reward_form!r}")
+        super().__init__(
+            buffer_size, observation_space, action_space, env, device, n_envs, optimize_memory_usage,
+            handle_timeout_termination, n_sampled_goal, goal_selection_strategy, copy_info_dict,
+        )  # fmt: skip
+        self.reward_form = reward_form
+        goal_dim = spaces.flatdim(observation_space["desired_goal"])
+        self.distance = LearnedDistance(goal_dim, ConstantSchedule(distance_learning_rate), **(distance_kwargs or {}))
+        self.distance.to(self.device)
+        self.distance_loss: float | None = None  # of the last gradient step, for the algorithm's logger
+
+    # ------------------------------------------------------------------ rewards
+    def learned_rewards(self, next_achieved: np.ndarray, desired: np.ndarray, env: VecNormalize | None) -> th.Tensor:
+        """reward(p_phi(achieved goal of s_t+1, g)) of each row, shape (batch, 1), without gradient."""
+        goals = [self.to_torch(normalised(g, "desired_goal", env)) for g in (next_achieved, desired)]
+        with th.no_grad():
+            logits = self.distance.logits(goals[0].flatten(1), goals[1].flatten(1))
+        return REWARD_FORMS[self.reward_form](logits).reshape(-1, 1)
+
+    def _get_real_samples(
+        self, batch_indices: np.ndarray, env_indices: np.ndarray, env: VecNormalize | None = None
+    ) -> DictReplayBufferSamples:
+        """SB3's transitions with their own goal, the env's reward replaced by p_phi's."""
+        samples = super()._get_real_samples(batch_indices, env_indices, env)
+        next_achieved = self.next_observations["achieved_goal"][batch_indices, env_indices]
+        desired = self.observations["desired_goal"][batch_indices, env_indices]
+        return samples._replace(rewards=self.learned_rewards(next_achieved, desired, env))
+
+    def _get_virtual_samples(
+        self, batch_indices: np.ndarray, env_indices: np.ndarray, env: VecNormalize | None = None
+    ) -> DictReplayBufferSamples:
+        """SB3's relabelled transitions (a goal from ``_sample_goals``), rewarded by p_phi: no ``compute_reward``."""
+        observations = {key: array[batch_indices, env_indices] for key, array in self.observations.items()}
+        next_observations = {key: array[batch_indices, env_indices] for key, array in self.next_observations.items()}
+        goals = self._sample_goals(batch_indices, env_indices)
+        observations["desired_goal"] = next_observations["desired_goal"] = goals
+        terminated = self.dones[batch_indices, env_indices] * (1 - self.timeouts[batch_indices, env_indices])
+
+        def tensors(batch: dict[str, np.ndarray]) -> dict[str, th.Tensor]:
+            return {key: self.to_torch(array) for key, array in self._normalize_obs(batch, env).items()}  # type: ignore[union-attr]
+
+        return DictReplayBufferSamples(
+            observations=tensors(observations),
+            actions=self.to_torch(self.actions[batch_indices, env_indices]),
+            next_observations=tensors(next_observations),
+            dones=self.to_torch(terminated).reshape(-1, 1),
+            rewards=self.learned_rewards(next_observations["achieved_goal"], goals, env),
+        )
+
+    def sample(self, batch_size: int, env: VecNormalize | None = None) -> DictReplayBufferSamples:  # type: ignore[override]
+        """SB3's HER batch rewarded by p_phi as it stands; then p_phi's gradient step (eq. 9) on its own pairs."""
+        samples = super().sample(batch_size, env)
+        self.train_distance(self.distance.pairs_per_step or batch_size, env)
+        return samples
+
+    # ------------------------------------------------------------------ p_phi
+    def train_distance(self, n_pairs: int, env: VecNormalize | None = None) -> None:
+        """One gradient step of eq. 9 on ``n_pairs`` pairs (a third of each kind); none before two finished episodes."""
+        if len(self._episode_firsts()) < 2:
+            return
+        loss = self.distance.loss(self.sample_distance_pairs(max(n_pairs // 3, 1), env))
+        minimise(loss, [self.distance.optimizer])
+        self.distance_loss = loss.item()
+
+    def _episode_firsts(self) -> np.ndarray:
+        """Flat indices (position * n_envs + env) of the first transition of every finished episode, ascending."""
+        positions = np.arange(self.buffer_size)[:, None]
+        return np.flatnonzero((self.ep_length > 0) & (self.ep_start % self.buffer_size == positions))
+
+    def _achieved_goals(self, start: np.ndarray, env_column: np.ndarray, state: np.ndarray) -> np.ndarray:
+        """Achieved goal of state ``state`` (0 <= state <= T) of each episode (its start and env column), raw."""
+        transition = np.maximum(state - 1, 0)  # state i >= 1 is the next observation of transition i - 1
+        goals = self.next_observations["achieved_goal"][(start + transition) % self.buffer_size, env_column]
+        first = state == 0
+        goals[first] = self.observations["achieved_goal"][start[first] % self.buffer_size, env_column[first]]
+        return goals
+
+    def sample_distance_pairs(self, batch_size: int, env: VecNormalize | None = None) -> DistancePairs:
+        """GCSL-NF's pairs for eq. 6-8 from finished episodes only: anchors uniform over their states (an episode
+        drawn as a uniform finished transition's), D+ and D-1 partners in the anchor's episode, D-2 in another."""
+        threshold = self.distance.threshold
+        finished = np.flatnonzero(self.ep_length > 0)
+        position, column = np.divmod(finished[np.random.randint(len(finished), size=batch_size)], self.n_envs)
+        start, length = self.ep_start[position, column], self.ep_length[position, column]
+        anchor = (np.random.rand(batch_size) * (length + 1)).astype(np.int64)
+        near = np.clip(np.rint(np.random.triangular(-threshold, 0.0, threshold, batch_size) + anchor), 0, length)
+        far, has_far = far_states(anchor, length + 1, threshold)
+        firsts = self._episode_firsts()
+        own = np.searchsorted(firsts, (start % self.buffer_size) * self.n_envs + column)
+        pick = np.random.randint(len(firsts) - 1, size=batch_size)
+        other_position, other_column = np.divmod(firsts[pick + (pick >= own)], self.n_envs)
+        other_length = self.ep_length[other_position, other_column]
+        other_state = (np.random.rand(batch_size) * (other_length + 1)).astype(np.int64)
+
+        def goals(*where: np.ndarray) -> th.Tensor:
+            return self.to_torch(normalised(self._achieved_goals(*where), "desired_goal", env)).flatten(1)
+
+        return DistancePairs(
+            goals(start, column, anchor),
+            goals(start, column, near.astype(np.int64)),
+            goals(start, column, far),
+            goals(other_position, other_column, other_state),
+            self.to_torch(has_far),
+        )
