@@ -65,8 +65,15 @@ def table(algo: str, variants: list[str], rows: list[str], loaded: Results) -> s
                 " / ".join(f"{v.mean():.3f} ± {v.std():.3f}" for v in values) + f" ({len(runs)})" if runs else "missing"
             )
         lines.append(f"| {name} | `{settings(algo)[name] or 'defaults'}` | " + " | ".join(cells) + " |")
-    paper = [" / ".join(f"{ROWS[row].paper[metric][algo].mean:.3f} ± {ROWS[row].paper[metric][algo].std:.3f}"
-                        for metric in ROWS[row].metrics) for row in rows]  # fmt: skip
+
+    def paper_cell(row: str) -> str:
+        if algo not in ROWS[row].algorithms:
+            return "not in the paper"
+        return " / ".join(
+            f"{ROWS[row].paper[m][algo].mean:.3f} ± {ROWS[row].paper[m][algo].std:.3f}" for m in ROWS[row].metrics
+        )
+
+    paper = [paper_cell(row) for row in rows]
     lines.append("| paper | | " + " | ".join(paper) + " |")
     return "\n".join(lines)
 

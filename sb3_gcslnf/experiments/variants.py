@@ -8,6 +8,7 @@ import numpy as np
 from stable_baselines3.common.noise import NormalActionNoise
 
 from sb3_gcslnf.experiments.readings import READINGS
+from sb3_gcslnf.her.her import HER_KWARGS
 
 CRL_TUNED = {"learning_rate": 3e-4, "future_discount": 0.9, "train_freq": 4, "gradient_steps": 1}
 ENV = "env"  # a variant's key for the env's keyword arguments (an env reading), beside the constructor arguments
@@ -62,6 +63,11 @@ VARIANTS: dict[str, dict[str, dict]] = {
         "geometric09": {"future_discount": 0.9},  # hindsight goals nearer, as GCSL-NF's Discrete default
     },
     "her_dqn": {"default": {}},  # the paper's HER DQN; the calibration runs it on the env readings
+    "her_dqn_learned": {  # how p_phi's proximity p becomes HER's reward (LearnedRewardHerReplayBuffer's reward_form)
+        "default": {},  # p - 1
+        "log_proximity": {"replay_buffer_kwargs": {**HER_KWARGS, "reward_form": "log_proximity"}},  # log p
+        "threshold": {"replay_buffer_kwargs": {**HER_KWARGS, "reward_form": "threshold"}},  # -1 where p < 1/2, else 0
+    },
     "wgcsl": {  # appendix A states the exception "except Point Mass Navigation with Initial Bias" for GCSL only
         "default": {},  # 200 random trajectories first, in every row (appendix A's W-GCSL paragraph)
         "no_random_start": {"random_episodes": 0},  # GCSL's exception on the initial-bias row applied to W-GCSL too
