@@ -31,7 +31,6 @@ import json
 from pathlib import Path
 from typing import Any
 
-import gymnasium as gym
 import numpy as np
 import torch as th
 import torch.nn.functional as F
@@ -40,7 +39,7 @@ from sb3_gcslnf import configure_torch_for_small_networks
 from sb3_gcslnf.common.torch_layers import DEFAULT_NET_ARCH, mlp
 from sb3_gcslnf.envs import ENVIRONMENTS
 from sb3_gcslnf.envs.point_mass import STAY as PUSHER_STAY
-from sb3_gcslnf.envs.rollout import run_episodes
+from sb3_gcslnf.envs.rollout import play_episodes, run_episodes
 from sb3_gcslnf.experiments.readings import READINGS
 from sb3_gcslnf.experiments.report import load_results
 from sb3_gcslnf.experiments.spec import CURVE_SEED
@@ -65,17 +64,9 @@ def levels(row: str, kwargs: dict[str, Any], episodes: int = 100) -> dict[str, d
 def lidar_cloning(kwargs: dict[str, Any], episodes: int, steps: int, seed: int = 0) -> dict[str, float]:
     """Held-out accuracy of a clone of the scripted policy from (scan, goal scan), and where it drives to."""
     entry = ENVIRONMENTS["sb3_gcslnf/LidarNav-v0"]
-    env = gym.make(entry.id, **kwargs)
-    inputs, actions = [], []
-    for episode in range(episodes):
-        obs, _ = env.reset(seed=episode)
-        done = False
-        while not done:
-            action = entry.scripted_policy(env.unwrapped, obs)
-            inputs.append(np.concatenate([obs["observation"], obs["desired_goal"]]))
-            actions.append(action)
-            obs, _, terminated, truncated, _ = env.step(action)
-            done = terminated or truncated
+    played = [step for steps in play_episodes(entry.id, entry.scripted_policy, episodes, 0, **kwargs) for step in steps]
+    inputs = [np.concatenate([step.observation["observation"], step.observation["desired_goal"]]) for step in played]
+    actions = [step.action for step in played]
     x, y = th.as_tensor(np.array(inputs, dtype=np.float32)), th.as_tensor(np.array(actions))
     split = int(0.9 * len(y))
     th.manual_seed(seed)
@@ -101,16 +92,10 @@ def lidar_cloning(kwargs: dict[str, Any], episodes: int, steps: int, seed: int =
 
 def puck_moves(kwargs: dict[str, Any], episodes: int = 200, seed: int = 0) -> dict[str, float]:
     """The share of random episodes that move the puck by more than 0.01, and the mean displacement."""
-    env = gym.make("sb3_gcslnf/Pusher-v0", **kwargs)
-    env.action_space.seed(seed)
-    moved = []
-    for episode in range(episodes):
-        obs, _ = env.reset(seed=CURVE_SEED + episode)
-        start, done = obs["observation"][2:].copy(), False
-        while not done:
-            obs, _, terminated, truncated, _ = env.step(env.action_space.sample())
-            done = terminated or truncated
-        moved.append(float(np.linalg.norm(obs["observation"][2:] - start)))
+    moved = [
+        float(np.linalg.norm(steps[-1].next_observation["observation"][2:] - steps[0].observation["observation"][2:]))
+        for steps in play_episodes("sb3_gcslnf/Pusher-v0", None, episodes, CURVE_SEED, action_seed=seed, **kwargs)
+    ]
     return {"moved_share": float(np.mean(np.array(moved) > 0.01)), "mean_displacement": float(np.mean(moved))}
 
 

@@ -23,17 +23,17 @@ import gymnasium as gym
 import matplotlib
 import numpy as np
 import torch as th
-from scipy.stats import spearmanr
 
 from sb3_gcslnf import GCSLNF, configure_torch_for_small_networks
 from sb3_gcslnf.common.episode_buffer import EpisodeReplayBuffer
 from sb3_gcslnf.common.torch_layers import minimise
 from sb3_gcslnf.distances import LearnedDistance
 from sb3_gcslnf.envs import ENVIRONMENTS
+from sb3_gcslnf.envs.rollout import play_episodes
 from sb3_gcslnf.experiments.curves import plot_curves
 from sb3_gcslnf.experiments.report import load_results
 from sb3_gcslnf.experiments.spec import CURVE_SEED
-from sb3_gcslnf.instruments.diagnostics import probe_observations
+from sb3_gcslnf.instruments.distance_ranks import rank_correlations
 from sb3_gcslnf.instruments.heatmaps import plot_proximity_map
 
 matplotlib.use("Agg")
@@ -45,27 +45,6 @@ FOUR_ROOM, LIDAR = "sb3_gcslnf/FourRoom-v0", "sb3_gcslnf/LidarNav-v0"
 REFERENCES = {FOUR_ROOM: (-0.6, -0.6), LIDAR: (100.0, 90.0)}  # the marked reference state of each heatmap
 
 
-LOCAL_RADIUS = 0.3  # local pairs: x' within 0.3 of x in each coordinate, 6 moves of 0.05 per axis
-
-
-def rank_correlations(distance: object, env_id: str = FOUR_ROOM, pairs: int = 512) -> dict[str, float]:
-    """Spearman's correlation of 1 - p(x, x') with the shortest path over random pairs of states ("all pairs"),
-    and over pairs whose x' is uniform within ``LOCAL_RADIUS`` of x per coordinate ("local"), where a local
-    distance is meant to rank."""
-    env = gym.make(env_id)
-    probes = probe_observations(env_id, pairs, seed=CURVE_SEED)
-    x = probes["achieved_goal"]
-    space = env.observation_space["achieved_goal"]
-    offsets = np.random.default_rng(CURVE_SEED).uniform(-LOCAL_RADIUS, LOCAL_RADIUS, x.shape)
-    partners = {"all pairs": probes["desired_goal"], "local": np.clip(x + offsets, space.low, space.high).astype(np.float32)}
-    numbers = {}
-    for name, x_prime in partners.items():
-        with th.no_grad():
-            proximity = distance.proximity(th.as_tensor(x), th.as_tensor(x_prime)).numpy()
-        numbers[name] = float(spearmanr(1 - proximity, env.unwrapped.shortest_path_lengths(x, x_prime)).statistic)
-    return numbers
-
-
 def heatmap_grid(panels: list[tuple[str, object, str, object]], path: Path, columns: int) -> dict[str, dict]:
     """Heatmaps (title, model with a ``distance``, env id, reference) on one figure; their Spearman numbers on four-room."""
     rows = -(-len(panels) // columns)
@@ -74,7 +53,7 @@ def heatmap_grid(panels: list[tuple[str, object, str, object]], path: Path, colu
     for axis, (title, model, env_id, reference) in zip(axes.ravel(), panels, strict=False):
         plot_proximity_map(model, gym.make(env_id).unwrapped, reference, ax=axis, resolution=60, **heading(env_id))
         if env_id == FOUR_ROOM:
-            numbers[title] = rank_correlations(model.distance)
+            numbers[title] = rank_correlations(model.distance, FOUR_ROOM, seed=CURVE_SEED)
             title = f"{title}\nSpearman {numbers[title]['all pairs']:.2f}, local {numbers[title]['local']:.2f}"
         axis.set_title(title, fontsize=9)
     for axis in axes.ravel()[len(panels) :]:
@@ -116,22 +95,17 @@ def figures() -> dict:
 def collect(policy: str, transitions: int, seed: int) -> EpisodeReplayBuffer:
     """A buffer of four-room episodes of a random policy or the scripted one (``through_the_doors``)."""
     env = gym.make(FOUR_ROOM)
-    env.action_space.seed(seed)
     buffer = EpisodeReplayBuffer(transitions + 100, env.observation_space, env.action_space, device="cpu")
-    scripted = ENVIRONMENTS[FOUR_ROOM].scripted_policy
-    episode = 0
-    while buffer.pos < transitions:
-        obs, _ = env.reset(seed=seed + episode)
-        done = False
-        while not done:
-            action = env.action_space.sample() if policy == "random" else scripted(env.unwrapped, obs)
-            next_obs, reward, terminated, truncated, _ = env.step(action)
-            done = terminated or truncated
-            buffer.add(*({k: v[None] for k, v in o.items()} for o in (obs, next_obs)), np.array([[action]]),
-                       np.array([reward]), np.array([done]), [{"TimeLimit.truncated": truncated}])  # fmt: skip
-            obs = next_obs
-        episode += 1
-    return buffer
+    scripted = None if policy == "random" else ENVIRONMENTS[FOUR_ROOM].scripted_policy
+    for steps in play_episodes(FOUR_ROOM, scripted, None, seed):
+        for step in steps:
+            done = step.terminated or step.truncated
+            buffer.add(*({k: v[None] for k, v in o.items()} for o in (step.observation, step.next_observation)),
+                       np.array([[step.action]]), np.array([step.reward]), np.array([done]),
+                       [{"TimeLimit.truncated": step.truncated}])  # fmt: skip
+        if buffer.pos >= transitions:
+            return buffer
+    raise AssertionError("play_episodes without an end ended")
 
 
 def train_distance(buffer: EpisodeReplayBuffer, threshold: int, steps: int, seed: int) -> LearnedDistance:

@@ -12,7 +12,15 @@ from sb3_gcslnf.distances import DISTANCES, GoalDistance, LearnedDistance, SimCL
 from sb3_gcslnf.envs import ENVIRONMENTS, register_envs
 from sb3_gcslnf.gcsl import GCSL
 from sb3_gcslnf.gcslnf import GCSLNF
-from sb3_gcslnf.her import make_her_ddpg, make_her_dqn, make_her_dqn_tuned, make_her_tqc
+from sb3_gcslnf.her import (
+    LearnedRewardHerReplayBuffer,
+    make_her_ddpg,
+    make_her_ddpg_learned_reward,
+    make_her_dqn,
+    make_her_dqn_learned_reward,
+    make_her_dqn_tuned,
+    make_her_tqc,
+)
 from sb3_gcslnf.her_a2c import HerA2C
 from sb3_gcslnf.instruments.checkpoints import load_latest_checkpoint
 from sb3_gcslnf.wgcsl import WGCSL
@@ -34,6 +42,7 @@ __all__ = [
     "GoalDistance",
     "HerA2C",
     "LearnedDistance",
+    "LearnedRewardHerReplayBuffer",
     "SimCLRTTDistance",
     "SuccessorDistance",
     "__version__",
@@ -42,7 +51,9 @@ __all__ = [
     "evaluate_final_distance",
     "load_latest_checkpoint",
     "make_her_ddpg",
+    "make_her_ddpg_learned_reward",
     "make_her_dqn",
+    "make_her_dqn_learned_reward",
     "make_her_dqn_tuned",
     "make_her_tqc",
 ]

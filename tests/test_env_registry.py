@@ -2,6 +2,7 @@
 
 import dataclasses
 import importlib
+import itertools
 
 import gymnasium as gym
 import pytest
@@ -9,7 +10,7 @@ import pytest
 import sb3_gcslnf  # noqa: F401  (registers the envs)
 from sb3_gcslnf.envs import CORE_ENVIRONMENTS, ENVIRONMENTS, EnvEntry
 from sb3_gcslnf.envs.point_mass import RIGHT
-from sb3_gcslnf.envs.rollout import run_episodes
+from sb3_gcslnf.envs.rollout import play_episodes, run_episodes
 from tests.benchmark_scripts import load_benchmark
 
 ENTRIES = list(ENVIRONMENTS.values())
@@ -143,3 +144,24 @@ def test_envs_bounds_gives_an_env_without_scripted_policy_the_random_row_only(en
         ["| PointMass", "50", "straight line"],
         ["| UnscriptedPointMass", "5", "random"],
     ]
+
+
+def test_play_episodes_gives_each_step_in_order_from_seeded_resets():
+    first = list(play_episodes("sb3_gcslnf/PointMass-v0", None, 2, seed=5))
+    again = list(play_episodes("sb3_gcslnf/PointMass-v0", None, 2, seed=5))
+    assert [len(steps) for steps in first] == [50, 50]  # the TimeLimit's T
+    for steps in first:
+        assert steps[-1].truncated and not any(step.truncated for step in steps[:-1])
+        for step, following in itertools.pairwise(steps):
+            assert (step.next_observation["achieved_goal"] == following.observation["achieved_goal"]).all()
+    assert (
+        first[0][0].observation["desired_goal"] == gym.make("sb3_gcslnf/PointMass-v0").reset(seed=5)[0]["desired_goal"]
+    ).all()
+    assert [step.action for step in first[1]] == [step.action for step in again[1]]  # random actions seeded too
+    finals = run_episodes("sb3_gcslnf/PointMass-v0", None, 2, seed=5)["distance"]
+    assert list(finals) == [steps[-1].info["distance"] for steps in first]
+
+
+def test_play_episodes_without_an_end_plays_on():
+    episodes = play_episodes("sb3_gcslnf/PointMass-v0", ENVIRONMENTS["sb3_gcslnf/PointMass-v0"].scripted_policy, None, 0)
+    assert len([next(episodes) for _ in range(3)]) == 3

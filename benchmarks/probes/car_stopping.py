@@ -22,6 +22,7 @@ import numpy as np
 
 from sb3_gcslnf import ALGORITHMS, configure_torch_for_small_networks
 from sb3_gcslnf.envs import ENVIRONMENTS
+from sb3_gcslnf.envs.rollout import greedy, play_episodes
 from sb3_gcslnf.experiments.spec import FINAL_SEED
 from sb3_gcslnf.instruments.versions import versions_line
 
@@ -31,19 +32,9 @@ RESULTS = Path(__file__).parents[1] / "results" / "car_stopping.md"
 
 def rollouts(act, episodes: int) -> tuple[np.ndarray, np.ndarray]:
     """Distance to the goal position and speed after each step, (episodes, T) each."""
-    env = gym.make(ENV_ID)
-    distances, speeds = [], []
-    for episode in range(episodes):
-        obs, _ = env.reset(seed=FINAL_SEED + episode)
-        info, episode_distances, episode_speeds, done = {}, [], [], False
-        while not done:
-            obs, _, terminated, truncated, info = env.step(act(env.unwrapped, obs))
-            episode_distances.append(info["position_distance"])
-            episode_speeds.append(info["velocity_distance"])
-            done = terminated or truncated
-        distances.append(episode_distances)
-        speeds.append(episode_speeds)
-    return np.array(distances), np.array(speeds)
+    played = list(play_episodes(ENV_ID, act, episodes, FINAL_SEED))
+    distances = [[step.info["position_distance"] for step in steps] for steps in played]
+    return np.array(distances), np.array([[step.info["velocity_distance"] for step in steps] for steps in played])
 
 
 def reported_steps(horizon: int) -> range:
@@ -69,7 +60,7 @@ def main() -> None:
     buffer = model.replay_buffer
     stored = buffer.next_observations["achieved_goal"][: buffer.pos if not buffer.full else None, 0]
     stored_speed = np.linalg.norm(stored[:, 2:], axis=1)
-    gcslnf = rollouts(lambda env, obs: model.predict(obs, deterministic=True)[0], args.episodes)
+    gcslnf = rollouts(greedy(model), args.episodes)
     scripted = rollouts(ENVIRONMENTS[ENV_ID].scripted_policy, args.episodes)
     steps = " | ".join(f"t = {t + 1}" for t in reported_steps(gcslnf[0].shape[1]))
     lines = [

@@ -21,6 +21,7 @@ import numpy as np
 import torch as th
 
 from sb3_gcslnf import ALGORITHMS, configure_torch_for_small_networks
+from sb3_gcslnf.envs.rollout import greedy, play_episodes
 from sb3_gcslnf.experiments.spec import CURVE_SEED
 from sb3_gcslnf.instruments.versions import versions_line
 
@@ -48,20 +49,15 @@ def critic_at(model, obs: dict[str, np.ndarray], action: np.ndarray, n_random: i
 
 def measure(model, episodes: int, with_critic: bool) -> dict[str, float]:
     """Final and least distance per episode, |a| and (GCSL-NF) the critic at the states within the radius."""
-    env = gym.make(ENV_ID)
     finals, least, motion, critic = [], [], [], []
-    for episode in range(episodes):
-        obs, _ = env.reset(seed=CURVE_SEED + episode)
-        distances, done = [], False
-        while not done:
-            action, _ = model.predict(obs, deterministic=True)
+    for steps in play_episodes(ENV_ID, greedy(model), episodes, CURVE_SEED):
+        for step in steps:
+            obs, action = step.observation, step.action
             if np.linalg.norm(obs["achieved_goal"] - obs["desired_goal"]) < SUCCESS_RADIUS:
                 motion.append(float(np.abs(action[:3]).mean()))
                 if with_critic:
                     critic.append(critic_at(model, obs, action))
-            obs, _, terminated, truncated, info = env.step(action)
-            distances.append(info["distance"])
-            done = terminated or truncated
+        distances = [step.info["distance"] for step in steps]
         finals.append(distances[-1])
         least.append(min(distances))
     result = {"final": float(np.mean(finals)), "least": float(np.mean(least)), "states_in_radius": len(motion),

@@ -22,7 +22,6 @@ import argparse
 import json
 from pathlib import Path
 
-import gymnasium as gym
 import numpy as np
 import torch as th
 import torch.nn.functional as F
@@ -30,7 +29,7 @@ import torch.nn.functional as F
 from sb3_gcslnf import configure_torch_for_small_networks
 from sb3_gcslnf.common.torch_layers import DEFAULT_NET_ARCH, mlp
 from sb3_gcslnf.envs.lidar_nav import LidarNavEnv, lidar_straight_line
-from sb3_gcslnf.envs.rollout import run_episodes
+from sb3_gcslnf.envs.rollout import play_episodes, run_episodes
 from sb3_gcslnf.experiments.spec import CURVE_SEED
 from sb3_gcslnf.instruments.versions import versions_line
 
@@ -52,18 +51,18 @@ def features(env: LidarNavEnv, obs: dict[str, np.ndarray], inputs: str) -> np.nd
 
 def scripted_dataset(episodes: int) -> dict[str, np.ndarray]:
     """Both input kinds and the scripted action of every step of ``episodes`` episodes (reset seeds 0..)."""
-    env = gym.make(ENV)
     rows: dict[str, list] = {"scans": [], "poses": [], "action": []}
-    for episode in range(episodes):
-        obs, _ = env.reset(seed=episode)
-        done = False
-        while not done:
-            action = lidar_straight_line(env.unwrapped, obs)
-            for inputs in ("scans", "poses"):
-                rows[inputs].append(features(env.unwrapped, obs, inputs))
-            rows["action"].append(action)
-            obs, _, terminated, truncated, _ = env.step(action)
-            done = terminated or truncated
+
+    def recorded(env: LidarNavEnv, obs: dict[str, np.ndarray]) -> int:
+        """The scripted action, with both input kinds of the state it acts in (the pose is the env's now)."""
+        action = lidar_straight_line(env, obs)
+        for inputs in ("scans", "poses"):
+            rows[inputs].append(features(env, obs, inputs))
+        rows["action"].append(action)
+        return action
+
+    for _ in play_episodes(ENV, recorded, episodes, 0):
+        pass
     return {key: np.asarray(value, dtype=np.float32 if key != "action" else np.int64) for key, value in rows.items()}
 
 

@@ -32,6 +32,7 @@ import numpy as np
 import torch as th
 
 from sb3_gcslnf import ALGORITHMS, ENVIRONMENTS, configure_torch_for_small_networks
+from sb3_gcslnf.envs.rollout import greedy, play_episodes
 from sb3_gcslnf.experiments.spec import FINAL_SEED
 from sb3_gcslnf.instruments.diagnostics import top_two_scores
 from sb3_gcslnf.instruments.versions import versions_line
@@ -100,23 +101,19 @@ def train(variant: str, steps: int, seed: int):
 
 
 def play(model, episodes: int = 200, seed: int = FINAL_SEED) -> dict[str, dict[str, float]]:
-    env = gym.make(ENV)
-    scripted = ENVIRONMENTS[ENV].scripted_policy
     rows = []
-    for episode in range(episodes):
-        obs, _ = env.reset(seed=seed + episode)
-        start, goal = obs["achieved_goal"].copy(), obs["desired_goal"].copy()
-        closest, still, steps, done = np.inf, 0, 0, False
-        while not done:
-            action = scripted(env.unwrapped, obs) if model is None else int(model.predict(obs, deterministic=True)[0])
-            before = obs["achieved_goal"].copy()
-            obs, _, terminated, truncated, _ = env.step(action)
-            done, steps = terminated or truncated, steps + 1
-            away = float(np.linalg.norm(obs["achieved_goal"] - goal))
-            still += np.linalg.norm(obs["achieved_goal"] - before) < 0.02 and away > 0.1  # moves are 0.05 (+ noise)
+    for steps in play_episodes(ENV, ENVIRONMENTS[ENV].scripted_policy if model is None else greedy(model), episodes, seed):
+        start, goal = steps[0].observation["achieved_goal"], steps[0].observation["desired_goal"]
+        closest, still = np.inf, 0
+        for step in steps:
+            after = step.next_observation["achieved_goal"]
+            away = float(np.linalg.norm(after - goal))
+            still += (
+                np.linalg.norm(after - step.observation["achieved_goal"]) < 0.02 and away > 0.1
+            )  # moves are 0.05 (+ noise)
             closest = min(closest, away)
-        end = obs["achieved_goal"]
-        rows.append((blocked(start, goal), np.linalg.norm(end - goal), np.linalg.norm(end) < 0.43, still / steps, closest,
+        end = steps[-1].next_observation["achieved_goal"]
+        rows.append((blocked(start, goal), np.linalg.norm(end - goal), np.linalg.norm(end) < 0.43, still / len(steps), closest,
                      needs_detour(start, goal)))  # fmt: skip
     table = np.array(rows, dtype=float)
     groups = {"free": table[:, 0] == 0, "blocked": table[:, 0] == 1, "around": (table[:, 0] == 1) & (table[:, 5] == 0),

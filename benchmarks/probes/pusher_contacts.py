@@ -16,11 +16,11 @@ import argparse
 import json
 from pathlib import Path
 
-import gymnasium as gym
 import numpy as np
 
 from sb3_gcslnf import GCSLNF, configure_torch_for_small_networks
 from sb3_gcslnf.common.episode_buffer import EpisodeReplayBuffer
+from sb3_gcslnf.envs.rollout import play_episodes
 from sb3_gcslnf.instruments.versions import versions_line
 
 ENV = "sb3_gcslnf/Pusher-v0"
@@ -47,17 +47,12 @@ def puck_displacements(buffer: EpisodeReplayBuffer, since: int) -> np.ndarray:
 
 
 def random_policy_displacements(episodes: int = 200) -> np.ndarray:
-    env = gym.make(ENV)
-    env.action_space.seed(0)
-    moved = []
-    for episode in range(episodes):
-        obs, _ = env.reset(seed=episode)
-        start, done = obs["observation"][2:].copy(), False
-        while not done:
-            obs, _, terminated, truncated, _ = env.step(env.action_space.sample())
-            done = terminated or truncated
-        moved.append(np.linalg.norm(obs["observation"][2:] - start))
-    return np.array(moved)
+    return np.array(
+        [
+            np.linalg.norm(steps[-1].next_observation["observation"][2:] - steps[0].observation["observation"][2:])
+            for steps in play_episodes(ENV, None, episodes, 0)
+        ]
+    )
 
 
 def main() -> None:

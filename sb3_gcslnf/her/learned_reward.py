@@ -61,9 +61,9 @@ class LearnedRewardHerReplayBuffer(HerReplayBuffer):
     :param distance_kwargs: keyword arguments of ``LearnedDistance`` (threshold n = 5, ``net_arch``,
         ``pairs_per_step``, ...).
     :param distance_learning_rate: Adam's rate for p_phi (GCSL-NF's 1e-3).
-    :param buffer_size, observation_space, action_space, device, n_envs, env, goal_selection_strategy,
-        n_sampled_goal, copy_info_dict, optimize_memory_usage, handle_timeout_termination: as SB3's
-        ``HerReplayBuffer`` (the algorithm passes the first ones and ``env``).
+
+    The other arguments are SB3's ``HerReplayBuffer``'s (the algorithm passes the buffer's size, spaces, device,
+    ``n_envs`` and ``env``).
     """
 
     def __init__(

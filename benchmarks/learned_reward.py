@@ -1,0 +1,141 @@
+"""HER rewarded by the learned distance p_phi (``LearnedRewardHerReplayBuffer``) beside HER's L2 reward and GCSL-NF:
+final distances per reward form, heatmaps of both rewards on four-room and LiDAR, and how each ranks four-room's
+shortest path.
+
+    python benchmarks/sweep.py --algo her_dqn_learned --rows four_room obstacle --keep-models \\
+        --variants default log_proximity threshold --seeds 0 1 2 --results benchmarks/results/sweeps/learned_reward
+    python benchmarks/learned_reward.py [--results benchmarks/results/sweeps/learned_reward]
+
+The heatmaps come from the seed-0 models the sweep keeps (``--keep-models``; not committed) of the default reward
+form; the table to ``<results>/comparison.md``, the numbers to ``<results>/figures.json``, the picture to
+``docs/learned_reward_heatmaps.png``.
+"""
+
+from __future__ import annotations
+
+import argparse
+import json
+from pathlib import Path
+
+import gymnasium as gym
+import matplotlib
+import numpy as np
+import torch as th
+from stable_baselines3.common.vec_env import DummyVecEnv
+
+from sb3_gcslnf import configure_torch_for_small_networks
+from sb3_gcslnf.experiments.report import finals, load_results
+from sb3_gcslnf.experiments.spec import CURVE_SEED
+from sb3_gcslnf.experiments.tables import ROWS
+from sb3_gcslnf.her import LearnedRewardDQN, LearnedRewardHerReplayBuffer
+from sb3_gcslnf.instruments.distance_ranks import rank_correlations
+from sb3_gcslnf.instruments.heatmaps import goal_map, plot_goal_map
+from sb3_gcslnf.instruments.versions import versions_line
+
+matplotlib.use("Agg")
+from matplotlib import pyplot as plt
+
+ROOT = Path(__file__).parents[1]
+RESULTS, GRID, DOCS = ROOT / "benchmarks/results/sweeps/learned_reward", ROOT / "experiments/results", ROOT / "docs"
+FOUR_ROOM = "sb3_gcslnf/FourRoom-v0"
+REFERENCES = {"four_room": (-0.6, -0.6), "lidar": (100.0, 90.0)}  # the goal marked on each heatmap
+GOAL_KWARGS = {"four_room": {}, "lidar": {"heading_index": 0}}
+FORMS = {"her_dqn_learned": "p - 1", "her_dqn_learned-log_proximity": "log p", "her_dqn_learned-threshold": "threshold"}
+
+
+class L2Proximity:
+    """exp(-||x - x'||): ranks pairs as HER's L2 reward -||x - g|| does (for ``rank_correlations``)."""
+
+    @staticmethod
+    def proximity(x: th.Tensor, x_prime: th.Tensor) -> th.Tensor:
+        return th.exp(-th.linalg.vector_norm(x - x_prime, dim=1))
+
+
+def l2_reward(goals: np.ndarray, references: np.ndarray) -> np.ndarray:
+    """HER's reward of the paper, -||x - g||."""
+    return -np.linalg.norm(goals - references, axis=1)
+
+
+def comparison(results: Path, rows: list[str]) -> str:
+    """Final distance (first metric, mean ± std (seeds)) of HER DQN with each reward, beside GCSL-NF, per row."""
+    sweep, grid = load_results(results / "her_dqn_learned"), load_results(GRID)
+    columns = {"HER DQN, L2 reward": (grid, "her_dqn"), **{f"HER DQN, p_phi reward ({form})": (sweep, label)
+               for label, form in FORMS.items()}, "GCSL-NF": (grid, "gcslnf")}  # fmt: skip
+    lines = ["| row | " + " | ".join(columns) + " |", "|---|" + "---|" * len(columns)]
+    for row in rows:
+        metric = ROWS[row].metrics[0]
+        cells = []
+        for loaded, label in columns.values():
+            values = finals(loaded, row, label, metric)
+            cells.append(f"{values.mean():.3f} ± {values.std():.3f} ({len(values)})" if len(values) else "missing")
+        lines.append(f"| {row} | " + " | ".join(cells) + " |")
+    return "\n".join(lines)
+
+
+def draw_row(row: str, buffer: LearnedRewardHerReplayBuffer, axes: np.ndarray) -> dict[str, dict[str, float]]:
+    """The p_phi reward and the L2 reward towards the row's marked goal, side by side; on four-room with how
+    each ranks the shortest path."""
+    env, reference, kwargs = gym.make(ROWS[row].env_id).unwrapped, REFERENCES[row], GOAL_KWARGS[row]
+    learned = goal_map(lambda g, r: buffer.learned_rewards(g, r, None).numpy(), env, reference, 60, **kwargs)
+    l2 = goal_map(l2_reward, env, reference, 60, **kwargs)
+    plot_goal_map(learned, env, reference, axes[0], "p_phi(x, g) - 1", (-1.0, 0.0))
+    plot_goal_map(l2, env, reference, axes[1], "-||x - g||", (float(np.nanmin(l2)), 0.0))
+    titles = [f"{row}: p_phi reward (HER DQN, seed 0)", f"{row}: L2 reward"]
+    numbers = {}
+    if ROWS[row].env_id == FOUR_ROOM:
+        numbers = {"p_phi reward": rank_correlations(buffer.distance, FOUR_ROOM, seed=CURVE_SEED),
+                   "L2 reward": rank_correlations(L2Proximity(), FOUR_ROOM, seed=CURVE_SEED)}  # fmt: skip
+        titles = [f"{title}\nSpearman {ranks['all pairs']:.2f}, local {ranks['local']:.2f}"
+                  for title, ranks in zip(titles, numbers.values(), strict=True)]  # fmt: skip
+    for axis, title in zip(axes, titles, strict=True):
+        axis.set_title(title, fontsize=9)
+    return numbers
+
+
+def learned_reward_of(model_file: Path, env_id: str) -> LearnedRewardHerReplayBuffer:
+    """The learned-reward buffer (p_phi lives in it) of a saved HER DQN (p_phi reward), loaded on its env."""
+    model = LearnedRewardDQN.load(model_file, env=DummyVecEnv([lambda: gym.make(env_id)]))
+    assert isinstance(model.replay_buffer, LearnedRewardHerReplayBuffer)
+    return model.replay_buffer
+
+
+def heatmaps(results: Path, path: Path) -> dict[str, dict[str, float]]:
+    """For each row with a kept seed-0 model: its p_phi reward and the L2 reward towards the marked goal."""
+    numbers: dict[str, dict[str, float]] = {}
+    panels = []
+    for row in REFERENCES:
+        model_file = results / "her_dqn_learned" / row / f"{row}__her_dqn_learned__seed0.zip"
+        if model_file.exists():
+            panels.append((row, learned_reward_of(model_file, ROWS[row].env_id)))
+    if not panels:
+        return numbers
+    figure, axes = plt.subplots(len(panels), 2, figsize=(8.8, 4 * len(panels)), squeeze=False)
+    for (row, buffer), row_axes in zip(panels, axes, strict=True):
+        numbers.update(draw_row(row, buffer, row_axes))
+    figure.tight_layout()
+    figure.savefig(path, dpi=110)
+    plt.close(figure)
+    return numbers
+
+
+def main() -> None:
+    parser = argparse.ArgumentParser(description=__doc__.splitlines()[0])
+    parser.add_argument("--results", type=Path, default=RESULTS)
+    parser.add_argument("--rows", nargs="+", default=["four_room", "obstacle"], choices=list(ROWS))
+    args = parser.parse_args()
+    configure_torch_for_small_networks(1)
+    table = comparison(args.results, args.rows)
+    text = (f"# HER DQN rewarded by p_phi ({Path(__file__).name})\n\nFinal distance, mean ± std (seeds), of HER DQN "
+            f"with the paper's L2 reward and GCSL-NF (the grid, `experiments/results`) and of HER DQN rewarded by "
+            f"p_phi in each form (`benchmarks/sweep.py --algo her_dqn_learned`); {versions_line()}.\n\n{table}\n")  # fmt: skip
+    args.results.mkdir(parents=True, exist_ok=True)
+    (args.results / "comparison.md").write_text(text)
+    print(text)
+    numbers = heatmaps(args.results, DOCS / "learned_reward_heatmaps.png")
+    if numbers:
+        (args.results / "figures.json").write_text(json.dumps({"four_room_spearman": numbers}, indent=2) + "\n")
+        print(json.dumps(numbers, indent=2))
+
+
+if __name__ == "__main__":
+    main()
