@@ -22,7 +22,7 @@ def rank_correlations(distance: Any, env_id: str, seed: int, pairs: int = 512) -
     """Spearman's correlation of 1 - p(x, x') with the env's shortest path (``shortest_path_lengths``) over pairs of
     seeded reset states ("all pairs"), and over pairs whose x' is uniform within ``LOCAL_RADIUS`` of x per
     coordinate ("local"), where a local distance is meant to rank. ``distance.proximity`` takes two tensors."""
-    env = gym.make(env_id)
+    env: Any = gym.make(env_id).unwrapped  # shortest_path_lengths(x, x') of the env's map
     probes = probe_observations(env_id, pairs, seed=seed)
     x = probes["achieved_goal"]
     space = env.observation_space["achieved_goal"]
@@ -32,5 +32,5 @@ def rank_correlations(distance: Any, env_id: str, seed: int, pairs: int = 512) -
     for name, x_prime in partners.items():
         with th.no_grad():
             proximity = distance.proximity(th.as_tensor(x), th.as_tensor(x_prime)).numpy()
-        numbers[name] = float(spearmanr(1 - proximity, env.unwrapped.shortest_path_lengths(x, x_prime)).statistic)
+        numbers[name] = float(spearmanr(1 - proximity, env.shortest_path_lengths(x, x_prime)).statistic)
     return numbers
