@@ -16,7 +16,7 @@ from sb3_gcslnf.experiments.identity import configuration, configuration_hash
 from sb3_gcslnf.experiments.report import BOUNDS, aggregate, load_results, normalised_scores, report, row_lines
 from sb3_gcslnf.experiments.runs import run
 from sb3_gcslnf.experiments.spec import RunSpec, build_model
-from sb3_gcslnf.experiments.tables import ROWS, TABLE_3
+from sb3_gcslnf.experiments.tables import EXTRA_3, ROWS, TABLE_3
 from sb3_gcslnf.instruments.checkpoints import checkpoint_steps
 
 TINY = ["--rows", "point_mass", "--seeds", "0", "--steps", "1000", "--eval-freq", "500", "--eval-episodes", "3",
@@ -82,10 +82,10 @@ def test_an_uninterrupted_run_repeats_bit_for_bit(tmp_path):
 def test_the_grid_takes_its_rows_algorithms_and_budgets_from_the_registries(tmp_path):
     specs = grid(None, ["pusher", "car_point_mass"], [0, 1], None)
     assert {(spec.row, spec.algo) for spec in specs} == {
-        *(("pusher", algo) for algo in (*TABLE_3, "her_dqn_tuned")),  # the paper's columns and the extra one
+        *(("pusher", algo) for algo in (*TABLE_3, *EXTRA_3)),  # the paper's columns and the extra ones
         *(("car_point_mass", algo) for algo in ROWS["car_point_mass"].all_algorithms),
     }
-    assert {spec.steps for spec in specs} == {50_000} and len(specs) == 2 * (7 + 5)
+    assert {spec.steps for spec in specs} == {50_000} and len(specs) == 2 * (8 + 6)
     assert [spec.algo for spec in grid(["gcslnf"], ["four_room"], [0], 999)] == ["gcslnf"]
     fabricate(tmp_path, "pusher", "gcslnf", [0.1], steps=50_000)
     todo, notes = pending(specs, tmp_path)
@@ -111,7 +111,7 @@ def test_the_table_shows_mean_std_and_seeds_bolds_the_best_and_marks_missing_cel
     fabricate(tmp_path, "point_mass", "gcsl", [0.4, 0.5])
     ours, paper = row_lines(ROWS["point_mass"], load_results(tmp_path))
     cells = ours.split(" | ")
-    assert cells[3:] == ["**0.200 ± 0.082** (3)", "0.450 ± 0.050 (2)", *["missing"] * 4, "missing |"]  # 6 + HER DQN (tuned)
+    assert cells[3:] == ["**0.200 ± 0.082** (3)", "0.450 ± 0.050 (2)", *["missing"] * 5, "missing |"]  # 6 + 2 extra
     assert "**0.065 ± 0.014**" in paper and paper.count("**") == 2  # the paper's best of the row: CGCRL
 
 
@@ -119,15 +119,22 @@ def test_the_extra_columns_come_after_the_papers_with_no_figure_of_the_paper(tmp
     fabricate(tmp_path, "point_mass", "gcslnf", [0.1, 0.2, 0.3])
     fabricate(tmp_path, "point_mass", "her_dqn_tuned", [0.05, 0.07])
     ours, paper = row_lines(ROWS["point_mass"], load_results(tmp_path))
-    assert ours.split(" | ")[3:] == ["0.200 ± 0.082 (3)", *["missing"] * 5, "**0.060 ± 0.010** (2) |"]  # ours: best of all
-    assert paper.endswith("| **0.065 ± 0.014** | — |")  # the paper's best among its own columns; none for the extra one
+    assert ours.split(" | ")[3:] == [
+        "0.200 ± 0.082 (3)",
+        *["missing"] * 5,
+        "**0.060 ± 0.010** (2)",
+        "missing |",
+    ]  # best of all
+    assert paper.endswith("| **0.065 ± 0.014** | — | — |")  # the paper's best among its own columns; none for the extra ones
     bounds_file = tmp_path / "bounds.json"
     bounds_file.write_text(json.dumps({"bounds": {}}))
     text = report(tmp_path, tmp_path / "out", bounds_file)
-    header = "| row | metric | | GCSL-NF | GCSL | HER DQN | HER A2C | W-GCSL | CGCRL | HER DQN (tuned) |"
-    assert f"{header}\n|---|---|---|{'---|' * 7}" in text
-    assert "| row | metric | | GCSL-NF | GCSL | HER DDPG | CGCRL | TQC + HER |" in text
-    assert "| car_point_mass (50000 steps, no runs) | position | ours | " + " | ".join(["missing"] * 5) + " |" in text
+    header = (
+        "| row | metric | | GCSL-NF | GCSL | HER DQN | HER A2C | W-GCSL | CGCRL | HER DQN (tuned) | HER DQN (p_phi reward) |"
+    )
+    assert f"{header}\n|---|---|---|{'---|' * 8}" in text
+    assert "| row | metric | | GCSL-NF | GCSL | HER DDPG | CGCRL | TQC + HER | HER DDPG (p_phi reward) |" in text
+    assert "| car_point_mass (50000 steps, no runs) | position | ours | " + " | ".join(["missing"] * 6) + " |" in text
     assert "No run was resumed from a checkpoint." in text
     resumed_file = tmp_path / "point_mass" / "point_mass__gcslnf__seed1.json"
     resumed_file.write_text(json.dumps({**json.loads(resumed_file.read_text()), "resumed_at_steps": [2500, 10000]}))

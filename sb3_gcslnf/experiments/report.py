@@ -332,8 +332,9 @@ def report(results: Path, out: Path, bounds_file: Path = BOUNDS) -> str:
         "Final distance to the goal after each row's budget (the same for every algorithm of a row), "
         f"{_settings(loaded)}, reset seeds fixed; mean ± std over seeds (their number in brackets), one "
         "configuration per cell; the paper's figures are its appendix C (5 seeds, its budget unstated). Lowest mean "
-        f"of each line in bold. The columns after the paper's ({', '.join(extras)}) are extra baselines with rl-zoo3's "
-        f"settings, not in the paper ({NOT_IN_PAPER}). Versions: {_versions(loaded)}. {_resumed(loaded)}",
+        f"of each line in bold. The columns after the paper's ({', '.join(extras)}) are extra baselines, not in the "
+        f"paper ({NOT_IN_PAPER}): the HER baselines with rl-zoo3's settings, and the paper's HER rewarded by its "
+        f"learned distance p_phi. Versions: {_versions(loaded)}. {_resumed(loaded)}",
         "",
         table(TABLE_3, loaded, "Table 3: discrete actions", grid.stale),
         "",
