@@ -1,8 +1,9 @@
 """Pretrained GCSL-NF agents, one per environment, in rl-zoo3's folder layout under ``pretrained/``.
 
 Each is ``python -m sb3_gcslnf.zoo train --algo gcslnf --env ENV --seed 0`` at the zoo file's settings (the
-package's defaults and the grid row's budget), without checkpoints, evaluations or its replay buffer; then 100
-greedy episodes from the grid's final reset seeds give its final distance. ``pretrained/README.md`` lists each
+package's defaults and the grid row's budget), without checkpoints, evaluations, its replay buffer or its
+optimizers' moments (``weights_only``); then 100 greedy episodes from the grid's final reset seeds give its final
+distance. ``pretrained/README.md`` lists each
 agent's size and final distance. Play one with
 
     python -m sb3_gcslnf.zoo enjoy --algo gcslnf --env sb3_gcslnf/FourRoom-v0 -f pretrained --no-render
@@ -15,12 +16,14 @@ An agent already there is kept unless ``--retrain``; the README lists every agen
 from __future__ import annotations
 
 import argparse
+import functools
 import shutil
 import subprocess
 import sys
 from pathlib import Path
 
 import gymnasium as gym
+import torch as th
 
 from sb3_gcslnf import ALGORITHMS, ENVIRONMENTS, GCSLNF, evaluate_final_distance
 from sb3_gcslnf.experiments.spec import FINAL_SEED
@@ -48,7 +51,19 @@ def train(env_id: str) -> Path:
     for path in run_folder(env_id).rglob("*"):
         if path.is_file() and path != model_file(env_id) and path.name not in KEPT:
             path.unlink()
+    weights_only(model_file(env_id))
     return model_file(env_id)
+
+
+def weights_only(path: Path) -> None:
+    """Save the model at ``path`` again without its optimizers' moments: the same networks, about 40% of the size.
+    SB3's ``load`` still finds every optimizer (a fresh Adam state); further training starts its moments anew."""
+    model = GCSLNF.load(path)
+    for name in model._get_torch_save_params()[0]:
+        optimizer = functools.reduce(getattr, name.split("."), model)
+        if isinstance(optimizer, th.optim.Optimizer):
+            optimizer.state.clear()
+    model.save(path)
 
 
 def table_row(env_id: str) -> str:
