@@ -52,7 +52,16 @@ def train(env_id: str) -> Path:
         if path.is_file() and path != model_file(env_id) and path.name not in KEPT:
             path.unlink()
     weights_only(model_file(env_id))
+    without_machine_paths(run_folder(env_id))
     return model_file(env_id)
+
+
+def without_machine_paths(folder: Path) -> None:
+    """rl-zoo3's settings files with paths relative to the repository and ``python`` for the interpreter."""
+    for path in folder.rglob("*"):
+        if path.name in KEPT:
+            text = path.read_text().replace(sys.executable, "python")
+            path.write_text(text.replace(f"{FOLDER.parent}/", ""))
 
 
 def weights_only(path: Path) -> None:

@@ -1,0 +1,37 @@
+!!python/object/apply:collections.OrderedDict
+- - - alpha
+    - 0.2
+  - - batch_size
+    - 256
+  - - beta_original
+    - 1.0
+  - - beta_plus
+    - 1.0
+  - - buffer_size
+    - 1000000
+  - - distance_class
+    - learned
+  - - distance_kwargs
+    - threshold: 5
+  - - future_discount
+    - auto
+  - - gamma
+    - 0.98
+  - - gradient_steps
+    - 1
+  - - learning_rate
+    - 0.001
+  - - learning_starts
+    - 0
+  - - monitor_kwargs
+    - dict(info_keywords=('is_success', 'distance'))
+  - - n_timesteps
+    - 50000
+  - - policy
+    - MultiInputPolicy
+  - - policy_kwargs
+    - dict(net_arch=[400, 300], activation_fn=nn.SiLU)
+  - - tau
+    - 1.0
+  - - train_freq
+    - 4
