@@ -148,10 +148,15 @@ class LearnedRewardHerReplayBuffer(HerReplayBuffer):
         minimise(loss, [self.distance.optimizer])
         self.distance_loss = loss.item()
 
+    def _filled(self) -> int:
+        """Positions written so far: the rest of the arrays holds no episode."""
+        return self.buffer_size if self.full else self.pos
+
     def _episode_firsts(self) -> np.ndarray:
         """Flat indices (position * n_envs + env) of the first transition of every finished episode, ascending."""
-        positions = np.arange(self.buffer_size)[:, None]
-        return np.flatnonzero((self.ep_length > 0) & (self.ep_start % self.buffer_size == positions))
+        filled = self._filled()
+        positions = np.arange(filled)[:, None]
+        return np.flatnonzero((self.ep_length[:filled] > 0) & (self.ep_start[:filled] % self.buffer_size == positions))
 
     def _achieved_goals(self, start: np.ndarray, env_column: np.ndarray, state: np.ndarray) -> np.ndarray:
         """Achieved goal of state ``state`` (0 <= state <= T) of each episode (its start and env column), raw."""
@@ -165,7 +170,7 @@ class LearnedRewardHerReplayBuffer(HerReplayBuffer):
         """GCSL-NF's pairs for eq. 6-8 from finished episodes only: anchors uniform over their states (an episode
         drawn as a uniform finished transition's), D+ and D-1 partners in the anchor's episode, D-2 in another."""
         threshold = self.distance.threshold
-        finished = np.flatnonzero(self.ep_length > 0)
+        finished = np.flatnonzero(self.ep_length[: self._filled()] > 0)
         position, column = np.divmod(finished[np.random.randint(len(finished), size=batch_size)], self.n_envs)
         start, length = self.ep_start[position, column], self.ep_length[position, column]
         anchor = (np.random.rand(batch_size) * (length + 1)).astype(np.int64)
