@@ -131,10 +131,10 @@ def main() -> None:
     args.results.mkdir(parents=True, exist_ok=True)
     (args.results / "comparison.md").write_text(text)
     print(text)
-    numbers = heatmaps(args.results, DOCS / "learned_reward_heatmaps.png")
-    if numbers:
-        (args.results / "figures.json").write_text(json.dumps({"four_room_spearman": numbers}, indent=2) + "\n")
-        print(json.dumps(numbers, indent=2))
+    numbers = {"L2 reward": rank_correlations(L2Proximity(), FOUR_ROOM, seed=CURVE_SEED)}
+    numbers.update(heatmaps(args.results, DOCS / "learned_reward_heatmaps.png"))  # p_phi's, once a model is kept
+    (args.results / "figures.json").write_text(json.dumps({"four_room_spearman": numbers}, indent=2) + "\n")
+    print(json.dumps(numbers, indent=2))
 
 
 if __name__ == "__main__":
