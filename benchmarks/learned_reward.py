@@ -72,9 +72,11 @@ def comparison(results: Path, rows: list[str]) -> str:
     return "\n".join(lines)
 
 
-def draw_row(row: str, buffer: LearnedRewardHerReplayBuffer, axes: np.ndarray) -> dict[str, dict[str, float]]:
+def draw_row(
+    row: str, buffer: LearnedRewardHerReplayBuffer, axes: np.ndarray, l2_ranks: dict[str, float]
+) -> dict[str, dict[str, float]]:
     """The p_phi reward and the L2 reward towards the row's marked goal, side by side; on four-room with how
-    each ranks the shortest path."""
+    each ranks the shortest path (the L2 reward's: ``l2_ranks``)."""
     env, reference, kwargs = gym.make(ROWS[row].env_id).unwrapped, REFERENCES[row], GOAL_KWARGS[row]
     learned = goal_map(lambda g, r: buffer.learned_rewards(g, r, None).numpy(), env, reference, 60, **kwargs)
     l2 = goal_map(l2_reward, env, reference, 60, **kwargs)
@@ -83,10 +85,9 @@ def draw_row(row: str, buffer: LearnedRewardHerReplayBuffer, axes: np.ndarray) -
     titles = [f"{row}: p_phi reward (HER DQN, seed 0)", f"{row}: L2 reward"]
     numbers = {}
     if ROWS[row].env_id == FOUR_ROOM:
-        numbers = {"p_phi reward": rank_correlations(buffer.distance, FOUR_ROOM, seed=CURVE_SEED),
-                   "L2 reward": rank_correlations(L2Proximity(), FOUR_ROOM, seed=CURVE_SEED)}  # fmt: skip
+        numbers = {"p_phi reward": rank_correlations(buffer.distance, FOUR_ROOM, seed=CURVE_SEED)}
         titles = [f"{title}\nSpearman {ranks['all pairs']:.2f}, local {ranks['local']:.2f}"
-                  for title, ranks in zip(titles, numbers.values(), strict=True)]  # fmt: skip
+                  for title, ranks in zip(titles, (numbers["p_phi reward"], l2_ranks), strict=True)]  # fmt: skip
     for axis, title in zip(axes, titles, strict=True):
         axis.set_title(title, fontsize=9)
     return numbers
@@ -99,7 +100,7 @@ def learned_reward_of(model_file: Path, env_id: str) -> LearnedRewardHerReplayBu
     return model.replay_buffer
 
 
-def heatmaps(results: Path, path: Path) -> dict[str, dict[str, float]]:
+def heatmaps(results: Path, path: Path, l2_ranks: dict[str, float]) -> dict[str, dict[str, float]]:
     """For each row with a kept seed-0 model: its p_phi reward and the L2 reward towards the marked goal."""
     numbers: dict[str, dict[str, float]] = {}
     panels = []
@@ -111,7 +112,7 @@ def heatmaps(results: Path, path: Path) -> dict[str, dict[str, float]]:
         return numbers
     figure, axes = plt.subplots(len(panels), 2, figsize=(8.8, 4 * len(panels)), squeeze=False)
     for (row, buffer), row_axes in zip(panels, axes, strict=True):
-        numbers.update(draw_row(row, buffer, row_axes))
+        numbers.update(draw_row(row, buffer, row_axes, l2_ranks))
     figure.tight_layout()
     figure.savefig(path, dpi=110)
     plt.close(figure)
@@ -132,7 +133,7 @@ def main() -> None:
     (args.results / "comparison.md").write_text(text)
     print(text)
     numbers = {"L2 reward": rank_correlations(L2Proximity(), FOUR_ROOM, seed=CURVE_SEED)}
-    numbers.update(heatmaps(args.results, DOCS / "learned_reward_heatmaps.png"))  # p_phi's, once a model is kept
+    numbers.update(heatmaps(args.results, DOCS / "learned_reward_heatmaps.png", numbers["L2 reward"]))  # p_phi's, once kept
     (args.results / "figures.json").write_text(json.dumps({"four_room_spearman": numbers}, indent=2) + "\n")
     print(json.dumps(numbers, indent=2))
 

@@ -42,7 +42,7 @@ def model_file(env_id: str) -> Path:
     return run_folder(env_id) / f"{env_id.replace('/', '-')}.zip"
 
 
-def train(env_id: str) -> Path:
+def train(env_id: str) -> None:
     """Train the agent of ``env_id`` afresh; keep the model and rl-zoo3's settings files only."""
     shutil.rmtree(run_folder(env_id), ignore_errors=True)
     command = [sys.executable, "-m", "sb3_gcslnf.zoo", "train", "--algo", "gcslnf", "--env", env_id, "--seed", "0",
@@ -53,7 +53,6 @@ def train(env_id: str) -> Path:
             path.unlink()
     weights_only(model_file(env_id))
     without_machine_paths(run_folder(env_id))
-    return model_file(env_id)
 
 
 def without_machine_paths(folder: Path) -> None:

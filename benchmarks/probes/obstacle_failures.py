@@ -108,9 +108,8 @@ def play(model, episodes: int = 200, seed: int = FINAL_SEED) -> dict[str, dict[s
         for step in steps:
             after = step.next_observation["achieved_goal"]
             away = float(np.linalg.norm(after - goal))
-            still += (
-                np.linalg.norm(after - step.observation["achieved_goal"]) < 0.02 and away > 0.1
-            )  # moves are 0.05 (+ noise)
+            moved = np.linalg.norm(after - step.observation["achieved_goal"])
+            still += moved < 0.02 and away > 0.1  # moves are 0.05 (+ noise)
             closest = min(closest, away)
         end = steps[-1].next_observation["achieved_goal"]
         rows.append((blocked(start, goal), np.linalg.norm(end - goal), np.linalg.norm(end) < 0.43, still / len(steps), closest,

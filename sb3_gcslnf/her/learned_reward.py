@@ -142,9 +142,10 @@ class LearnedRewardHerReplayBuffer(HerReplayBuffer):
     # ------------------------------------------------------------------ p_phi
     def train_distance(self, n_pairs: int, env: VecNormalize | None = None) -> None:
         """One gradient step of eq. 9 on ``n_pairs`` pairs (a third of each kind); none before two finished episodes."""
-        if len(self._episode_firsts()) < 2:
+        firsts = self._episode_firsts()
+        if len(firsts) < 2:
             return
-        loss = self.distance.loss(self.sample_distance_pairs(max(n_pairs // 3, 1), env))
+        loss = self.distance.loss(self._distance_pairs(max(n_pairs // 3, 1), firsts, env))
         minimise(loss, [self.distance.optimizer])
         self.distance_loss = loss.item()
 
@@ -169,6 +170,10 @@ class LearnedRewardHerReplayBuffer(HerReplayBuffer):
     def sample_distance_pairs(self, batch_size: int, env: VecNormalize | None = None) -> DistancePairs:
         """GCSL-NF's pairs for eq. 6-8 from finished episodes only: anchors uniform over their states (an episode
         drawn as a uniform finished transition's), D+ and D-1 partners in the anchor's episode, D-2 in another."""
+        return self._distance_pairs(batch_size, self._episode_firsts(), env)
+
+    def _distance_pairs(self, batch_size: int, firsts: np.ndarray, env: VecNormalize | None) -> DistancePairs:
+        """``sample_distance_pairs`` given ``_episode_firsts()`` (at least two)."""
         threshold = self.distance.threshold
         finished = np.flatnonzero(self.ep_length[: self._filled()] > 0)
         position, column = np.divmod(finished[np.random.randint(len(finished), size=batch_size)], self.n_envs)
@@ -176,7 +181,6 @@ class LearnedRewardHerReplayBuffer(HerReplayBuffer):
         anchor = (np.random.rand(batch_size) * (length + 1)).astype(np.int64)
         near = np.clip(np.rint(np.random.triangular(-threshold, 0.0, threshold, batch_size) + anchor), 0, length)
         far, has_far = far_states(anchor, length + 1, threshold)
-        firsts = self._episode_firsts()
         own = np.searchsorted(firsts, (start % self.buffer_size) * self.n_envs + column)
         pick = np.random.randint(len(firsts) - 1, size=batch_size)
         other_position, other_column = np.divmod(firsts[pick + (pick >= own)], self.n_envs)
