@@ -2,13 +2,14 @@
 
 from __future__ import annotations
 
+import copy
 from collections import defaultdict
 from typing import cast
 
 import gymnasium as gym
 import numpy as np
 from stable_baselines3.common.base_class import BaseAlgorithm
-from stable_baselines3.common.vec_env import DummyVecEnv, VecEnv
+from stable_baselines3.common.vec_env import DummyVecEnv, VecEnv, VecNormalize
 
 
 def evaluate_final_distance(
@@ -45,3 +46,15 @@ def evaluate_final_distance(
                     if key.endswith("distance") or key == "is_success":
                         finals[key].append(float(value))
     return {key: np.asarray(values) for key, values in finals.items()}
+
+
+def as_trained(model: BaseAlgorithm, env: VecEnv) -> VecEnv:
+    """``env`` as ``model`` sees it: through a frozen copy of the model's ``VecNormalize`` observation statistics
+    (no updates, rewards unscaled) where it trains through one, else ``env`` itself."""
+    trained = model.get_vec_normalize_env()
+    if trained is None:
+        return env
+    frozen = VecNormalize(env, training=False, norm_obs=trained.norm_obs, norm_reward=False, clip_obs=trained.clip_obs,
+                          gamma=trained.gamma, epsilon=trained.epsilon, norm_obs_keys=trained.norm_obs_keys)  # fmt: skip
+    frozen.obs_rms = copy.deepcopy(trained.obs_rms)
+    return frozen

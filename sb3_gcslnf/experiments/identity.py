@@ -57,6 +57,10 @@ NEUTRAL_SETTINGS: dict[str, dict[str, Any]] = {
 }
 
 
+#: the settings of a VecNormalize that change results
+NORMALIZATION_SETTINGS = ("norm_obs", "norm_reward", "norm_obs_keys", "clip_obs", "clip_reward", "gamma", "epsilon")
+
+
 def plain(value: Any) -> Any:
     """A JSON-friendly form of a setting (classes and functions by name, other objects by their repr)."""
     if isinstance(value, Enum):
@@ -112,6 +116,9 @@ def model_configuration(model: BaseAlgorithm) -> dict[str, Any]:
         if instance is not None:
             parts[part] = (instance, getattr(model, f"{part}_kwargs", None) or {})
     nested = {key: built_arguments(instance, given) for key, (instance, given) in parts.items()}
+    normalization = model.get_vec_normalize_env()
+    if normalization is not None:  # the env's VecNormalize (rl-zoo3's ``normalize: True``); absent for the others
+        nested["normalization"] = {name: plain(getattr(normalization, name)) for name in NORMALIZATION_SETTINGS}
     return {"model_class": type(model).__name__, "hyperparameters": hyperparameters, **nested}
 
 

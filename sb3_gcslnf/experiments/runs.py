@@ -175,7 +175,10 @@ def run(spec: RunSpec, results: Path) -> dict[str, Any]:
         if status.startswith("stale"):
             keep_stale(result_file, status)
         if spec.keep_model:
+            result_file.parent.mkdir(parents=True, exist_ok=True)
             model.save(result_file.with_suffix(".zip"))
+            if (normalization := model.get_vec_normalize_env()) is not None:
+                normalization.save(str(result_file.with_suffix(".vecnormalize.pkl")))
         write_atomically(result_file, json.dumps(result, indent=1))
         _remove_checkpoints(results, folder)
     return result

@@ -39,8 +39,8 @@ class RunSpec:
     :param overrides: the variant's constructor arguments, as (name, value) pairs.
     :param env_overrides: the env's keyword arguments of the variant (an env reading, e.g. ``(("brake", "stop"),)``),
         as (name, value) pairs: training and every evaluation use them.
-    :param keep_model: also save the trained model beside the result file (``<name>.zip``), for figures that
-        need the networks (the distance heatmaps of section 6).
+    :param keep_model: also save the trained model beside the result file (``<name>.zip``, and its VecNormalize
+        statistics as ``<name>.vecnormalize.pkl`` where it has them), for figures that need the networks.
     """
 
     algo: str

@@ -17,6 +17,9 @@ TABLE_4 = ("gcslnf", "gcsl", "her_ddpg", "crl")  # continuous envs
 EXTRA_3 = ("her_dqn_tuned", "her_dqn_learned")  # extra columns after the paper's, not in the paper
 EXTRA_4 = ("her_tqc", "her_ddpg_learned")
 EXTRAS = {TABLE_3: EXTRA_3, TABLE_4: EXTRA_4}  # the paper's columns -> the extra ones after them
+# TQC + HER takes rl-zoo3's entry for the task most like the row's: its FetchReach-v1 entry where the agent reaches
+# a goal (Fetch Reach, the cars), its FetchPush-v1 entry (make_her_tqc's default) for Fetch Push
+TQC_REACH = {"her_tqc": {"entry": "FetchReach"}}
 # env -> the greedy final distance the speed benchmark and the sweeps' time-to-target tables time the runs to
 TIME_TO_TARGET = {"sb3_gcslnf/PointMass-v0": 0.10, "sb3_gcslnf/FourRoom-v0": 0.60}
 
@@ -140,6 +143,7 @@ ROWS: dict[str, TableRow] = {
                 "position_distance": "0.043 0.019 0.037 0.010 0.133 0.222 0.173 0.007",
                 "velocity_distance": "0.013 0.008 0.016 0.004 0.054 0.023 0.256 0.008",
             },
+            algorithm_kwargs=TQC_REACH,
         ),
         _row(
             "car_four_room",
@@ -150,6 +154,7 @@ ROWS: dict[str, TableRow] = {
                 "position_distance": "0.387 0.077 1.267 0.045 0.457 0.021 0.296 0.055",
                 "velocity_distance": "0.095 0.011 0.233 0.030 0.076 0.004 0.246 0.009",
             },
+            algorithm_kwargs=TQC_REACH,
         ),
         _row(
             "fetch_reach",
@@ -157,6 +162,7 @@ ROWS: dict[str, TableRow] = {
             50_000,
             TABLE_4,
             {"distance": "0.036 0.003 0.013 0.013 0.079 0.021 0.035 0.002"},
+            algorithm_kwargs=TQC_REACH,
         ),
         _row(
             "fetch_push",

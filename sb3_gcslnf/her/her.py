@@ -1,6 +1,7 @@
 """The HER baselines: SB3's own DQN / DDPG with ``HerReplayBuffer`` and the paper's settings (appendix A),
 and two extra columns beside the paper's, with the settings a user of the SB3 ecosystem would pick: SB3's
-DQN + HER with rl-zoo3's tuned DQN settings, and sb3-contrib's TQC + HER with rl-zoo3's Fetch settings.
+DQN + HER with rl-zoo3's tuned DQN settings, and sb3-contrib's TQC + HER with rl-zoo3's Fetch settings (its
+FetchReach-v1 entry or its FetchPush-v1 one).
 
 These helpers only fix the settings; pass the env with the paper's reward (``reward_type="l2"``,
 r = -||s - g||) and override anything by keyword.
@@ -10,7 +11,7 @@ from __future__ import annotations
 
 import functools
 from collections.abc import Callable
-from typing import Any, TypeVar
+from typing import Any, NamedTuple, TypeVar
 
 import gymnasium as gym
 import numpy as np
@@ -20,7 +21,7 @@ from stable_baselines3 import DDPG, DQN, HerReplayBuffer
 from stable_baselines3.common.base_class import BaseAlgorithm
 from stable_baselines3.common.noise import NormalActionNoise
 from stable_baselines3.common.type_aliases import GymEnv
-from stable_baselines3.common.vec_env import VecCheckNan, VecEnv
+from stable_baselines3.common.vec_env import VecCheckNan, VecEnv, VecNormalize
 
 from sb3_gcslnf.common.hyperparameters import check_hyperparameters
 from sb3_gcslnf.common.torch_layers import DEFAULT_NET_ARCH
@@ -113,15 +114,14 @@ def her_dqn_tuned_kwargs(episode_length: int = 50) -> dict[str, Any]:
 
 
 def her_tqc_kwargs(episode_length: int = 50) -> dict[str, Any]:
-    """sb3-contrib's TQC + HER with rl-zoo3's Fetch settings: an extra column, not the paper's.
+    """sb3-contrib's TQC + HER with rl-zoo3's ``FetchPush-v1`` settings: an extra column, not the paper's.
 
     Every number is the ``FetchPush-v1`` entry (``&her-defaults``) of ``rl_zoo3/hyperparams/tqc.yml``, the
     one rl-zoo3 shares between its Fetch and Panda tasks: buffer_size 1e6, batch_size 2048, gamma 0.95,
     learning_rate 1e-3, tau 0.05, ``net_arch=[512, 512, 512]``, ``n_critics=2``, HER ``"future"`` with
     ``n_sampled_goal=4``; the rest is TQC's default (``ent_coef="auto"``, 25 quantiles, 2 dropped per net,
-    one gradient step per env step). It serves every continuous row: rl-zoo3's ``FetchReach-v1`` entry
-    normalises observations (``normalize: True``), which the grid does not do. The entry leaves
-    ``learning_starts`` at TQC's 100; here it is at least 2 episodes, since HER samples finished episodes only.
+    one gradient step per env step). The entry leaves ``learning_starts`` at TQC's 100; here it is at least
+    2 episodes, since HER samples finished episodes only.
 
     :param episode_length: T; learning starts after max(100, 2 T) steps.
     """
@@ -136,6 +136,40 @@ def her_tqc_kwargs(episode_length: int = 50) -> dict[str, Any]:
         replay_buffer_kwargs=dict(HER_KWARGS),
         policy_kwargs=dict(net_arch=[512, 512, 512], n_critics=2),
     )
+
+
+def her_tqc_reach_kwargs(episode_length: int = 50) -> dict[str, Any]:
+    """sb3-contrib's TQC + HER with rl-zoo3's ``FetchReach-v1`` settings: an extra column, not the paper's.
+
+    Every number is that entry of ``rl_zoo3/hyperparams/tqc.yml``: buffer_size 1e6, batch_size 256, gamma 0.95,
+    learning_rate 1e-3, learning_starts 1000, ``ent_coef="auto"``, ``net_arch=[64, 64]``, ``n_critics=1``, HER
+    ``"future"`` with ``n_sampled_goal=4``; the rest is TQC's default. The entry also says ``normalize: True``
+    (observations and rewards through ``VecNormalize``), which ``make_her_tqc(entry="FetchReach")`` applies.
+
+    :param episode_length: T; learning starts after max(1000, 2 T) steps.
+    """
+    return dict(
+        learning_rate=1e-3,
+        buffer_size=1_000_000,
+        batch_size=256,
+        gamma=0.95,
+        ent_coef="auto",
+        learning_starts=max(1000, 2 * episode_length),
+        replay_buffer_class=HerReplayBuffer,
+        replay_buffer_kwargs=dict(HER_KWARGS),
+        policy_kwargs=dict(net_arch=[64, 64], n_critics=1),
+    )
+
+
+class ZooEntry(NamedTuple):
+    """One of rl-zoo3's entries: T -> its constructor arguments, and whether it normalises (``normalize: True``)."""
+
+    settings: Callable[[int], dict[str, Any]]
+    normalize: bool
+
+
+#: rl-zoo3's TQC entries for goal envs, by the name of the env it tuned them on
+TQC_ENTRIES = {"FetchPush": ZooEntry(her_tqc_kwargs, False), "FetchReach": ZooEntry(her_tqc_reach_kwargs, True)}
 
 
 def with_learned_reward(settings: dict[str, Any]) -> dict[str, Any]:
@@ -170,6 +204,7 @@ def _her_model(
     env: GymEnv | str,
     episode_length: int | None,
     overrides: dict[str, Any],
+    normalize: bool = False,
 ) -> Model:
     """``model_class("MultiInputPolicy", env)`` with ``settings(T)``, any of them replaced by ``overrides``, after
     checking them (``check_hyperparameters``); the env refuses NaN or inf observations (SB3's ``VecCheckNan``), as
@@ -180,12 +215,16 @@ def _her_model(
     :param env: the goal env, or its id.
     :param episode_length: T; None reads the env's spec.
     :param overrides: keyword arguments replacing those of ``settings``.
+    :param normalize: observations and rewards through SB3's ``VecNormalize``, as rl-zoo3's ``normalize: True``
+        does (its ``gamma`` the model's); the model's ``get_vec_normalize_env()`` returns it.
     """
     env = gym.make(env) if isinstance(env, str) else env
     arguments = {**settings(_episode_length(env, episode_length)), **overrides}
     # TQC's ent_coef may be "auto"; SB3 checks its own
     check_hyperparameters(model_class.__name__, arguments, skip=("ent_coef",) if model_class is TQC else ())
-    checked_env = VecCheckNan(BaseAlgorithm._wrap_env(env, arguments.get("verbose", 0)), raise_exception=True)
+    checked_env: VecEnv = VecCheckNan(BaseAlgorithm._wrap_env(env, arguments.get("verbose", 0)), raise_exception=True)
+    if normalize:
+        checked_env = VecNormalize(checked_env, gamma=arguments.get("gamma", 0.99))
     return model_class("MultiInputPolicy", checked_env, **arguments)
 
 
@@ -221,14 +260,19 @@ def make_her_dqn_tuned(env: GymEnv | str, episode_length: int | None = None, **o
     return _her_model(DQN, her_dqn_tuned_kwargs, env, episode_length, overrides)
 
 
-def make_her_tqc(env: GymEnv | str, episode_length: int | None = None, **overrides: Any) -> TQC:
-    """sb3-contrib's TQC + ``HerReplayBuffer`` with rl-zoo3's Fetch settings (``her_tqc_kwargs``).
+def make_her_tqc(env: GymEnv | str, episode_length: int | None = None, entry: str = "FetchPush", **overrides: Any) -> TQC:
+    """sb3-contrib's TQC + ``HerReplayBuffer`` with one of rl-zoo3's TQC entries (``TQC_ENTRIES``).
 
     :param env: a goal env with Box actions whose reward is -||s - g|| (``reward_type="l2"``), or its id.
     :param episode_length: T (learning starts); None reads the env's spec.
+    :param entry: ``"FetchPush"`` (``her_tqc_kwargs``) or ``"FetchReach"`` (``her_tqc_reach_kwargs``, with
+        ``VecNormalize`` as that entry's ``normalize: True``).
     :param overrides: any TQC keyword argument, replacing rl-zoo3's.
     """
-    return _her_model(TQC, her_tqc_kwargs, env, episode_length, overrides)
+    if entry not in TQC_ENTRIES:
+        raise ValueError(f"unknown TQC entry {entry!r}; the entries are {', '.join(TQC_ENTRIES)}")
+    settings, normalize = TQC_ENTRIES[entry]
+    return _her_model(TQC, settings, env, episode_length, overrides, normalize=normalize)
 
 
 def make_her_dqn_learned_reward(env: GymEnv | str, episode_length: int | None = None, **overrides: Any) -> DQN:

@@ -17,6 +17,7 @@ from typing import Any, Generic, TypeVar
 from stable_baselines3.common.base_class import BaseAlgorithm
 from stable_baselines3.common.off_policy_algorithm import OffPolicyAlgorithm
 from stable_baselines3.common.type_aliases import GymEnv
+from stable_baselines3.common.vec_env import VecEnv, VecNormalize
 
 Model = TypeVar("Model", bound=BaseAlgorithm)
 # What a replay buffer file cut short by a kill mid-write raises when unpickled.
@@ -49,12 +50,22 @@ def write_atomically(path: Path, text: str) -> None:
 
 
 def checkpoint_files(folder: Path, steps: int, name_prefix: str = "rl_model") -> dict[str, Path]:
-    """The files of the checkpoint at ``steps``, named as ``CheckpointCallback`` names them (and the progress)."""
+    """The files of the checkpoint at ``steps``, named as ``CheckpointCallback`` names them (and the progress);
+    the ``VecNormalize`` statistics exist only for a model that trains through one."""
     return {
         "model": folder / f"{name_prefix}_{steps}_steps.zip",
         "buffer": folder / f"{name_prefix}_replay_buffer_{steps}_steps.pkl",
+        "normalization": folder / f"{name_prefix}_vecnormalize_{steps}_steps.pkl",
         "progress": folder / f"{name_prefix}_progress_{steps}_steps.json",
     }
+
+
+def with_normalization(env: GymEnv, statistics: Path) -> GymEnv:
+    """``env`` through the ``VecNormalize`` saved at ``statistics`` (as the model trained), or ``env`` itself when
+    no such file exists (a model that trains on the raw env)."""
+    if not statistics.exists():
+        return env
+    return VecNormalize.load(str(statistics), BaseAlgorithm._wrap_env(env) if not isinstance(env, VecEnv) else env)
 
 
 def checkpoint_steps(folder: str | Path, name_prefix: str = "rl_model") -> list[int]:
@@ -66,12 +77,16 @@ def checkpoint_steps(folder: str | Path, name_prefix: str = "rl_model") -> list[
 def save_checkpoint(
     model: OffPolicyAlgorithm, folder: Path, progress: dict[str, Any], keep: int = 2, name_prefix: str = "rl_model"
 ) -> None:
-    """Save the model, its replay buffer and then ``progress`` (written last, so a progress file means a whole
-    checkpoint) at the model's env steps; keep the ``keep`` newest checkpoints, so a damaged one has one before it."""
+    """Save the model, its replay buffer, its ``VecNormalize`` statistics (if it has them) and then ``progress``
+    (written last, so a progress file means a whole checkpoint) at the model's env steps; keep the ``keep`` newest
+    checkpoints, so a damaged one has one before it."""
     folder.mkdir(parents=True, exist_ok=True)
     files = checkpoint_files(folder, model.num_timesteps, name_prefix)
     model.save(files["model"])
     model.save_replay_buffer(files["buffer"])
+    normalization = model.get_vec_normalize_env()
+    if normalization is not None:
+        normalization.save(str(files["normalization"]))
     write_atomically(files["progress"], json.dumps(progress))
     for steps in checkpoint_steps(folder, name_prefix)[keep:]:
         for path in checkpoint_files(folder, steps, name_prefix).values():
@@ -110,7 +125,7 @@ def latest_checkpoint(
             except ValueError as error:
                 damage = f"{files['progress'].name} is damaged ({error})"
         if damage is None:
-            model = model_class.load(files["model"], env=env)
+            model = model_class.load(files["model"], env=with_normalization(env, files["normalization"]))
             try:
                 model.load_replay_buffer(files["buffer"])  # type: ignore[attr-defined]
             except TRUNCATED_PICKLE as error:

@@ -30,7 +30,7 @@ from scipy.stats import spearmanr
 from stable_baselines3.common.callbacks import BaseCallback
 from stable_baselines3.common.env_util import make_vec_env
 
-from sb3_gcslnf.common.evaluation import evaluate_final_distance
+from sb3_gcslnf.common.evaluation import as_trained, evaluate_final_distance
 
 if TYPE_CHECKING:
     from sb3_gcslnf.common.goal_algorithm import GoalConditionedAlgorithm
@@ -71,7 +71,7 @@ class GoalDiagnostics(BaseCallback):
 
     def measure(self) -> dict[str, float]:
         """A greedy evaluation and the ``extras``."""
-        env = make_vec_env(self.env_id, n_envs=1, seed=self.seed, env_kwargs=self.env_kwargs)
+        env = as_trained(self.model, make_vec_env(self.env_id, n_envs=1, seed=self.seed, env_kwargs=self.env_kwargs))
         finals = evaluate_final_distance(self.model, env, self.n_episodes)
         record = {"success_rate": float(finals["is_success"].mean()), "final_distance": float(finals["distance"].mean())}
         return {**record, **self.extras()}
@@ -90,7 +90,7 @@ class GoalDiagnostics(BaseCallback):
             return self._saturation(self.model.action_space)
         if not isinstance(self.model.action_space, gym.spaces.Discrete):
             return {}
-        actions = self.model.predict(self.probes, deterministic=True)[0]
+        actions = self._greedy_actions()
         shares = np.bincount(actions, minlength=int(self.model.action_space.n)) / len(actions)
         record = {f"action_share_{action}": float(share) for action, share in enumerate(shares)}
         record.update(self._scores())
@@ -99,10 +99,16 @@ class GoalDiagnostics(BaseCallback):
         self._previous_actions = actions
         return record
 
+    def _greedy_actions(self) -> np.ndarray:
+        """The greedy actions on the probes (normalised as the model trained, where it trains through VecNormalize)."""
+        normalization = self.model.get_vec_normalize_env()
+        probes = self.probes if normalization is None else normalization.normalize_obs(self.probes)
+        return self.model.predict(probes, deterministic=True)[0]
+
     def _saturation(self, space: gym.spaces.Box) -> dict[str, float]:
         """Box actions, any algorithm: the share of the greedy action components on the probes that lie at the
         bounds (beyond 0.99 of the half-range from the centre)."""
-        actions = np.asarray(self.model.predict(self.probes, deterministic=True)[0], dtype=np.float64)
+        actions = np.asarray(self._greedy_actions(), dtype=np.float64)
         scaled = 2.0 * (actions - space.low) / (space.high - space.low) - 1.0
         return {"action_saturation": float(np.mean(np.abs(scaled) > 0.99))}
 

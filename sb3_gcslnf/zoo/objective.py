@@ -60,6 +60,8 @@ class FinalDistanceTrialEvalCallback(TrialEvalCallback):
     def _on_step(self) -> bool:
         if self.eval_freq <= 0 or self.n_calls % self.eval_freq != 0:
             return True
+        if self.model.get_vec_normalize_env() is not None:
+            sync_envs_normalization(self.training_env, self.eval_env)
         finals = evaluate_final_distance(self.model, self.eval_env, self.n_eval_episodes, self.deterministic)
         distance = float(finals["distance"].mean())
         self.logger.record("eval/final_distance", distance)
