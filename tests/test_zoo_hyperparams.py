@@ -27,10 +27,12 @@ from sb3_gcslnf.her import (
     her_dqn_learned_reward_kwargs,
     her_dqn_tuned_kwargs,
     her_tqc_kwargs,
+    her_tqc_reach_kwargs,
 )
+from sb3_gcslnf.her.her import TQC_ENTRIES
 from sb3_gcslnf.her.learned_reward_models import SAVING_P_PHI
 from sb3_gcslnf.zoo import register_with_zoo
-from sb3_gcslnf.zoo.hyperparams import HER_SETTINGS, LISTED, action_space_of, file_text
+from sb3_gcslnf.zoo.hyperparams import HER_SETTINGS, LISTED, action_space_of, file_text, her_helper
 from sb3_gcslnf.zoo.launcher import HYPERPARAMS
 from sb3_gcslnf.zoo.objective import FinalDistanceTrialEvalCallback
 from sb3_gcslnf.zoo.samplers import CONVERTERS, SAMPLERS
@@ -41,8 +43,9 @@ ENTRIES = [(name, env_id) for name in ALGORITHMS for env_id in yaml.safe_load((H
 HELPERS = {"her_dqn": her_dqn_kwargs, "her_ddpg": functools.partial(her_ddpg_kwargs, 4), "her_dqn_tuned": her_dqn_tuned_kwargs,
            "her_tqc": her_tqc_kwargs, "her_dqn_learned": her_dqn_learned_reward_kwargs,
            "her_ddpg_learned": functools.partial(her_ddpg_learned_reward_kwargs, 4)}  # fmt: skip
-# the extra columns' rl-zoo3 entries: rl-zoo3's file, its entry
-RL_ZOO3_SOURCES = {"her_dqn_tuned": ("dqn.yml", "LunarLander-v3"), "her_tqc": ("tqc.yml", "FetchPush-v1")}
+# the extra columns' rl-zoo3 entries: helper -> rl-zoo3's file, its entry
+RL_ZOO3_SOURCES = {her_dqn_tuned_kwargs: ("dqn.yml", "LunarLander-v3"), her_tqc_kwargs: ("tqc.yml", "FetchPush-v1"),
+                   her_tqc_reach_kwargs: ("tqc.yml", "FetchReach-v1")}  # fmt: skip
 
 
 @pytest.fixture(scope="module", autouse=True)
@@ -81,10 +84,11 @@ def test_every_entry_builds_its_model_in_rl_zoo3(name, env_id, tmp_path):
     for key in (key for key in described if key in settings):
         assert getattr(model, key) == settings[key], key
     assert model.lr_schedule(1.0) == settings["learning_rate"]  # rl-zoo3 makes it a ConstantSchedule
-    helper = HELPERS.get(name)
+    helper = her_helper(name, env_id)[0] if name in HELPERS else None
     policy_kwargs = (
         helper(ENVIRONMENTS[env_id].max_episode_steps)["policy_kwargs"] if helper else {"net_arch": DEFAULT_NET_ARCH}
     )
+    assert (model.get_vec_normalize_env() is not None) == settings.get("normalize", False)  # rl-zoo3 wraps the env
     assert {key: model.policy_kwargs[key] for key in policy_kwargs} == policy_kwargs
     if helper:
         assert isinstance(model.replay_buffer, HerReplayBuffer) and model.replay_buffer.n_sampled_goal == 4
@@ -114,20 +118,24 @@ def test_every_her_baseline_has_its_helpers_settings_and_the_papers_reward():
 @pytest.mark.parametrize("name", HELPERS)
 def test_the_her_entries_hold_the_helpers_settings(name):
     for env_id, entry in yaml.safe_load((HYPERPARAMS / f"{name}.yml").read_text()).items():
-        expected = HELPERS[name](ENVIRONMENTS[env_id].max_episode_steps)
+        helper, normalize = her_helper(name, env_id)
+        assert entry.get("normalize", False) == normalize, env_id
+        expected = helper(ENVIRONMENTS[env_id].max_episode_steps)
         plain = {key: value for key, value in expected.items() if isinstance(value, (int, float, str))}
         assert {key: entry[key] for key in plain} == plain, env_id
         assert entry["replay_buffer_kwargs"] == "dict(n_sampled_goal=4, goal_selection_strategy='future')"
         assert entry.get("env_kwargs") == (ALGORITHMS[name].env_kwargs or None)
 
 
-@pytest.mark.parametrize("name", RL_ZOO3_SOURCES)
-def test_the_extra_columns_take_every_setting_of_their_rl_zoo3_entry(name):
-    file, zoo_env = RL_ZOO3_SOURCES[name]
+@pytest.mark.parametrize("helper", RL_ZOO3_SOURCES, ids=lambda helper: helper.__name__)
+def test_the_extra_columns_take_every_setting_of_their_rl_zoo3_entry(helper):
+    file, zoo_env = RL_ZOO3_SOURCES[helper]
     zoo = yaml.safe_load((Path(rl_zoo3.__file__).parent / "hyperparams" / file).read_text())[zoo_env]
-    ours = HELPERS[name](50)
+    ours = helper(50)
     strings = {"policy_kwargs", "replay_buffer_kwargs"}  # rl-zoo3 writes them as Python text
-    for key in zoo.keys() - {"n_timesteps", "policy", "learning_starts", "replay_buffer_class", *strings}:
+    normalizes = {entry.settings: entry.normalize for entry in TQC_ENTRIES.values()}
+    assert zoo.get("normalize", False) == normalizes.get(helper, False)  # make_her_tqc applies it
+    for key in zoo.keys() - {"n_timesteps", "policy", "learning_starts", "replay_buffer_class", "normalize", *strings}:
         assert ours[key] == zoo[key], key
     for key in strings & zoo.keys():
         assert ours[key] == eval(zoo[key], {"__builtins__": {}, "dict": dict}), key

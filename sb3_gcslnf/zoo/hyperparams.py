@@ -40,6 +40,7 @@ from sb3_gcslnf.her import (
     her_dqn_tuned_kwargs,
     her_tqc_kwargs,
 )
+from sb3_gcslnf.her.her import TQC_ENTRIES
 
 MONITOR = "dict(info_keywords=('is_success', 'distance'))"
 # The constructor arguments an entry of the package's algorithms lists, in this order, each at its constructor's
@@ -60,7 +61,8 @@ HER_SETTINGS: dict[str, Callable[[int], dict[str, Any]]] = {
 }
 # Where each file's settings come from, for its header (default: the paper's).
 ORIGINS = {"her_dqn_tuned": "rl-zoo3's tuned DQN settings (its LunarLander-v3), an extra column beside the paper's",
-           "her_tqc": "rl-zoo3's TQC settings for Fetch (its FetchPush-v1), an extra column beside the paper's",
+           "her_tqc": "rl-zoo3's TQC settings for Fetch (its FetchReach-v1 entry where the agent reaches a goal, its "
+                      "FetchPush-v1 entry on Fetch Push), an extra column beside the paper's",
            "her_dqn_learned": "the paper's HER DQN rewarded by the learned distance p_phi, an extra column",
            "her_ddpg_learned": "the paper's HER DDPG rewarded by the learned distance p_phi, an extra column"}  # fmt: skip
 PAPERS = "the paper's (appendix A, B)"
@@ -69,6 +71,15 @@ PAPERS = "the paper's (appendix A, B)"
 def budget(env_id: str) -> int:
     """The env steps of the first table row on ``env_id``."""
     return next(row.steps for row in ROWS.values() if row.env_id == env_id)
+
+
+def her_helper(name: str, env_id: str) -> tuple[Callable[[int], dict[str, Any]], bool]:
+    """The HER baseline's settings on ``env_id`` (T -> its keyword arguments) and whether it normalises: TQC's
+    rl-zoo3 entry is the one the first table row on the env names (``TableRow.algorithm_kwargs``)."""
+    if name != "her_tqc":
+        return HER_SETTINGS[name], False
+    row = next(row for row in ROWS.values() if row.env_id == env_id)
+    return TQC_ENTRIES[row.algorithm_kwargs.get(name, {}).get("entry", "FetchPush")]
 
 
 def action_space_of(env_id: str) -> gym.spaces.Space:
@@ -91,7 +102,8 @@ def her_settings(name: str, env_id: str) -> dict[str, Any]:
     """The HER baseline ``name`` (SB3's DQN / DDPG, sb3-contrib's TQC) with its helper's settings on ``env_id``,
     in rl-zoo3's words: the action noise as ``noise_type`` and ``noise_std``, the replay buffer class by name,
     its kwargs and the policy's as strings."""
-    settings = HER_SETTINGS[name](ENVIRONMENTS[env_id].max_episode_steps)
+    helper, normalize = her_helper(name, env_id)
+    settings = helper(ENVIRONMENTS[env_id].max_episode_steps)
     noise = settings.pop("action_noise", None)
     if noise is not None:
         settings.update(noise_type="normal", noise_std=float(noise._sigma[0]))
@@ -100,7 +112,7 @@ def her_settings(name: str, env_id: str) -> dict[str, Any]:
         replay_buffer_kwargs=python_text(settings["replay_buffer_kwargs"]),
         policy_kwargs=python_text(settings["policy_kwargs"]),
     )
-    return {"policy": "MultiInputPolicy", **settings}
+    return {"policy": "MultiInputPolicy", **settings, **({"normalize": True} if normalize else {})}
 
 
 def defaults(function: Any) -> dict[str, Any]:
