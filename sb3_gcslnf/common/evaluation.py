@@ -50,8 +50,9 @@ def evaluate_final_distance(
 
 def as_trained(model: BaseAlgorithm, env: VecEnv) -> VecEnv:
     """``env`` as ``model`` sees it: through a frozen copy of the model's ``VecNormalize`` observation statistics
-    (no updates, rewards unscaled) where it trains through one, else ``env`` itself."""
-    trained = model.get_vec_normalize_env()
+    (no updates, rewards unscaled) where it trains through one, else ``env`` itself (also for a policy that is
+    not an SB3 model and only predicts)."""
+    trained = model.get_vec_normalize_env() if hasattr(model, "get_vec_normalize_env") else None
     if trained is None:
         return env
     frozen = VecNormalize(env, training=False, norm_obs=trained.norm_obs, norm_reward=False, clip_obs=trained.clip_obs,
