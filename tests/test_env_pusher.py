@@ -101,6 +101,20 @@ def test_the_puck_region_map_lets_starts_goals_and_pushes_reach_the_border():
         PusherEnv(puck_region="corner")
 
 
+def test_the_goal_region_map_spreads_the_goals_only():
+    env = PusherEnv(goal_region="map")
+    starts, goals = [], []
+    for seed in range(300):
+        obs, _ = env.reset(seed=seed)
+        starts.append(obs["observation"][2:])
+        goals.append(obs["desired_goal"][2:])
+    assert np.abs(np.array(starts)).max() <= 0.4  # a whole puck on the map at the start
+    assert np.abs(np.array(goals)).max() > 0.45 and np.abs(np.array(goals)).max() <= 0.5
+    np.testing.assert_array_equal(PusherEnv().reset(seed=3)[0]["observation"], env.reset(seed=3)[0]["observation"])
+    with pytest.raises(ValueError, match="goal_region must be one of"):
+        PusherEnv(goal_region="inside")
+
+
 def test_an_end_effector_with_a_body_pushes_from_further_away():
     point, body = PusherEnv(noise_std=0.0), PusherEnv(noise_std=0.0, ee_size=0.06)
     for env in (point, body):

@@ -6,6 +6,7 @@ from __future__ import annotations
 import json
 from pathlib import Path
 
+import gymnasium as gym
 import numpy as np
 import pytest
 
@@ -13,6 +14,7 @@ from sb3_gcslnf.experiments import runs
 from sb3_gcslnf.experiments.__main__ import main
 from sb3_gcslnf.experiments.grid import grid, pending
 from sb3_gcslnf.experiments.identity import configuration, configuration_hash
+from sb3_gcslnf.experiments.readings import READINGS
 from sb3_gcslnf.experiments.report import BOUNDS, aggregate, load_results, normalised_scores, report, row_lines
 from sb3_gcslnf.experiments.runs import run
 from sb3_gcslnf.experiments.spec import RunSpec, build_model
@@ -194,6 +196,19 @@ def test_the_initial_bias_row_biases_every_model_and_starts_gcsl_without_random_
                     for key in ("observation", "achieved_goal", "desired_goal")}  # fmt: skip
     assert np.mean(model.predict(observations, deterministic=True)[0] == 3) > 0.95  # RIGHT
     assert build_model(RunSpec("wgcsl", "initial_bias", 0, steps=100)).random_episodes == 200
+
+
+@pytest.mark.parametrize("row, reading", [(row, name) for row, readings in READINGS.items() for name in readings])
+def test_every_calibration_reading_is_a_gym_make_keyword_set_that_changes_the_run_identity(row, reading):
+    kwargs = READINGS[row][reading]
+    env = gym.make(ROWS[row].env_id, **kwargs)
+    env.reset(seed=0)
+    env.step(env.action_space.sample())
+    spec = RunSpec("gcsl", row, 0, steps=100, env_overrides=tuple(kwargs.items()))
+    recorded = configuration(spec)["env"]
+    assert all(recorded[name] == value for name, value in kwargs.items())
+    default = configuration_hash(configuration(RunSpec("gcsl", row, 0, steps=100)))
+    assert (configuration_hash(configuration(spec)) == default) == (reading == "default")
 
 
 def test_an_env_reading_reaches_training_evaluation_and_the_configuration(tmp_path, monkeypatch):

@@ -39,11 +39,15 @@ class PusherEnv(GoalEnv):
         open: ``"inside"`` (the whole puck on the map, centre in ``[-(bound - puck_size/2), bound - puck_size/2]^2``)
         or ``"map"`` (the centre anywhere on the map, as "initial states and goals are uniformly selected from the
         state space" reads for the observation's range).
+    :param goal_region: where the puck's goal centre may lie: None (as ``puck_region``) or ``"map"`` (anywhere on the
+        map, the observation's range, while starts and pushes keep to ``puck_region``: goals "uniformly selected
+        from the state space", starts of a whole puck).
     :param ee_size: side of the end effector's square body (0: a point); it pushes when its body at a move's end
         point overlaps the puck.
     """
 
     PUCK_REGIONS = ("inside", "map")
+    GOAL_REGIONS = (None, "map")
 
     def __init__(
         self,
@@ -56,15 +60,20 @@ class PusherEnv(GoalEnv):
         render_mode: str | None = None,
         puck_region: str = "inside",
         ee_size: float = 0.0,
+        goal_region: str | None = None,
     ):
         super().__init__(reward_type=reward_type, distance_threshold=distance_threshold, render_mode=render_mode)
         if puck_region not in self.PUCK_REGIONS:
             raise ValueError(f"puck_region must be one of {self.PUCK_REGIONS}, got {puck_region!r}")
+        if goal_region not in self.GOAL_REGIONS:
+            raise ValueError(f"goal_region must be one of {self.GOAL_REGIONS}, got {goal_region!r}")
         if not 0 <= ee_size < 2 * bound:
             raise ValueError(f"ee_size must be in [0, {2 * bound}), got {ee_size!r}")
         self.step_size, self.noise_std = step_size, noise_std
         self.bound, self.puck_size, self.puck_region, self.ee_size = bound, puck_size, puck_region, ee_size
         self.puck_limit = bound - puck_size / 2 if puck_region == "inside" else bound
+        self.goal_region = goal_region
+        self.goal_limit = self.puck_limit if goal_region is None else bound
         box = spaces.Box(-bound, bound, shape=(4,), dtype=np.float32)
         self.observation_space = spaces.Dict({"observation": box, "achieved_goal": box, "desired_goal": box})
         self.action_space = spaces.Discrete(len(MOVES))
@@ -77,10 +86,11 @@ class PusherEnv(GoalEnv):
         puck = self.puck if puck is None else puck
         return bool(np.max(np.abs(point - puck)) <= (self.puck_size + self.ee_size) / 2)
 
-    def _sample_state(self) -> np.ndarray:
+    def _sample_state(self, puck_limit: float) -> np.ndarray:
+        """The end effector uniform on the map, the puck's centre uniform in ``[-puck_limit, puck_limit]^2``, apart."""
         while True:
             ee = self.np_random.uniform(-self.bound, self.bound, size=2)
-            puck = self.np_random.uniform(-self.puck_limit, self.puck_limit, size=2)
+            puck = self.np_random.uniform(-puck_limit, puck_limit, size=2)
             if not self.touches_puck(ee, puck):
                 return np.concatenate([ee, puck])
 
@@ -96,9 +106,9 @@ class PusherEnv(GoalEnv):
 
     def reset(self, *, seed: int | None = None, options: dict[str, Any] | None = None):
         super().reset(seed=seed)
-        state = self._sample_state()
+        state = self._sample_state(self.puck_limit)
         self.ee, self.puck = state[:2], state[2:]
-        self.goal = self._sample_state()
+        self.goal = self._sample_state(self.goal_limit)
         return self._reset_result()
 
     def step(self, action):

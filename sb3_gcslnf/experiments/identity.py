@@ -46,6 +46,7 @@ NEUTRAL_SETTINGS: dict[str, dict[str, Any]] = {
         "env.max_range": None,
         "env.puck_region": "inside",
         "env.ee_size": 0.0,
+        "env.goal_region": None,
     },
     "GCSL": {"hyperparameters.future_discount": None},  # uniform hindsight offsets, GCSL's only reading before
     "GCSLNF": {  # the continuous variant's options: inputs unscaled, tanh actor without penalty

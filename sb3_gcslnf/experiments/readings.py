@@ -17,6 +17,9 @@ READINGS: dict[str, dict[str, dict[str, Any]]] = {
     "pusher": {
         "default": {},
         "puck_map": {"puck_region": "map"},  # "initial states and goals are uniformly selected from the state space"
+        # starts of a whole puck, goals over the observation's range: the no-move level 0.47 is the paper's
+        # non-learning columns' (HER DQN 0.463, HER A2C 0.458, CGCRL 0.465)
+        "goal_map": {"goal_region": "map"},
         "ee_body": {"ee_size": 0.05},  # an end effector with a body of one step
         "puck_map_ee_body": {"puck_region": "map", "ee_size": 0.05},
         "step0025": {"step_size": 0.025},  # point mass's step scaled to a map half its side
