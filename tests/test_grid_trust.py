@@ -18,7 +18,6 @@ import numpy as np
 import pytest
 
 from sb3_gcslnf import ALGORITHMS, GCSLNF, evaluate_final_distance
-from sb3_gcslnf.experiments import runs
 from sb3_gcslnf.experiments.__main__ import main
 from sb3_gcslnf.experiments.files import RunLock, RunLocked
 from sb3_gcslnf.experiments.grid import grid, pending, run_or_skip
@@ -36,6 +35,7 @@ from sb3_gcslnf.instruments.checkpoints import (
     write_atomically,
 )
 from tests.algorithm_checks import POINT_MASS
+from tests.interrupted_runs import killed_after_the_first_checkpoint
 
 TINY = dict(eval_freq=150, eval_episodes=2, final_episodes=3)
 
@@ -101,22 +101,6 @@ def test_an_option_added_at_its_neutral_value_leaves_earlier_results_current(mon
     assert configuration_hash(added) == configuration_hash(base)
     added["hyperparameters"]["new_option"] = True  # its default moved away from the old behaviour
     assert configuration_hash(added) != configuration_hash(base)
-
-
-def killed_after_the_first_checkpoint(spec: RunSpec, results: Path, monkeypatch: pytest.MonkeyPatch) -> None:
-    """Run ``spec`` until its second curve point, where the process "dies" (after its first checkpoint)."""
-    evaluate, calls = runs.evaluate, []
-
-    def killed_at_the_second_point(*args, **kwargs):
-        calls.append(1)
-        if len(calls) == 2:
-            raise KeyboardInterrupt
-        return evaluate(*args, **kwargs)
-
-    with monkeypatch.context() as patched:
-        patched.setattr(runs, "evaluate", killed_at_the_second_point)
-        with pytest.raises(KeyboardInterrupt):
-            run(spec, results)
 
 
 def test_a_resume_with_another_spec_restarts_and_never_stitches(tmp_path, monkeypatch):

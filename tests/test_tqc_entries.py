@@ -13,11 +13,11 @@ from stable_baselines3.common.vec_env import VecNormalize
 import sb3_gcslnf  # noqa: F401  (registers the envs)
 from sb3_gcslnf import make_her_tqc
 from sb3_gcslnf.common.evaluation import as_trained
-from sb3_gcslnf.experiments import runs
 from sb3_gcslnf.experiments.identity import configuration
 from sb3_gcslnf.experiments.runs import run
 from sb3_gcslnf.experiments.spec import RunSpec
 from sb3_gcslnf.instruments.checkpoints import latest_checkpoint
+from tests.interrupted_runs import killed_after_the_first_checkpoint
 
 CAR = "sb3_gcslnf/CarPointMass-v0"
 
@@ -43,22 +43,11 @@ def test_the_grids_tqc_runs_take_the_fetch_reach_entry_on_the_reaching_rows():
 def test_a_normalised_run_resumes_with_its_statistics_and_keeps_them_with_its_model(tmp_path, monkeypatch):
     spec = RunSpec("her_tqc", "car_point_mass", 0, steps=400, eval_freq=200, eval_episodes=2, final_episodes=2,
                    overrides=(("learning_starts", 100), ("buffer_size", 10_000)), keep_model=True)  # fmt: skip
-    evaluate, calls = runs.evaluate, []
-
-    def killed_at_the_second_point(*args, **kwargs):
-        calls.append(1)
-        if len(calls) == 2:
-            raise KeyboardInterrupt
-        return evaluate(*args, **kwargs)
-
-    monkeypatch.setattr(runs, "evaluate", killed_at_the_second_point)
-    with pytest.raises(KeyboardInterrupt):
-        run(spec, tmp_path)
+    killed_after_the_first_checkpoint(spec, tmp_path, monkeypatch)
     found = latest_checkpoint(TQC, spec.checkpoint_folder(tmp_path), gym.make(CAR, reward_type="l2"), with_progress=True)
     assert found is not None and found.steps == 200
     statistics = found.model.get_vec_normalize_env()
     assert statistics is not None and statistics.obs_rms["observation"].count > 200  # the steps and resets seen
-    monkeypatch.setattr(runs, "evaluate", evaluate)
     with pytest.warns(UserWarning, match="truncated"):  # HER's buffer drops the checkpoint's running episode
         result = run(spec, tmp_path)
     assert result["resumed_at_steps"] == [200] and result["updates"] > 0
