@@ -17,7 +17,8 @@ Then the RL part: ``benchmarks/sweep.py --variants <reading>`` runs GCSL, W-GCSL
     score = mean over the row's metrics m and the columns c in SCORED of |log(ours(m, c) / paper(m, c))|
 
 with ours the mean over seeds of the final distance; lower is better (0: every baseline cell as the paper's).
-Only readings with every scored cell present are scored. GCSL-NF never enters the score.
+Only readings whose every scored column has its ``SEEDS`` runs are scored; until then a cell is the mean of the
+runs finished so far (the table's "runs" column counts them). GCSL-NF never enters the score.
 
     python benchmarks/calibration.py --rows lidar pusher [--episodes 300 --steps 3000] [--runs DIR]
 
@@ -50,6 +51,7 @@ REPOSITORY = Path(__file__).resolve().parents[1]
 RESULTS = Path(__file__).parent / "results" / "calibration"
 RUNS = Path(__file__).parent / "results" / "sweeps" / "calibration"
 SCORED = ("gcsl", "wgcsl", "her_dqn")  # the baseline columns that calibrate; GCSL-NF never does
+SEEDS = 3  # runs per scored cell before a reading is scored
 STAY = {"lidar": 4, "pusher": PUSHER_STAY}  # the no-move action of each row's env
 
 
@@ -100,27 +102,30 @@ def puck_moves(kwargs: dict[str, Any], episodes: int = 200, seed: int = 0) -> di
     return {"moved_share": float(np.mean(np.array(moved) > 0.01)), "mean_displacement": float(np.mean(moved))}
 
 
-def score(row: str, reading: str, runs: Path) -> tuple[float | None, dict[str, float]]:
-    """The reading's score (None until every scored cell has runs) and our mean of each scored cell."""
-    cells = {}
+def score(row: str, reading: str, runs: Path) -> tuple[float | None, dict[str, float], dict[str, int]]:
+    """The reading's score (None until every scored cell has its ``SEEDS`` runs), our mean of each scored cell over
+    the runs finished so far, and how many runs each column has."""
+    cells, seeds = {}, {}
     for algo in SCORED:
         results = load_results(runs / algo) if (runs / algo).exists() else {}
         found = results.get((row, algo if reading == "default" else f"{algo}-{reading}"), [])
+        seeds[algo] = len(found)
         for metric in ROWS[row].metrics:
             if found:
                 cells[f"{algo}/{metric}"] = float(np.mean([run["final"][metric] for run in found]))
-    if len(cells) < len(SCORED) * len(ROWS[row].metrics):
-        return None, cells
+    if min(seeds.values()) < SEEDS:
+        return None, cells, seeds
     gaps = [abs(np.log(value / ROWS[row].paper[key.split("/")[1]][key.split("/")[0]].mean)) for key, value in cells.items()]
-    return float(np.mean(gaps)), cells
+    return float(np.mean(gaps)), cells, seeds
 
 
 def table(row: str, measured: dict[str, dict[str, Any]]) -> str:
     metrics = ROWS[row].metrics
     names = " / ".join(metric.removesuffix("_distance") for metric in metrics)
     gate = "clone accuracy, clone drives to" if row == "lidar" else "random moves the puck, mean displacement"
-    lines = [f"| reading | env kwargs | random ({names}) | stay | scripted | {gate} | GCSL / W-GCSL / HER DQN | score |",
-             "|---|---|---|---|---|---|---|---|"]  # fmt: skip
+    columns = "GCSL / W-GCSL / HER DQN"
+    lines = [f"| reading | env kwargs | random ({names}) | stay | scripted | {gate} | {columns} | runs | score |",
+             "|---|---|---|---|---|---|---|---|---|"]  # fmt: skip
     for reading, m in measured.items():
         level = {name: " / ".join(f"{m['levels'][name][metric]:.3f}" for metric in metrics) for name in m["levels"]}
         if row == "lidar":
@@ -132,10 +137,11 @@ def table(row: str, measured: dict[str, dict[str, Any]]) -> str:
         ours = "; ".join(" / ".join(f"{cells[f'{algo}/{metric}']:.3f}" if f"{algo}/{metric}" in cells else "—"
                                     for algo in SCORED) for metric in metrics)  # fmt: skip
         score_cell = "—" if m["score"] is None else f"{m['score']:.3f}"
+        runs = " / ".join(str(m["seeds"][algo]) for algo in SCORED)
         lines.append(f"| {reading} | `{m['kwargs'] or 'registered'}` | {level['random']} | {level['stay']} | "
-                     f"{level['scripted']} | {gate_cell} | {ours} | {score_cell} |")  # fmt: skip
+                     f"{level['scripted']} | {gate_cell} | {ours} | {runs} | {score_cell} |")  # fmt: skip
     paper = "; ".join(" / ".join(f"{ROWS[row].paper[metric][algo].mean:.3f}" for algo in SCORED) for metric in metrics)
-    lines.append(f"| paper | | | | | | {paper} | 0 |")
+    lines.append(f"| paper | | | | | | {paper} | 5 | 0 |")
     return "\n".join(lines)
 
 
@@ -157,9 +163,9 @@ def main() -> None:
             if args.readings and reading not in args.readings:
                 continue
             gate = lidar_cloning(kwargs, args.episodes, args.steps) if row == "lidar" else puck_moves(kwargs)
-            value, cells = score(row, reading, args.runs)
+            value, cells, seeds = score(row, reading, args.runs)
             measured[reading] = {"kwargs": kwargs, "levels": levels(row, kwargs), "gate": gate, "cells": cells,
-                                 "score": value}  # fmt: skip
+                                 "seeds": seeds, "score": value}  # fmt: skip
             print(f"{row} {reading}: {measured[reading]}", flush=True)
         text = "\n".join([
             f"# Calibration of the {row} row on the paper's baseline columns", "",
