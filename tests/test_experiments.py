@@ -205,10 +205,10 @@ def test_every_calibration_reading_is_a_gym_make_keyword_set_that_changes_the_ru
     env.reset(seed=0)
     env.step(env.action_space.sample())
     spec = RunSpec("gcsl", row, 0, steps=100, env_overrides=tuple(kwargs.items()))
-    recorded = configuration(spec)["env"]
-    assert all(recorded[name] == value for name, value in kwargs.items())
+    recorded = configuration(spec)
+    assert all(recorded["env"][name] == value for name, value in kwargs.items())
     default = configuration_hash(configuration(RunSpec("gcsl", row, 0, steps=100)))
-    assert (configuration_hash(configuration(spec)) == default) == (reading == "default")
+    assert (configuration_hash(recorded) == default) == (reading == "default")
 
 
 def test_an_env_reading_reaches_training_evaluation_and_the_configuration(tmp_path, monkeypatch):
