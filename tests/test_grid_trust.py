@@ -18,6 +18,8 @@ import numpy as np
 import pytest
 
 from sb3_gcslnf import ALGORITHMS, GCSLNF, evaluate_final_distance
+from sb3_gcslnf.experiments import grid as grid_module
+from sb3_gcslnf.experiments import ray_watchdog
 from sb3_gcslnf.experiments.__main__ import main
 from sb3_gcslnf.experiments.files import RunLock, RunLocked
 from sb3_gcslnf.experiments.grid import grid, pending, run_or_skip
@@ -361,6 +363,44 @@ def _ended(pid: int) -> bool:
         return Path(f"/proc/{pid}/stat").read_text().rsplit(")", 1)[1].split()[0] == "Z"
     except OSError:
         return True
+
+
+class _RaySlowToStart:
+    """Stands in for ``ray``: its first ``failures`` starts time out as Ray's do on a loaded machine."""
+
+    def __init__(self, failures: int, error: str = "The current node timed out during startup. This could happen"):
+        self.failures, self.error, self.starts, self.shutdowns = failures, error, 0, 0
+
+    def init(self, **kwargs):
+        self.starts += 1
+        if self.starts <= self.failures:
+            raise Exception(self.error)
+
+    def shutdown(self):
+        self.shutdowns += 1
+
+
+@pytest.mark.parametrize("failures", [1, 2])
+def test_an_embedded_ray_that_times_out_while_starting_is_started_again(monkeypatch, failures):
+    ray = _RaySlowToStart(failures)
+    monkeypatch.setattr(grid_module, "require", lambda *_: ray)
+    monkeypatch.setattr(ray_watchdog, "start_watchdog", lambda: "watchdog")
+    monkeypatch.delenv("RAY_ADDRESS", raising=False)
+    assert grid_module.start_ray(None) == "watchdog"
+    assert (ray.starts, ray.shutdowns) == (failures + 1, failures)
+
+
+@pytest.mark.parametrize(
+    "ray, starts",
+    [(_RaySlowToStart(grid_module.RAY_START_TRIES), grid_module.RAY_START_TRIES), (_RaySlowToStart(1, "no such option"), 1)],
+)
+def test_ray_start_gives_up_after_its_tries_and_at_once_on_any_other_error(monkeypatch, ray, starts):
+    monkeypatch.setattr(grid_module, "require", lambda *_: ray)
+    monkeypatch.setattr(ray_watchdog, "start_watchdog", lambda: "watchdog")
+    monkeypatch.delenv("RAY_ADDRESS", raising=False)
+    with pytest.raises(Exception, match=ray.error):
+        grid_module.start_ray(None)
+    assert ray.starts == starts
 
 
 @pytest.mark.slow

@@ -67,6 +67,10 @@ def pending(specs: Iterable[RunSpec], results: Path) -> tuple[list[RunSpec], dic
     return todo, notes
 
 
+RAY_START_TRIES = 3  # a fully loaded machine can keep Ray's node from registering in the 30 s Ray allows it
+RAY_START_TIMEOUT = "timed out during startup"
+
+
 def start_ray(address: str | None) -> Any:
     """Join the cluster at ``address`` (or ``RAY_ADDRESS``), or start Ray here with one worker per usable core and
     a watchdog; returns the watchdog process (None on a cluster)."""
@@ -78,9 +82,22 @@ def start_ray(address: str | None) -> Any:
         ray.init(address=address)
         return None
     watchdog = start_watchdog()  # before Ray starts: a driver killed while Ray starts leaves nothing either
+    for attempt in range(1, RAY_START_TRIES):
+        try:
+            _start_local_ray(ray)
+            return watchdog
+        except Exception as error:  # Ray raises a bare Exception when its node misses the 30 s to register
+            if RAY_START_TIMEOUT not in str(error):
+                raise
+            ray.shutdown()
+            print(f"Ray did not start ({error}); try {attempt + 1} of {RAY_START_TRIES}", flush=True)
+    _start_local_ray(ray)
+    return watchdog
+
+
+def _start_local_ray(ray: Any) -> None:
     # "local": a new instance of its own, even where a cluster started by `ray start` runs on this machine
     ray.init(address="local", num_cpus=usable_cores(), include_dashboard=False, log_to_driver=False)
-    return watchdog
 
 
 def usable_cores() -> int:
