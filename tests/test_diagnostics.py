@@ -1,4 +1,4 @@
-"""The training instruments (issue 11) and the shortest paths of the envs with a known geometry."""
+"""The training instruments and the shortest paths of the envs with a known geometry."""
 
 from __future__ import annotations
 

@@ -1,5 +1,6 @@
 """The options of GCSL-NF's continuous variant (eq. 10-11) that the paper leaves open: the actor's update rate,
-a target actor, random negatives beside the actor's action and exploration noise; each off by default."""
+a target actor, random negatives beside the actor's action and exploration noise (each off by default), the
+actor's bound, and inputs scaled by running statistics (on by default where a space is unbounded)."""
 
 from __future__ import annotations
 
@@ -8,10 +9,12 @@ import copy
 import numpy as np
 import pytest
 import torch as th
+from gymnasium import spaces
 from stable_baselines3.common.noise import NormalActionNoise
 
 from sb3_gcslnf import GCSLNF
-from tests.algorithm_checks import small_model
+from tests.algorithm_checks import CONTINUOUS_HORIZON, small_model
+from tests.goal_envs import ContinuousPointEnv
 
 
 def tensors(module: th.nn.Module) -> list[th.Tensor]:
@@ -154,6 +157,53 @@ def test_normalized_inputs_reach_every_network_and_survive_save_load(tmp_path):
     loaded = GCSLNF.load(tmp_path / "model")
     np.testing.assert_array_equal(loaded.predict(observation, deterministic=True)[0], model.predict(observation, True)[0])
     assert th.equal(loaded.distance.input_normalizer.mean, distance.input_normalizer.mean)
+
+
+def unbounded_point_env(observation_only: bool = False) -> ContinuousPointEnv:
+    """The continuous point with the spaces of Fetch: infinite bounds (the observation's only, or every key's)."""
+    env = ContinuousPointEnv(horizon=CONTINUOUS_HORIZON, action_scale=2.0)
+    unbounded = spaces.Box(-np.inf, np.inf, shape=(2,), dtype=np.float32)
+    keys = ("observation",) if observation_only else ("observation", "achieved_goal", "desired_goal")
+    env.observation_space = spaces.Dict({**env.observation_space.spaces, **dict.fromkeys(keys, unbounded)})
+    return env
+
+
+@pytest.mark.parametrize("observation_only", [True, False])
+def test_inputs_of_an_unbounded_space_are_normalised_by_default(observation_only):
+    model = small_model("gcslnf", "box", env=unbounded_point_env(observation_only))
+    assert model.policy.normalize_inputs and model.distance.normalize_inputs
+
+
+def test_inputs_of_bounded_spaces_are_not_normalised_and_given_kwargs_win():
+    bounded = small_model("gcslnf", "box")
+    assert not bounded.policy.normalize_inputs and not bounded.distance.normalize_inputs
+    options = {"policy_kwargs": {"net_arch": [16], "normalize_inputs": False}, "distance_kwargs": {"normalize_inputs": False}}
+    raw = small_model("gcslnf", "box", env=unbounded_point_env(), **options)
+    assert not raw.policy.normalize_inputs and not raw.distance.normalize_inputs
+    simclr = small_model("gcslnf", "box", env=unbounded_point_env(), distance_class="simclr_tt", distance_kwargs={})
+    assert simclr.policy.normalize_inputs and "normalize_inputs" not in simclr.distance_kwargs  # takes no such option
+
+
+def test_the_default_normalisation_trains_as_the_same_options_given_explicitly():
+    given = {"policy_kwargs": {"net_arch": [32, 32], "normalize_inputs": True},
+             "distance_kwargs": {"net_arch": [32, 32], "normalize_inputs": True}}  # fmt: skip
+    by_default, explicit = (
+        small_model("gcslnf", "box", env=unbounded_point_env(), **kwargs).learn(200) for kwargs in ({}, given)
+    )
+    observation = {key: np.full((4, 2), 0.3, np.float32) for key in ("observation", "achieved_goal", "desired_goal")}
+    np.testing.assert_array_equal(by_default.predict(observation, True)[0], explicit.predict(observation, True)[0])
+    assert th.equal(by_default.distance.input_normalizer.mean, explicit.distance.input_normalizer.mean)
+
+
+def test_a_model_saved_before_the_default_loads_with_raw_inputs(tmp_path):
+    raw = {"policy_kwargs": {"net_arch": [16], "normalize_inputs": False}, "distance_kwargs": {"normalize_inputs": False}}
+    model = small_model("gcslnf", "box", env=unbounded_point_env(), **raw).learn(150)
+    del model.policy_kwargs["normalize_inputs"], model.distance_kwargs["normalize_inputs"]  # as 0.2.0 saved them
+    model.save(tmp_path / "model")
+    loaded = GCSLNF.load(tmp_path / "model", env=unbounded_point_env())
+    assert not loaded.policy.normalize_inputs and not loaded.distance.normalize_inputs
+    observation = {key: np.full((4, 2), 0.3, np.float32) for key in ("observation", "achieved_goal", "desired_goal")}
+    np.testing.assert_array_equal(loaded.predict(observation, True)[0], model.predict(observation, True)[0])
 
 
 def test_pre_tanh_l2_adds_the_mean_squared_pre_activation_to_eq_11():

@@ -11,6 +11,7 @@ import subprocess
 import sys
 import threading
 import time
+from dataclasses import replace
 from pathlib import Path
 
 import gymnasium as gym
@@ -24,7 +25,7 @@ from sb3_gcslnf.experiments.__main__ import main
 from sb3_gcslnf.experiments.files import RunLock, RunLocked
 from sb3_gcslnf.experiments.grid import grid, pending, run_or_skip
 from sb3_gcslnf.experiments.identity import NEUTRAL_SETTINGS, cell_hash, configuration, configuration_hash, differences
-from sb3_gcslnf.experiments.migrate import migrate_file
+from sb3_gcslnf.experiments.migrate import adopt, migrate_file
 from sb3_gcslnf.experiments.ray_watchdog import watch
 from sb3_gcslnf.experiments.report import load_grid, report
 from sb3_gcslnf.experiments.runs import finished_result, run
@@ -150,6 +151,19 @@ def test_migration_keeps_recorded_values_and_gives_format_1_files_the_hash_of_th
     recorded["hyperparameters"]["gamma"] = 0.9  # a recorded value that is not the current default
     path.write_text(json.dumps({**format_1, "configuration": recorded}))
     assert "stale (gamma 0.9 -> 0.98)" in migrate_file(path)
+
+
+def test_a_variants_run_is_adopted_only_by_a_spec_of_the_same_configuration(tmp_path):
+    variant = replace(tiny(), variant="alpha02", overrides=(("alpha", 0.2),))  # the default's value, given explicitly
+    run(variant, tmp_path / "sweep")
+    source = variant.result_file(tmp_path / "sweep")
+    path = adopt(source, tiny(), tmp_path / "grid", why="alpha 0.2 is the default")
+    assert finished_result(tiny(), tmp_path / "grid", configuration_hash(configuration(tiny())))[1] == "finished"
+    adopted = json.loads(path.read_text())
+    assert adopted["relabelled"] == {"from": str(source), "why": "alpha 0.2 is the default"}
+    assert adopted["final"] == json.loads(source.read_text())["final"] and adopted["configuration"]["overrides"] == []
+    with pytest.raises(ValueError, match=r"is not a run of point_mass__gcslnf__seed0: alpha 0\.2 -> 0\.3"):
+        adopt(source, replace(tiny(), overrides=(("alpha", 0.3),)), tmp_path / "grid", why="no")
 
 
 # ------------------------------------------------------------------ one writer per run

@@ -54,6 +54,9 @@ NEUTRAL_SETTINGS: dict[str, dict[str, Any]] = {
         "policy.pre_tanh_l2": 0.0,
         "policy.actor_bound": "tanh",
         "distance.normalize_inputs": False,
+        # the algorithm's default for both, False where the spaces are bounded (recorded among its kwargs)
+        "hyperparameters.policy_kwargs.normalize_inputs": False,
+        "hyperparameters.distance_kwargs.normalize_inputs": False,
     },
 }
 

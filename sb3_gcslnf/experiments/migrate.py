@@ -1,5 +1,6 @@
 """Result files of older formats, brought to the current one in place: finished runs are core-hours, so a change
-of format migrates them rather than rerunning them.
+of format migrates them rather than rerunning them; and a sweep's run adopted as another spec's when both are
+one configuration (a variant whose setting became the default).
 
 Format 1 recorded the spec, the env's given kwargs, the model class and the model's constructor arguments, but
 no configuration hash and not the resolved arguments of the env, the policy, the replay buffer or the distance.
@@ -17,7 +18,7 @@ from pathlib import Path
 from typing import Any
 
 from sb3_gcslnf.experiments.files import DamagedResult, load_result
-from sb3_gcslnf.experiments.identity import configuration, configuration_hash, current_configuration, differences
+from sb3_gcslnf.experiments.identity import configuration, configuration_hash, current_configuration, differences, plain
 from sb3_gcslnf.experiments.runs import RESULT_FORMAT
 from sb3_gcslnf.experiments.spec import RunSpec
 from sb3_gcslnf.instruments.checkpoints import write_atomically
@@ -80,3 +81,21 @@ def migrate_folder(results: Path) -> Iterator[str]:
     """Migrate every result file under ``results`` (``<row>/<run>.json``, checkpoints aside), a line per file."""
     for path in sorted(results.glob("*/*.json")):
         yield migrate_file(path)
+
+
+def adopt(source: Path, spec: RunSpec, results: Path, why: str) -> Path:
+    """Write the finished run in ``source`` as ``spec``'s result under ``results``, when the run's configuration,
+    with ``spec``'s variant and overrides, hashes as ``spec``'s does with the current code (the run of a variant
+    whose setting became the default); its recorded values are kept, and ``relabelled`` names its source and
+    ``why``. A ValueError naming the differences otherwise."""
+    result = load_result(source)
+    recorded = {**result["configuration"], "variant": spec.variant, "overrides": plain(spec.overrides)}
+    current = configuration(spec)
+    if configuration_hash(recorded) != configuration_hash(current):
+        raise ValueError(f"{source} is not a run of {spec.name}: {'; '.join(differences(recorded, current))}")
+    adopted = {**result, "configuration": recorded, "configuration_hash": configuration_hash(current),
+               "relabelled": {"from": str(source), "why": why}}  # fmt: skip
+    path = spec.result_file(results)
+    path.parent.mkdir(parents=True, exist_ok=True)
+    write_atomically(path, json.dumps(adopted, indent=1))
+    return path

@@ -26,14 +26,14 @@ VARIANTS: dict[str, dict[str, dict]] = {
         # regularisation of eq. 2, which pushes every action down on every hindsight row, keep it there?
         "alpha005": {"alpha": 0.05},
         "alpha0": {"alpha": 0.0},
-        # issue 12: the compute a step costs (the default: one update per 4 env steps)
+        # the compute a step costs (the default: one update per 4 env steps)
         "every_step": {"train_freq": 1, "gradient_steps": -1},  # the default before the train_freq sweep
         "train_freq2": {"train_freq": 2, "gradient_steps": 1},
         "train_freq4": {"train_freq": 4, "gradient_steps": 1},
         "train_freq8": {"train_freq": 8, "gradient_steps": 1},
         "batch128": {"batch_size": 128},
         "distance_every2": {"distance_interval": 2},  # p_phi costs about as much as Q per step
-        # issue 11: the batch split and the hindsight offset, which the paper leaves open
+        # the batch split and the hindsight offset, which the paper leaves open
         "original25": {"original_batch_fraction": 0.25},
         "original75": {"original_batch_fraction": 0.75},
         # hindsight goals i - t uniform (the default before sweeps/gcslnf_uniform_offsets; now 0.9^(i-t-1))
@@ -43,7 +43,7 @@ VARIANTS: dict[str, dict[str, dict]] = {
         "pairs768": {"distance_kwargs": {"pairs_per_step": 768}},  # p_phi: 256 anchors x 3 pairs per step
         "near_weight2": {"distance_kwargs": {"term_weights": (2.0, 1.0, 1.0)}},  # eq. 9's D+ term counts twice
     },
-    "her_a2c": {  # issue 13; the first sweep, from eq. 15 as written, is in sweeps/her_a2c_eq15
+    "her_a2c": {  # the first sweep, from eq. 15 as written, is in sweeps/her_a2c_eq15
         "default": {},  # importance ratios truncated at 1
         "eq15": {"importance_clip": None},  # eq. 15 as written: the softmax collapses
         "entropy001": {"ent_coef": 0.01},
@@ -72,7 +72,7 @@ VARIANTS: dict[str, dict[str, dict]] = {
         "default": {},  # 200 random trajectories first, in every row (appendix A's W-GCSL paragraph)
         "no_random_start": {"random_episodes": 0},  # GCSL's exception on the initial-bias row applied to W-GCSL too
     },
-    "crl": {  # issue 13: what the paper's appendix A leaves open; the first sweep is in sweeps/crl_lr1e3_uniform
+    "crl": {  # what the paper's appendix A leaves open; the first sweep is in sweeps/crl_lr1e3_uniform
         "default": {},  # Adam 3e-4, goals weighted 0.5^(k-1); the other variants were run from Adam 1e-3, uniform goals
         "repr16": {"policy_kwargs": {"representation_dim": 16}},
         "repr256": {"policy_kwargs": {"representation_dim": 256}},
@@ -112,14 +112,16 @@ NAMED_ONLY: dict[str, dict[str, dict]] = {
         "original_only": {"beta_plus": 0.0},  # figure 7: original goals only
         "simclr_tt": {"distance_class": "simclr_tt"},  # figures 8, 9
         "successor": {"distance_class": "successor"},
-        # issue 11: the continuous variant's open choices (Box rows only: car point mass, car four-room)
+        # the continuous variant's open choices (Box rows only: car point mass, car four-room)
         "delay2": {"policy_delay": 2},
         "tau005": {"tau": 0.005},
         "negatives4": {"policy_kwargs": {"random_negatives": 4}},
         "action_l2": {"policy_kwargs": {"action_l2": 1.0}},  # the original HER's weight: keeps the actor's tanh off its bounds
         "noise01": {"action_noise": NormalActionNoise(np.zeros(4), np.full(4, 0.1))},  # the cars' 4-D actions (gas, brake)
-        # the actor's saturation on Fetch: inputs scaled, the tanh pulled off its bounds, or no tanh
+        # the actor's saturation on Fetch: inputs scaled (the default on Fetch's unbounded spaces), raw (the default
+        # before, and on bounded spaces), the tanh pulled off its bounds, or no tanh
         "normalized": NORMALIZED,
+        "raw_inputs": {"policy_kwargs": {"normalize_inputs": False}, "distance_kwargs": {"normalize_inputs": False}},
         "pre_tanh_l2": {"policy_kwargs": {"pre_tanh_l2": 0.01}},  # 0.01 u^2 = 0.25 at the |u| = 5 of a saturated actor
         "clip": {"policy_kwargs": {"actor_bound": "clip"}},
         "normalized_pre_tanh_l2": {**NORMALIZED, "policy_kwargs": {"normalize_inputs": True, "pre_tanh_l2": 0.01}},

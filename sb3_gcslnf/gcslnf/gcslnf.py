@@ -2,6 +2,7 @@
 
 from __future__ import annotations
 
+import inspect
 from typing import Any, ClassVar, cast
 
 import numpy as np
@@ -15,6 +16,7 @@ from torch import nn
 from sb3_gcslnf.common.episode_buffer import EpisodeReplayBuffer, check_future_discount
 from sb3_gcslnf.common.goal_algorithm import GoalConditionedAlgorithm
 from sb3_gcslnf.common.hyperparameters import check_hyperparameters
+from sb3_gcslnf.common.normalization import unbounded
 from sb3_gcslnf.common.torch_layers import minimise
 from sb3_gcslnf.distances import GoalDistance, LearnedDistance, distance_class_of
 from sb3_gcslnf.gcslnf.losses import feedback_loss, loss_original, loss_plus
@@ -61,7 +63,8 @@ class GCSLNF(GoalConditionedAlgorithm):
     :param beta_original: beta_2, weight of L_o in eq. 5 (0 gives the relabelled-goals-only ablation).
     :param distance_class: the distance giving the L_o targets: a ``GoalDistance`` class or a name of
         ``sb3_gcslnf.distances.DISTANCES`` (``"learned"`` = p_phi, ``"simclr_tt"``, ``"successor"``).
-    :param distance_kwargs: its keyword arguments (e.g. ``threshold`` n = 5, ``net_arch``).
+    :param distance_kwargs: its keyword arguments (e.g. ``threshold`` n = 5, ``net_arch``). ``normalize_inputs``
+        defaults to the policy's (below).
     :param distance_interval: the distance takes its gradient step (eq. 9) once every ``distance_interval``
         steps of Q (1: every step; the paper trains both together and says no more).
     :param compile_mode: None (eager), or a ``torch.compile`` mode for every network of the policy and the distance
@@ -70,6 +73,9 @@ class GCSLNF(GoalConditionedAlgorithm):
     :param replay_buffer_class: an ``EpisodeReplayBuffer`` (sub)class (the default).
     :param replay_buffer_kwargs: its keyword arguments.
     :param policy_kwargs: the policy's keyword arguments (``net_arch`` [400, 300], ``activation_fn`` SiLU, ...).
+        ``normalize_inputs`` (not in the paper) defaults to True where the observation or goal space has an
+        infinite bound (Fetch), False where both are bounded (every other env here): inputs of unknown scale
+        go to the networks scaled by their running mean and std, clipped.
     :param stats_window_size: episodes in the rollout/ means of the logger.
     :param tensorboard_log: TensorBoard log folder (None: no TensorBoard).
     :param verbose: 0 silent, 1 info, 2 debug.
@@ -148,8 +154,18 @@ class GCSLNF(GoalConditionedAlgorithm):
         self.original_batch_fraction = original_batch_fraction
         self.future_discount = future_discount
         self.compile_mode = compile_mode
-        if _init_setup_model:
+        if _init_setup_model:  # not inside ``load``: a loaded model keeps the kwargs it was saved with
+            self._default_input_normalization()
             self._setup_model()
+
+    def _default_input_normalization(self) -> None:
+        """Where the observation or goal space is unbounded, scale the inputs of the policy's networks and of the
+        distance (if it takes ``normalize_inputs``) by their running statistics, unless their kwargs say otherwise.
+        The paper does not say how it scales Fetch's inputs; unscaled, most Fetch Reach seeds end at a corner."""
+        normalize = unbounded(self.observation_space["observation"], self.observation_space["desired_goal"])
+        self.policy_kwargs = {"normalize_inputs": normalize, **self.policy_kwargs}
+        if "normalize_inputs" in inspect.signature(self.distance_class).parameters:
+            self.distance_kwargs = {"normalize_inputs": normalize, **self.distance_kwargs}
 
     def _setup_model(self) -> None:
         if self.future_discount == "auto":

@@ -42,7 +42,8 @@ class GCSLNFPolicy(GoalConditionedPolicy):
     """Q_theta of GCSL-NF (``q_net``, trained by eq. 5 with ``q_optimizer``); Box policies add an actor.
 
     :param normalize_inputs: normalise observations and goals with their running mean and std, clipped, before
-        every network of the policy (``RunningNormalizer``; not in the paper: False, the raw inputs).
+        every network of the policy (``RunningNormalizer``; not in the paper). False: the raw inputs; ``GCSLNF``
+        sets it to True where the observation or goal space is unbounded.
     """
 
     optimizer_names: ClassVar[tuple[str, ...]] = ("q_optimizer",)
