@@ -64,7 +64,7 @@ class GCSLNF(GoalConditionedAlgorithm):
     :param distance_class: the distance giving the L_o targets: a ``GoalDistance`` class or a name of
         ``sb3_gcslnf.distances.DISTANCES`` (``"learned"`` = p_phi, ``"simclr_tt"``, ``"successor"``).
     :param distance_kwargs: its keyword arguments (e.g. ``threshold`` n = 5, ``net_arch``). ``normalize_inputs``
-        defaults to the policy's (below).
+        has the same default as the policy's (below).
     :param distance_interval: the distance takes its gradient step (eq. 9) once every ``distance_interval``
         steps of Q (1: every step; the paper trains both together and says no more).
     :param compile_mode: None (eager), or a ``torch.compile`` mode for every network of the policy and the distance
