@@ -13,7 +13,7 @@ from gymnasium import spaces
 from stable_baselines3.common.noise import NormalActionNoise
 
 from sb3_gcslnf import GCSLNF
-from tests.algorithm_checks import CONTINUOUS_HORIZON, small_model
+from tests.algorithm_checks import CONTINUOUS_HORIZON, observations, small_model
 from tests.goal_envs import ContinuousPointEnv
 
 
@@ -190,7 +190,7 @@ def test_the_default_normalisation_trains_as_the_same_options_given_explicitly()
     by_default, explicit = (
         small_model("gcslnf", "box", env=unbounded_point_env(), **kwargs).learn(200) for kwargs in ({}, given)
     )
-    observation = {key: np.full((4, 2), 0.3, np.float32) for key in ("observation", "achieved_goal", "desired_goal")}
+    observation = observations(4)
     np.testing.assert_array_equal(by_default.predict(observation, True)[0], explicit.predict(observation, True)[0])
     assert th.equal(by_default.distance.input_normalizer.mean, explicit.distance.input_normalizer.mean)
 
@@ -202,7 +202,7 @@ def test_a_model_saved_before_the_default_loads_with_raw_inputs(tmp_path):
     model.save(tmp_path / "model")
     loaded = GCSLNF.load(tmp_path / "model", env=unbounded_point_env())
     assert not loaded.policy.normalize_inputs and not loaded.distance.normalize_inputs
-    observation = {key: np.full((4, 2), 0.3, np.float32) for key in ("observation", "achieved_goal", "desired_goal")}
+    observation = observations(4)
     np.testing.assert_array_equal(loaded.predict(observation, True)[0], model.predict(observation, True)[0])
 
 

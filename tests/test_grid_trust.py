@@ -394,12 +394,17 @@ class _RaySlowToStart:
         self.shutdowns += 1
 
 
-@pytest.mark.parametrize("failures", [1, 2])
-def test_an_embedded_ray_that_times_out_while_starting_is_started_again(monkeypatch, failures):
-    ray = _RaySlowToStart(failures)
+def _embed(ray: _RaySlowToStart, monkeypatch: pytest.MonkeyPatch) -> None:
+    """``start_ray`` with ``ray`` in place of Ray, no watchdog process, and no cluster address."""
     monkeypatch.setattr(grid_module, "require", lambda *_: ray)
     monkeypatch.setattr(ray_watchdog, "start_watchdog", lambda: "watchdog")
     monkeypatch.delenv("RAY_ADDRESS", raising=False)
+
+
+@pytest.mark.parametrize("failures", [1, 2])
+def test_an_embedded_ray_that_times_out_while_starting_is_started_again(monkeypatch, failures):
+    ray = _RaySlowToStart(failures)
+    _embed(ray, monkeypatch)
     assert grid_module.start_ray(None) == "watchdog"
     assert (ray.starts, ray.shutdowns) == (failures + 1, failures)
 
@@ -409,9 +414,7 @@ def test_an_embedded_ray_that_times_out_while_starting_is_started_again(monkeypa
     [(_RaySlowToStart(grid_module.RAY_START_TRIES), grid_module.RAY_START_TRIES), (_RaySlowToStart(1, "no such option"), 1)],
 )
 def test_ray_start_gives_up_after_its_tries_and_at_once_on_any_other_error(monkeypatch, ray, starts):
-    monkeypatch.setattr(grid_module, "require", lambda *_: ray)
-    monkeypatch.setattr(ray_watchdog, "start_watchdog", lambda: "watchdog")
-    monkeypatch.delenv("RAY_ADDRESS", raising=False)
+    _embed(ray, monkeypatch)
     with pytest.raises(Exception, match=ray.error):
         grid_module.start_ray(None)
     assert ray.starts == starts

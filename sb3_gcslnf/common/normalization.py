@@ -3,7 +3,6 @@ paper, which does not say how it scales them): an option of GCSL-NF's policies a
 
 from __future__ import annotations
 
-import numpy as np
 import torch as th
 from gymnasium import spaces
 from torch import nn
@@ -12,7 +11,7 @@ from torch import nn
 def unbounded(*inputs: spaces.Space) -> bool:
     """Whether any of ``inputs`` is a Box with an infinite bound: inputs of unknown scale (Fetch's positions in
     metres in the world frame), which a ``RunningNormalizer`` brings to one."""
-    return any(isinstance(s, spaces.Box) and not (np.isfinite(s.low).all() and np.isfinite(s.high).all()) for s in inputs)
+    return any(isinstance(s, spaces.Box) and not s.is_bounded() for s in inputs)
 
 
 class RunningNormalizer(nn.Module):

@@ -91,9 +91,10 @@ def adopt(source: Path, spec: RunSpec, results: Path, why: str) -> Path:
     result = load_result(source)
     recorded = {**result["configuration"], "variant": spec.variant, "overrides": plain(spec.overrides)}
     current = configuration(spec)
-    if configuration_hash(recorded) != configuration_hash(current):
+    digest = configuration_hash(current)
+    if configuration_hash(recorded) != digest:
         raise ValueError(f"{source} is not a run of {spec.name}: {'; '.join(differences(recorded, current))}")
-    adopted = {**result, "configuration": recorded, "configuration_hash": configuration_hash(current),
+    adopted = {**result, "configuration": recorded, "configuration_hash": digest,
                "relabelled": {"from": str(source), "why": why}}  # fmt: skip
     path = spec.result_file(results)
     path.parent.mkdir(parents=True, exist_ok=True)
