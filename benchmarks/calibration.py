@@ -1,9 +1,10 @@
 """Calibrating an under-specified env on the paper's baseline columns: every reading the text allows, its cheap
 gates, and (from the sweep's runs) its score.
 
-The paper's text leaves the LiDAR and pusher envs open in places (start pose, goal heading, sensor range; the
-puck's region, the end effector's body); its baseline columns are the only measurements of them. For each
-reading of ``sb3_gcslnf.experiments.readings.READINGS`` this script measures, without any RL:
+The paper's text leaves the LiDAR, pusher and car envs open in places (start pose, goal heading, sensor range;
+the puck's region, the end effector's body; what the car's brake does); its baseline columns are the only
+measurements of them. For each reading of ``sb3_gcslnf.experiments.readings.READINGS`` this script measures,
+without any RL:
 
 - the levels of the random, the stay (no-move) and the scripted policy (100 episodes, reset seeds 10_000 + i);
 - LiDAR: behaviour cloning of the scripted policy from (scan, goal scan) with the paper's [400, 300] network
@@ -11,16 +12,18 @@ reading of ``sb3_gcslnf.experiments.readings.READINGS`` this script measures, wi
   distances when the clone drives (100 episodes);
 - pusher: the share of random episodes that move the puck by more than 0.01, and the mean displacement.
 
-Then the RL part: ``benchmarks/sweep.py --variants <reading>`` runs GCSL, W-GCSL and HER DQN on each reading
-(3 seeds, the row's budget; results under ``--runs``). The score of a reading, fixed before any run:
+Then the RL part: ``benchmarks/sweep.py --variants <reading>`` runs the row's baseline columns (``CALIBRATED``:
+GCSL, W-GCSL and HER DQN on LiDAR and the pusher; GCSL and HER DDPG on the car four-room) on each reading (3
+seeds, the row's budget; results under the row's folder of ``benchmarks/results/sweeps``, or ``--runs``). The
+score of a reading, fixed before any run:
 
-    score = mean over the row's metrics m and the columns c in SCORED of |log(ours(m, c) / paper(m, c))|
+    score = mean over the row's metrics m and its scored columns c of |log(ours(m, c) / paper(m, c))|
 
 with ours the mean over seeds of the final distance; lower is better (0: every baseline cell as the paper's).
 Only readings whose every scored column has its ``SEEDS`` runs are scored; until then a cell is the mean of the
 runs finished so far (the table's "runs" column counts them). GCSL-NF never enters the score.
 
-    python benchmarks/calibration.py --rows lidar pusher [--episodes 300 --steps 3000] [--runs DIR]
+    python benchmarks/calibration.py --rows lidar pusher car_four_room [--episodes 300 --steps 3000] [--runs DIR]
 
 Writes benchmarks/results/calibration/<row>.{md,json}.
 """
@@ -29,8 +32,9 @@ from __future__ import annotations
 
 import argparse
 import json
+from collections.abc import Callable
 from pathlib import Path
-from typing import Any
+from typing import Any, NamedTuple
 
 import numpy as np
 import torch as th
@@ -49,16 +53,32 @@ from sb3_gcslnf.instruments.versions import versions_line
 
 REPOSITORY = Path(__file__).resolve().parents[1]
 RESULTS = Path(__file__).parent / "results" / "calibration"
-RUNS = Path(__file__).parent / "results" / "sweeps" / "calibration"
-SCORED = ("gcsl", "wgcsl", "her_dqn")  # the baseline columns that calibrate; GCSL-NF never does
+SWEEPS = Path(__file__).parent / "results" / "sweeps"
 SEEDS = 3  # runs per scored cell before a reading is scored
-STAY = {"lidar": 4, "pusher": PUSHER_STAY}  # the no-move action of each row's env
+NAMES = {"gcsl": "GCSL", "wgcsl": "W-GCSL", "her_dqn": "HER DQN", "her_ddpg": "HER DDPG"}
+
+
+class Calibrated(NamedTuple):
+    """How one row is calibrated: its scored baseline columns (GCSL-NF never is one), the folder of their runs
+    under the sweeps' results, and the action of its env that stays put."""
+
+    scored: tuple[str, ...]
+    runs: str
+    stay: Callable[[Any, dict[str, np.ndarray]], Any]
+
+
+CALIBRATED = {
+    "lidar": Calibrated(("gcsl", "wgcsl", "her_dqn"), "calibration", lambda env, obs: 4),
+    "pusher": Calibrated(("gcsl", "wgcsl", "her_dqn"), "calibration", lambda env, obs: PUSHER_STAY),
+    # the continuous counterparts of the discrete rows' scored columns (the paper's third, CGCRL, is not scored)
+    "car_four_room": Calibrated(("gcsl", "her_ddpg"), "car_four_room_readings", lambda env, obs: np.zeros(4)),
+}
 
 
 def levels(row: str, kwargs: dict[str, Any], episodes: int = 100) -> dict[str, dict[str, float]]:
     """Mean final distances of the random, the stay and the scripted policy on one reading."""
     entry = ENVIRONMENTS[ROWS[row].env_id]
-    policies = {"random": None, "stay": lambda env, obs: STAY[row], "scripted": entry.scripted_policy}
+    policies = {"random": None, "stay": CALIBRATED[row].stay, "scripted": entry.scripted_policy}
     return {name: {key: float(values.mean()) for key, values in run_episodes(entry.id, policy, episodes, CURVE_SEED,
                                                                              **kwargs).items()}
             for name, policy in policies.items()}  # fmt: skip
@@ -106,7 +126,7 @@ def score(row: str, reading: str, runs: Path) -> tuple[float | None, dict[str, f
     """The reading's score (None until every scored cell has its ``SEEDS`` runs), our mean of each scored cell over
     the runs finished so far, and how many runs each column has."""
     cells, seeds = {}, {}
-    for algo in SCORED:
+    for algo in CALIBRATED[row].scored:
         results = load_results(runs / algo) if (runs / algo).exists() else {}
         found = results.get((row, algo if reading == "default" else f"{algo}-{reading}"), [])
         seeds[algo] = len(found)
@@ -119,28 +139,39 @@ def score(row: str, reading: str, runs: Path) -> tuple[float | None, dict[str, f
     return float(np.mean(gaps)), cells, seeds
 
 
+def gate(row: str, kwargs: dict[str, Any], args: argparse.Namespace) -> dict[str, float]:
+    """The row's cheap gate before any RL (none for the car)."""
+    if row == "lidar":
+        return lidar_cloning(kwargs, args.episodes, args.steps)
+    return puck_moves(kwargs) if row == "pusher" else {}
+
+
+def gate_cell(row: str, measured: dict[str, float], metrics: tuple[str, ...]) -> str:
+    """The gate's figures in the table."""
+    if row == "lidar":
+        clone = " / ".join(f"{measured[f'clone_{metric}']:.3f}" for metric in metrics)
+        return f"{measured['held_out_accuracy']:.2f}, {clone}"
+    return f"{measured['moved_share']:.2f}, {measured['mean_displacement']:.3f}" if row == "pusher" else "—"
+
+
 def table(row: str, measured: dict[str, dict[str, Any]]) -> str:
-    metrics = ROWS[row].metrics
+    metrics, scored = ROWS[row].metrics, CALIBRATED[row].scored
     names = " / ".join(metric.removesuffix("_distance") for metric in metrics)
-    gate = "clone accuracy, clone drives to" if row == "lidar" else "random moves the puck, mean displacement"
-    columns = "GCSL / W-GCSL / HER DQN"
-    lines = [f"| reading | env kwargs | random ({names}) | stay | scripted | {gate} | {columns} | runs | score |",
-             "|---|---|---|---|---|---|---|---|---|"]  # fmt: skip
+    gate_name = {"lidar": "clone accuracy, clone drives to", "pusher": "random moves the puck, mean displacement"}
+    columns = " / ".join(NAMES[algo] for algo in scored)
+    lines = [f"| reading | env kwargs | random ({names}) | stay | scripted | {gate_name.get(row, 'gate')} | {columns} "
+             "| runs | score |", "|---|---|---|---|---|---|---|---|---|"]  # fmt: skip
     for reading, m in measured.items():
         level = {name: " / ".join(f"{m['levels'][name][metric]:.3f}" for metric in metrics) for name in m["levels"]}
-        if row == "lidar":
-            g = m["gate"]
-            gate_cell = f"{g['held_out_accuracy']:.2f}, " + " / ".join(f"{g[f'clone_{metric}']:.3f}" for metric in metrics)
-        else:
-            gate_cell = f"{m['gate']['moved_share']:.2f}, {m['gate']['mean_displacement']:.3f}"
         cells = m["cells"]
         ours = "; ".join(" / ".join(f"{cells[f'{algo}/{metric}']:.3f}" if f"{algo}/{metric}" in cells else "—"
-                                    for algo in SCORED) for metric in metrics)  # fmt: skip
+                                    for algo in scored) for metric in metrics)  # fmt: skip
         score_cell = "—" if m["score"] is None else f"{m['score']:.3f}"
-        runs = " / ".join(str(m["seeds"][algo]) for algo in SCORED)
+        runs = " / ".join(str(m["seeds"][algo]) for algo in scored)
+        gates = gate_cell(row, m["gate"], metrics)
         lines.append(f"| {reading} | `{m['kwargs'] or 'registered'}` | {level['random']} | {level['stay']} | "
-                     f"{level['scripted']} | {gate_cell} | {ours} | {runs} | {score_cell} |")  # fmt: skip
-    paper = "; ".join(" / ".join(f"{ROWS[row].paper[metric][algo].mean:.3f}" for algo in SCORED) for metric in metrics)
+                     f"{level['scripted']} | {gates} | {ours} | {runs} | {score_cell} |")  # fmt: skip
+    paper = "; ".join(" / ".join(f"{ROWS[row].paper[metric][algo].mean:.3f}" for algo in scored) for metric in metrics)
     lines.append(f"| paper | | | | | | {paper} | 5 | 0 |")
     return "\n".join(lines)
 
@@ -151,21 +182,20 @@ def main() -> None:
     parser.add_argument("--readings", nargs="+", help="default: every reading of each row")
     parser.add_argument("--episodes", type=int, default=300, help="LiDAR: scripted episodes to clone")
     parser.add_argument("--steps", type=int, default=3000, help="LiDAR: Adam steps of the clone")
-    parser.add_argument("--runs", type=Path, default=RUNS, help="the sweep's results of the readings")
+    parser.add_argument("--runs", type=Path, help="the sweep's results of the readings (default: the row's folder)")
     args = parser.parse_args()
-    runs = args.runs.resolve()
-    runs = runs.relative_to(REPOSITORY) if runs.is_relative_to(REPOSITORY) else runs  # no machine paths in the files
     configure_torch_for_small_networks(1)
     RESULTS.mkdir(parents=True, exist_ok=True)
     for row in args.rows:
+        runs = (args.runs or SWEEPS / CALIBRATED[row].runs).resolve()
+        runs = runs.relative_to(REPOSITORY) if runs.is_relative_to(REPOSITORY) else runs  # no machine paths in files
         measured = {}
         for reading, kwargs in READINGS[row].items():
             if args.readings and reading not in args.readings:
                 continue
-            gate = lidar_cloning(kwargs, args.episodes, args.steps) if row == "lidar" else puck_moves(kwargs)
-            value, cells, seeds = score(row, reading, args.runs)
-            measured[reading] = {"kwargs": kwargs, "levels": levels(row, kwargs), "gate": gate, "cells": cells,
-                                 "seeds": seeds, "score": value}  # fmt: skip
+            value, cells, seeds = score(row, reading, REPOSITORY / runs)
+            measured[reading] = {"kwargs": kwargs, "levels": levels(row, kwargs), "gate": gate(row, kwargs, args),
+                                 "cells": cells, "seeds": seeds, "score": value}  # fmt: skip
             print(f"{row} {reading}: {measured[reading]}", flush=True)
         text = "\n".join([
             f"# Calibration of the {row} row on the paper's baseline columns", "",

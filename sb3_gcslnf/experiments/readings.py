@@ -24,4 +24,8 @@ READINGS: dict[str, dict[str, dict[str, Any]]] = {
         "puck_map_ee_body": {"puck_region": "map", "ee_size": 0.05},
         "step0025": {"step_size": 0.025},  # point mass's step scaled to a map half its side
     },
+    "car_four_room": {  # the paper's "gas usage and braking force"
+        "default": {},  # brake="reverse": the brake pedal pushes towards -x / -y
+        "brake_stop": {"brake": "stop"},  # the brake slows the car towards rest
+    },
 }

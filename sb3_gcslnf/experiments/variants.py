@@ -96,17 +96,14 @@ VARIANTS: dict[str, dict[str, dict]] = {
 
 
 # variants run only when named (--variants): section 6 of the paper, env readings
-BRAKE_STOP = {ENV: {"brake": "stop"}}  # the cars: the brake slows the car towards rest (the paper's "braking force")
+BRAKE_STOP = {ENV: READINGS["car_four_room"]["brake_stop"]}
 # observations and goals scaled by their running mean and std (clipped), for the policy and for p_phi
 NORMALIZED = {"policy_kwargs": {"normalize_inputs": True}, "distance_kwargs": {"normalize_inputs": True}}
 NAMED_ONLY: dict[str, dict[str, dict]] = {
     "gcsl": {
-        "brake_stop": BRAKE_STOP,
         "brake_stop_geometric09": {**BRAKE_STOP, "future_discount": 0.9},
     },
-    "her_ddpg": {"brake_stop": BRAKE_STOP},
     "gcslnf": {
-        "brake_stop": BRAKE_STOP,
         "brake_stop_geometric09": {**BRAKE_STOP, "future_discount": 0.9},
         "positive_only": {"beta_original": 0.0},  # figure 7: relabelled goals only
         "original_only": {"beta_plus": 0.0},  # figure 7: original goals only
