@@ -13,7 +13,7 @@ import pytest
 from sb3_gcslnf.experiments import runs
 from sb3_gcslnf.experiments.__main__ import main
 from sb3_gcslnf.experiments.grid import grid, pending
-from sb3_gcslnf.experiments.identity import configuration, configuration_hash
+from sb3_gcslnf.experiments.identity import configuration, configuration_hash, plain
 from sb3_gcslnf.experiments.readings import READINGS
 from sb3_gcslnf.experiments.report import BOUNDS, aggregate, load_results, normalised_scores, report, row_lines
 from sb3_gcslnf.experiments.runs import run
@@ -206,7 +206,7 @@ def test_every_calibration_reading_is_a_gym_make_keyword_set_that_changes_the_ru
     env.step(env.action_space.sample())
     spec = RunSpec("gcsl", row, 0, steps=100, env_overrides=tuple(kwargs.items()))
     recorded = configuration(spec)
-    assert all(recorded["env"][name] == value for name, value in kwargs.items())
+    assert all(recorded["env"][name] == plain(value) for name, value in kwargs.items())  # tuples as lists
     default = configuration_hash(configuration(RunSpec("gcsl", row, 0, steps=100)))
     assert (configuration_hash(recorded) == default) == (reading == "default")
 

@@ -13,6 +13,8 @@ READINGS: dict[str, dict[str, dict[str, Any]]] = {
         "uniform_heading": {"goal_heading": "uniform"},  # "(x, y, a) ... all uniformly sampled"
         "center_start_uniform_heading": {"start": "center", "goal_heading": "uniform"},
         "range50": {"max_range": 50.0},  # a sensor of limited range: scans see local structure only
+        # fewer, larger obstacles (the paper's Figure 4 shows its map; its text gives no coordinates)
+        "three_blocks": {"obstacles": ((40.0, 40.0, 90.0, 80.0), (120.0, 100.0, 170.0, 160.0), (30.0, 120.0, 70.0, 180.0))},
     },
     "pusher": {
         "default": {},
