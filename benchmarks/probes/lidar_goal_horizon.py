@@ -6,8 +6,9 @@ settings (``build_model``, the row's budget unless ``--steps``) under a sweep va
 algorithm's own setting, ``sb3_gcslnf.experiments.variants``), then plays 100 greedy episodes
 (reset seeds 10_000 + i) for each horizon k of ``--horizons``, in which the goal is the pose k random moves (no
 stay) away from the start: the goal's scan replaces the reset's. Beside the agent: the stay, random and scripted
-(true pose) policies on the same episodes. An agent that has learnt local steering ends below the stay level at
-small k.
+(true pose) policies on the same episodes, and for each the share of episodes that stood at the goal pose at some
+step. An agent that has learnt local steering reaches near goals; one that also stops there ends below the stay
+level at small k.
 
     python benchmarks/probes/lidar_goal_horizon.py --algo gcsl --variant center_start --seed 0
 
@@ -48,18 +49,21 @@ def goal_k_moves_away(env: LidarNavEnv, k: int, rng: np.random.Generator) -> Non
     env.position, env.heading_index = start
 
 
-def final_distances(env: LidarNavEnv, policy: Policy, k: int, episodes: int) -> dict[str, float]:
-    """Mean final position and orientation distances of ``policy`` over ``episodes`` episodes with goals ``k``
-    random moves away (the same goals for every policy: seeds fixed per episode)."""
-    finals: dict[str, list[float]] = {"position_distance": [], "orientation_distance": []}
+def final_distances(env: LidarNavEnv, policy: Policy | None, k: int, episodes: int) -> dict[str, float]:
+    """Mean final position and orientation distances of ``policy`` (None: uniform random actions) over
+    ``episodes`` episodes with goals ``k`` random moves away (the same goals for every policy: seeds fixed per
+    episode), and the share of episodes that stood at the goal pose at some step (``reached``)."""
+    finals: dict[str, list[float]] = {"position_distance": [], "orientation_distance": [], "reached": []}
     for episode in range(episodes):
         env.reset(seed=CURVE_SEED + episode)
         goal_k_moves_away(env, k, np.random.default_rng(episode))
         observation = env._observation()
         actions = np.random.default_rng(CURVE_SEED + episode)
+        reached = False
         for _ in range(50):
             observation = env.step(policy(env, observation) if policy is not None else int(actions.integers(5)))[0]
-        for key, value in env._extra_distances().items():
+            reached = reached or all(value < 1e-6 for value in env._extra_distances().values())
+        for key, value in {**env._extra_distances(), "reached": float(reached)}.items():
             finals[key].append(value)
     return {key: float(np.mean(values)) for key, values in finals.items()}
 
@@ -96,11 +100,13 @@ def main() -> None:
     lines = [f"# {args.algo} on LiDAR ({args.variant}), seed {args.seed}: final distances by goal horizon", "",
              f"`python benchmarks/probes/lidar_goal_horizon.py --algo {args.algo} --variant {args.variant} --seed "
              f"{args.seed}`: {spec.steps} env steps of training ({seconds / 60:.0f} min), {args.episodes} greedy "
-             f"episodes per horizon k (goal k random moves from the start). Position / orientation.", "",
+             f"episodes per horizon k (goal k random moves from the start). Final position / orientation "
+             f"distance, and (in brackets) the share of episodes at the goal pose at some step.", "",
              versions_line(), "",
              "| k | " + " | ".join(names) + " |", "|---|" + "---|" * len(names)]  # fmt: skip
     for k, row in table.items():
-        cells = [f"{row[name]['position_distance']:.3f} / {row[name]['orientation_distance']:.3f}" for name in names]
+        cells = [f"{row[name]['position_distance']:.3f} / {row[name]['orientation_distance']:.3f} "
+                 f"({row[name]['reached']:.2f})" for name in names]  # fmt: skip
         lines.append(f"| {k} | " + " | ".join(cells) + " |")
     text = "\n".join(lines) + "\n"
     RESULTS.mkdir(parents=True, exist_ok=True)
