@@ -38,10 +38,8 @@ from typing import Any, NamedTuple
 
 import numpy as np
 import torch as th
-import torch.nn.functional as F
 
 from sb3_gcslnf import configure_torch_for_small_networks
-from sb3_gcslnf.common.torch_layers import DEFAULT_NET_ARCH, mlp
 from sb3_gcslnf.envs import ENVIRONMENTS
 from sb3_gcslnf.envs.point_mass import STAY as PUSHER_STAY
 from sb3_gcslnf.envs.rollout import play_episodes, run_episodes
@@ -49,6 +47,7 @@ from sb3_gcslnf.experiments.readings import READINGS
 from sb3_gcslnf.experiments.report import load_results
 from sb3_gcslnf.experiments.spec import CURVE_SEED
 from sb3_gcslnf.experiments.tables import ROWS
+from sb3_gcslnf.instruments.cloning import train_classifier
 from sb3_gcslnf.instruments.versions import versions_line
 
 REPOSITORY = Path(__file__).resolve().parents[1]
@@ -92,16 +91,7 @@ def lidar_cloning(kwargs: dict[str, Any], episodes: int, steps: int, seed: int =
     actions = [step.action for step in played]
     x, y = th.as_tensor(np.array(inputs, dtype=np.float32)), th.as_tensor(np.array(actions))
     split = int(0.9 * len(y))
-    th.manual_seed(seed)
-    net = mlp(x.shape[1], 5, DEFAULT_NET_ARCH, th.nn.SiLU)
-    optimizer = th.optim.Adam(net.parameters(), lr=1e-3)
-    rng = np.random.default_rng(seed)
-    for _ in range(steps):
-        rows = th.as_tensor(rng.integers(split, size=256))
-        loss = F.cross_entropy(net(x[rows]), y[rows])
-        optimizer.zero_grad()
-        loss.backward()
-        optimizer.step()
+    net = train_classifier(x[:split].numpy(), y[:split].numpy(), steps, seed)
     with th.no_grad():
         accuracy = float((net(x[split:]).argmax(1) == y[split:]).float().mean())
 

@@ -24,13 +24,12 @@ from pathlib import Path
 
 import numpy as np
 import torch as th
-import torch.nn.functional as F
 
 from sb3_gcslnf import configure_torch_for_small_networks
-from sb3_gcslnf.common.torch_layers import DEFAULT_NET_ARCH, mlp
 from sb3_gcslnf.envs.lidar_nav import LidarNavEnv, lidar_straight_line
 from sb3_gcslnf.envs.rollout import play_episodes, run_episodes
 from sb3_gcslnf.experiments.spec import CURVE_SEED
+from sb3_gcslnf.instruments.cloning import train_classifier
 from sb3_gcslnf.instruments.versions import versions_line
 
 ENV = "sb3_gcslnf/LidarNav-v0"
@@ -64,21 +63,6 @@ def scripted_dataset(episodes: int) -> dict[str, np.ndarray]:
     for _ in play_episodes(ENV, recorded, episodes, 0):
         pass
     return {key: np.asarray(value, dtype=np.float32 if key != "action" else np.int64) for key, value in rows.items()}
-
-
-def train_classifier(x: np.ndarray, y: np.ndarray, steps: int, seed: int) -> th.nn.Module:
-    th.manual_seed(seed)
-    net = mlp(x.shape[1], 5, DEFAULT_NET_ARCH, th.nn.SiLU)
-    optimizer = th.optim.Adam(net.parameters(), lr=1e-3)
-    x_t, y_t = th.as_tensor(x), th.as_tensor(y)
-    rng = np.random.default_rng(seed)
-    for _ in range(steps):
-        rows = th.as_tensor(rng.integers(len(x), size=256))
-        loss = F.cross_entropy(net(x_t[rows]), y_t[rows])
-        optimizer.zero_grad()
-        loss.backward()
-        optimizer.step()
-    return net
 
 
 def drive(net: th.nn.Module | None, inputs: str, episodes: int = 100) -> dict[str, float]:

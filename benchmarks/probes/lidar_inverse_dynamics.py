@@ -19,12 +19,11 @@ from pathlib import Path
 
 import numpy as np
 import torch as th
-import torch.nn.functional as F
 
 from sb3_gcslnf import configure_torch_for_small_networks
-from sb3_gcslnf.common.torch_layers import DEFAULT_NET_ARCH, mlp
 from sb3_gcslnf.envs.rollout import play_episodes
 from sb3_gcslnf.experiments.readings import READINGS
+from sb3_gcslnf.instruments.cloning import train_classifier
 from sb3_gcslnf.instruments.versions import versions_line
 
 RESULTS = Path(__file__).parents[1] / "results" / "lidar_inverse_dynamics.md"
@@ -56,16 +55,7 @@ def main() -> None:
     inputs, actions = transitions(args.variant, args.transitions)
     x, y = th.as_tensor(inputs), th.as_tensor(actions)
     split = int(0.9 * len(y))
-    th.manual_seed(args.seed)
-    net = mlp(x.shape[1], 5, DEFAULT_NET_ARCH, th.nn.SiLU)
-    optimizer = th.optim.Adam(net.parameters(), lr=1e-3)
-    rng = np.random.default_rng(args.seed)
-    for _ in range(args.steps):
-        rows = th.as_tensor(rng.integers(split, size=256))
-        loss = F.cross_entropy(net(x[rows]), y[rows])
-        optimizer.zero_grad()
-        loss.backward()
-        optimizer.step()
+    net = train_classifier(inputs[:split], actions[:split], args.steps, args.seed)
     with th.no_grad():
         right = (net(x[split:]).argmax(1) == y[split:]).numpy()
     held_out = actions[split:]
