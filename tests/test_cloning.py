@@ -1,0 +1,15 @@
+import numpy as np
+import torch as th
+
+from sb3_gcslnf.instruments.cloning import train_classifier
+
+
+def test_the_classifier_learns_a_separable_action_and_repeats_under_its_seed():
+    x = np.random.default_rng(0).normal(size=(2000, 8)).astype(np.float32)
+    y = x[:, :5].argmax(1)
+    net = train_classifier(x, y, steps=300, seed=1)
+    with th.no_grad():
+        accuracy = float((net(th.as_tensor(x)).argmax(1).numpy() == y).mean())
+    assert accuracy > 0.9
+    again = train_classifier(x, y, steps=300, seed=1)
+    assert all(th.equal(a, b) for a, b in zip(net.state_dict().values(), again.state_dict().values(), strict=True))
