@@ -89,11 +89,11 @@ def lidar_cloning(kwargs: dict[str, Any], episodes: int, steps: int, seed: int =
     played = [step for steps in play_episodes(entry.id, entry.scripted_policy, episodes, 0, **kwargs) for step in steps]
     inputs = [np.concatenate([step.observation["observation"], step.observation["desired_goal"]]) for step in played]
     actions = [step.action for step in played]
-    x, y = th.as_tensor(np.array(inputs, dtype=np.float32)), th.as_tensor(np.array(actions))
+    x, y = np.array(inputs, dtype=np.float32), np.array(actions)
     split = int(0.9 * len(y))
-    net = train_classifier(x[:split].numpy(), y[:split].numpy(), steps, seed)
+    net = train_classifier(x[:split], y[:split], steps, seed)
     with th.no_grad():
-        accuracy = float((net(x[split:]).argmax(1) == y[split:]).float().mean())
+        accuracy = float((net(th.as_tensor(x[split:])).argmax(1).numpy() == y[split:]).mean())
 
     def clone(env: Any, obs: dict[str, np.ndarray]) -> int:
         with th.no_grad():

@@ -21,7 +21,7 @@ from sb3_gcslnf.experiments.grid import pending, run_on_ray
 from sb3_gcslnf.experiments.report import METRIC_NAMES, load_results
 from sb3_gcslnf.experiments.spec import RunSpec
 from sb3_gcslnf.experiments.tables import ROWS, TIME_TO_TARGET
-from sb3_gcslnf.experiments.variants import ENV, VARIANTS, settings
+from sb3_gcslnf.experiments.variants import VARIANTS, settings, variant_spec
 
 RESULTS = Path(__file__).parent / "results" / "sweeps"
 
@@ -30,16 +30,7 @@ def specs(
     algo: str, variants: list[str], rows: list[str], seeds: list[int], steps: int | None, keep_models: bool = False
 ) -> list[RunSpec]:
     return [
-        RunSpec(
-            algo,
-            row,
-            seed,
-            steps or ROWS[row].steps,
-            variant="" if name == "default" else name,
-            overrides=tuple((key, value) for key, value in settings(algo)[name].items() if key != ENV),
-            keep_model=keep_models,
-            env_overrides=tuple(settings(algo)[name].get(ENV, {}).items()),
-        )
+        variant_spec(algo, row, name, seed, steps or ROWS[row].steps, keep_models)
         for row in rows
         for name in variants
         for seed in seeds

@@ -22,15 +22,14 @@ import json
 import time
 from collections.abc import Callable
 from pathlib import Path
-from typing import Any
 
 import numpy as np
 
 from sb3_gcslnf import configure_torch_for_small_networks
 from sb3_gcslnf.envs.lidar_nav import BACKWARD, FORWARD, STAY, TURN_LEFT, TURN_RIGHT, LidarNavEnv, lidar_straight_line
-from sb3_gcslnf.experiments.spec import CURVE_SEED, RunSpec, build_model
+from sb3_gcslnf.experiments.spec import CURVE_SEED, build_model
 from sb3_gcslnf.experiments.tables import ROWS
-from sb3_gcslnf.experiments.variants import ENV, settings
+from sb3_gcslnf.experiments.variants import variant_spec
 from sb3_gcslnf.instruments.versions import versions_line
 
 RESULTS = Path(__file__).parents[1] / "results" / "lidar_goal_horizon"
@@ -78,11 +77,7 @@ def main() -> None:
     parser.add_argument("--episodes", type=int, default=100)
     args = parser.parse_args()
     configure_torch_for_small_networks(1)
-    variant = {} if args.variant == "default" else settings(args.algo)[args.variant]
-    kwargs: dict[str, Any] = variant.get(ENV, {})
-    overrides = tuple((key, value) for key, value in variant.items() if key != ENV)
-    spec = RunSpec(args.algo, "lidar", args.seed, args.steps or ROWS["lidar"].steps, overrides=overrides,
-                   env_overrides=tuple(kwargs.items()))  # fmt: skip
+    spec = variant_spec(args.algo, "lidar", args.variant, args.seed, args.steps or ROWS["lidar"].steps)
     model = build_model(spec)
     started = time.perf_counter()
     model.learn(spec.steps)
@@ -93,7 +88,7 @@ def main() -> None:
 
     policies: dict[str, Policy | None] = {"stay": lambda env, obs: STAY, "random": None,
                                           "scripted": lidar_straight_line, args.algo: agent}  # fmt: skip
-    env = LidarNavEnv(**kwargs)
+    env = LidarNavEnv(**dict(spec.env_overrides))
     table = {k: {name: final_distances(env, policy, k, args.episodes) for name, policy in policies.items()}
              for k in args.horizons}  # fmt: skip
     names = list(policies)

@@ -53,12 +53,11 @@ def main() -> None:
     args = parser.parse_args()
     configure_torch_for_small_networks(1)
     inputs, actions = transitions(args.variant, args.transitions)
-    x, y = th.as_tensor(inputs), th.as_tensor(actions)
-    split = int(0.9 * len(y))
+    split = int(0.9 * len(actions))
     net = train_classifier(inputs[:split], actions[:split], args.steps, args.seed)
-    with th.no_grad():
-        right = (net(x[split:]).argmax(1) == y[split:]).numpy()
     held_out = actions[split:]
+    with th.no_grad():
+        right = net(th.as_tensor(inputs[split:])).argmax(1).numpy() == held_out
     cells = [f"{right[held_out == a].mean():.3f}" for a in range(len(ACTIONS))]
     chance = np.bincount(held_out, minlength=len(ACTIONS)).max() / len(held_out)
     text = "\n".join([

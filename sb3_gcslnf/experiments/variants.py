@@ -8,6 +8,7 @@ import numpy as np
 from stable_baselines3.common.noise import NormalActionNoise
 
 from sb3_gcslnf.experiments.readings import READINGS
+from sb3_gcslnf.experiments.spec import RunSpec
 from sb3_gcslnf.her.her import HER_KWARGS
 
 CRL_TUNED = {"learning_rate": 3e-4, "future_discount": 0.9, "train_freq": 4, "gradient_steps": 1}
@@ -131,3 +132,19 @@ def settings(algo: str) -> dict[str, dict]:
     (``sb3_gcslnf.experiments.readings``) by its name."""
     readings = {name: {ENV: kwargs} for row in READINGS.values() for name, kwargs in row.items() if name != "default"}
     return {**readings, **VARIANTS.get(algo, {}), **NAMED_ONLY.get(algo, {})}
+
+
+def variant_spec(algo: str, row: str, name: str, seed: int, steps: int, keep_model: bool = False) -> RunSpec:
+    """The run of ``algo``'s variant ``name`` on ``row``: its constructor arguments as overrides, its env
+    arguments (an env reading) as the env's."""
+    variant = settings(algo)[name]
+    return RunSpec(
+        algo,
+        row,
+        seed,
+        steps,
+        variant="" if name == "default" else name,
+        overrides=tuple((key, value) for key, value in variant.items() if key != ENV),
+        keep_model=keep_model,
+        env_overrides=tuple(variant.get(ENV, {}).items()),
+    )
