@@ -32,7 +32,7 @@ from sb3_gcslnf.her import (
 from sb3_gcslnf.her.her import TQC_ENTRIES
 from sb3_gcslnf.her.learned_reward_models import SAVING_P_PHI
 from sb3_gcslnf.zoo import register_with_zoo
-from sb3_gcslnf.zoo.hyperparams import HER_SETTINGS, LISTED, action_space_of, file_text, her_helper
+from sb3_gcslnf.zoo.hyperparams import HER_SETTINGS, LISTED, action_space_of, file_text, first_row, her_helper
 from sb3_gcslnf.zoo.launcher import HYPERPARAMS
 from sb3_gcslnf.zoo.objective import FinalDistanceTrialEvalCallback
 from sb3_gcslnf.zoo.samplers import CONVERTERS, SAMPLERS
@@ -99,13 +99,24 @@ def test_every_entry_builds_its_model_in_rl_zoo3(name, env_id, tmp_path):
 
 @pytest.mark.parametrize("name", [name for name in ALGORITHMS if name not in HER_SETTINGS])
 def test_the_zoo_entries_of_the_package_algorithms_are_their_constructors_defaults(name):
-    """Nothing restated by hand: every listed argument the constructor has, at its default."""
+    """Nothing restated by hand: every listed argument the constructor has, at its default unless the env's first
+    table row changes it."""
     parameters = inspect.signature(ALGORITHMS[name].model_class.__init__).parameters
     for env_id, entry in yaml.safe_load((HYPERPARAMS / f"{name}.yml").read_text()).items():
+        exceptions = first_row(env_id).algorithm_kwargs.get(name, {})
         listed = {key: entry[key] for key in LISTED if key in entry and key not in ("distance_class", "distance_kwargs")}
-        assert listed == {key: parameters[key].default for key in LISTED if key in parameters and key in listed}, env_id
+        expected = {key: exceptions.get(key, parameters[key].default) for key in LISTED if key in parameters}
+        assert listed == {key: value for key, value in expected.items() if key in listed}, env_id
         assert set(LISTED) & set(parameters) <= set(entry), env_id
         assert entry["policy_kwargs"].startswith(f"dict(net_arch={list(DEFAULT_NET_ARCH)}, activation_fn=nn.SiLU")
+
+
+def test_a_rows_exception_reaches_the_zoo_entry_of_its_env():
+    """The car four-room's GCSL-NF draws geometric offsets (the row's measured choice), the car point mass's the
+    constructor's default."""
+    entries = yaml.safe_load((HYPERPARAMS / "gcslnf.yml").read_text())
+    assert entries["sb3_gcslnf/CarFourRoom-v0"]["future_discount"] == 0.9
+    assert entries["sb3_gcslnf/CarPointMass-v0"]["future_discount"] == "auto"
 
 
 def test_every_her_baseline_has_its_helpers_settings_and_the_papers_reward():

@@ -40,7 +40,8 @@ class TableRow:
     :param steps: env steps of every run of the row.
     :param paper: metric (``info`` key) -> algorithm name -> the paper's figure.
     :param initial_bias: whether each model first gets the initial-bias protocol (section 5.1.2).
-    :param algorithm_kwargs: algorithm name -> constructor arguments this row changes (the paper's exceptions).
+    :param algorithm_kwargs: algorithm name -> constructor arguments this row changes (the paper's exceptions, and
+        the measured choices of a row where the paper is silent).
     :param extra_algorithms: the columns after the paper's (registry names), which the paper has no figure for.
     """
 
@@ -154,7 +155,9 @@ ROWS: dict[str, TableRow] = {
                 "position_distance": "0.387 0.077 1.267 0.045 0.457 0.021 0.296 0.055",
                 "velocity_distance": "0.095 0.011 0.233 0.030 0.076 0.004 0.246 0.009",
             },
-            algorithm_kwargs=TQC_REACH,
+            # the paper names no offsets' distribution: on the car four-room geometric 0.9 beats GCSL-NF's uniform
+            # Box default at every one of 5 seeds (the docs' sweeps)
+            algorithm_kwargs={**TQC_REACH, "gcslnf": {"future_discount": 0.9}},
         ),
         _row(
             "fetch_reach",

@@ -2,7 +2,8 @@
 registries with the paper's settings.
 
 One entry per registered env id that the algorithm supports: the package's algorithms at their constructors'
-defaults (the paper's settings, and the measured choices where it is silent), the HER baselines at their helpers'
+defaults (the paper's settings, and the measured choices where it is silent) with the env's first table row's
+exceptions, the HER baselines at their helpers'
 (rl-zoo3's own for the extra columns ``her_dqn_tuned`` and ``her_tqc``),
 the row's step budget as ``n_timesteps``, and ``monitor_kwargs`` so that rl-zoo3's ``monitor.csv`` and
 success rate see ``is_success`` and ``distance``. Strings that rl-zoo3 evaluates name only what its
@@ -31,7 +32,7 @@ from sb3_gcslnf.common.torch_layers import DEFAULT_NET_ARCH
 from sb3_gcslnf.distances import DISTANCES
 from sb3_gcslnf.envs import ENVIRONMENTS
 from sb3_gcslnf.experiments.identity import resolved_arguments
-from sb3_gcslnf.experiments.tables import ROWS
+from sb3_gcslnf.experiments.tables import ROWS, TableRow
 from sb3_gcslnf.her import (
     her_ddpg_kwargs,
     her_ddpg_learned_reward_kwargs,
@@ -68,9 +69,9 @@ ORIGINS = {"her_dqn_tuned": "rl-zoo3's tuned DQN settings (its LunarLander-v3), 
 PAPERS = "the paper's (appendix A, B)"
 
 
-def budget(env_id: str) -> int:
-    """The env steps of the first table row on ``env_id``."""
-    return next(row.steps for row in ROWS.values() if row.env_id == env_id)
+def first_row(env_id: str) -> TableRow:
+    """The first table row on ``env_id``: its budget and its exceptions are the env's entry's."""
+    return next(row for row in ROWS.values() if row.env_id == env_id)
 
 
 def her_helper(name: str, env_id: str) -> tuple[Callable[[int], dict[str, Any]], bool]:
@@ -78,8 +79,7 @@ def her_helper(name: str, env_id: str) -> tuple[Callable[[int], dict[str, Any]],
     rl-zoo3 entry is the one the first table row on the env names (``TableRow.algorithm_kwargs``)."""
     if name != "her_tqc":
         return HER_SETTINGS[name], False
-    row = next(row for row in ROWS.values() if row.env_id == env_id)
-    return TQC_ENTRIES[row.algorithm_kwargs.get(name, {}).get("entry", "FetchPush")]
+    return TQC_ENTRIES[first_row(env_id).algorithm_kwargs.get(name, {}).get("entry", "FetchPush")]
 
 
 def action_space_of(env_id: str) -> gym.spaces.Space:
@@ -121,10 +121,11 @@ def defaults(function: Any) -> dict[str, Any]:
 
 
 def package_settings(name: str, env_id: str) -> dict[str, Any]:
-    """The package's algorithm ``name`` at its constructor's defaults (``LISTED``), with its policy's network and,
-    for GCSL-NF, its distance by registry name and neighbourhood, in rl-zoo3's words."""
+    """The package's algorithm ``name`` at its constructor's defaults (``LISTED``) and the first table row's
+    exceptions on ``env_id`` (``TableRow.algorithm_kwargs``), with its policy's network and, for GCSL-NF, its
+    distance by registry name and neighbourhood, in rl-zoo3's words."""
     model_class = ALGORITHMS[name].model_class
-    found = defaults(model_class.__init__)
+    found = {**defaults(model_class.__init__), **first_row(env_id).algorithm_kwargs.get(name, {})}
     settings: dict[str, Any] = {key: found[key] for key in LISTED if key in found}
     if "distance_class" in settings:
         distance = settings["distance_class"]
@@ -140,7 +141,7 @@ def entry(name: str, env_id: str) -> dict[str, Any]:
     """The rl-zoo3 entry of algorithm ``name`` on ``env_id``."""
     settings = her_settings(name, env_id) if name in HER_SETTINGS else package_settings(name, env_id)
     env_kwargs = ALGORITHMS[name].env_kwargs
-    return {"n_timesteps": budget(env_id), **({"env_kwargs": dict(env_kwargs)} if env_kwargs else {}), **settings,
+    return {"n_timesteps": first_row(env_id).steps, **({"env_kwargs": dict(env_kwargs)} if env_kwargs else {}), **settings,
             "monitor_kwargs": MONITOR}  # fmt: skip
 
 

@@ -142,7 +142,7 @@ sb3_gcslnf/CarFourRoom-v0:
   alpha: 0.2
   beta_plus: 1.0
   beta_original: 1.0
-  future_discount: auto
+  future_discount: 0.9
   distance_class: learned
   distance_kwargs:
     threshold: 5
