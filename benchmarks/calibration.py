@@ -21,7 +21,10 @@ score of a reading, fixed before any run:
 
 with ours the mean over seeds of the final distance; lower is better (0: every baseline cell as the paper's).
 Only readings whose every scored column has its ``SEEDS`` runs are scored; until then a cell is the mean of the
-runs finished so far (the table's "runs" column counts them). GCSL-NF never enters the score.
+runs finished so far (the table's "runs" column counts them). GCSL-NF never enters the score. Every term is >= 0,
+so the columns that have their runs bound a reading's score from below (the others' terms taken as 0): a reading
+whose bound is above a scored reading's score cannot be the best, and its other columns need no runs (the table's
+"out").
 
     python benchmarks/calibration.py --rows lidar pusher car_four_room [--episodes 300 --steps 3000] [--runs DIR]
 
@@ -112,9 +115,9 @@ def puck_moves(kwargs: dict[str, Any], episodes: int = 200, seed: int = 0) -> di
     return {"moved_share": float(np.mean(np.array(moved) > 0.01)), "mean_displacement": float(np.mean(moved))}
 
 
-def score(row: str, reading: str, runs: Path) -> tuple[float | None, dict[str, float], dict[str, int]]:
-    """The reading's score (None until every scored cell has its ``SEEDS`` runs), our mean of each scored cell over
-    the runs finished so far, and how many runs each column has."""
+def score(row: str, reading: str, runs: Path) -> tuple[float | None, float, dict[str, float], dict[str, int]]:
+    """The reading's score (None until every scored cell has its ``SEEDS`` runs), its lower bound from the columns
+    that have them, our mean of each scored cell over the runs finished so far, and how many runs each column has."""
     cells, seeds = {}, {}
     for algo in CALIBRATED[row].scored:
         results = load_results(runs / algo) if (runs / algo).exists() else {}
@@ -123,10 +126,19 @@ def score(row: str, reading: str, runs: Path) -> tuple[float | None, dict[str, f
         for metric in ROWS[row].metrics:
             if found:
                 cells[f"{algo}/{metric}"] = float(np.mean([run["final"][metric] for run in found]))
-    if min(seeds.values()) < SEEDS:
-        return None, cells, seeds
-    gaps = [abs(np.log(value / ROWS[row].paper[key.split("/")[1]][key.split("/")[0]].mean)) for key, value in cells.items()]
-    return float(np.mean(gaps)), cells, seeds
+    gaps = [abs(np.log(cells[f"{algo}/{metric}"] / ROWS[row].paper[metric][algo].mean)) if seeds[algo] >= SEEDS else 0.0
+            for algo in CALIBRATED[row].scored for metric in ROWS[row].metrics]  # fmt: skip
+    bound = float(np.mean(gaps))
+    return (bound if min(seeds.values()) >= SEEDS else None), bound, cells, seeds
+
+
+def score_cell(measured: dict[str, Any], best: float) -> str:
+    """A reading's score, or the bound of one not yet scored ("out" where it cannot beat the best score ``best``)."""
+    if measured["score"] is not None:
+        return f"{measured['score']:.3f}"
+    if measured["bound"] > best:
+        return f">= {measured['bound']:.3f}, out"
+    return f">= {measured['bound']:.3f}" if measured["bound"] > 0 else "—"
 
 
 def gate(row: str, kwargs: dict[str, Any], args: argparse.Namespace) -> dict[str, float]:
@@ -151,16 +163,16 @@ def table(row: str, measured: dict[str, dict[str, Any]]) -> str:
     columns = " / ".join(NAMES[algo] for algo in scored)
     lines = [f"| reading | env kwargs | random ({names}) | stay | scripted | {gate_name.get(row, 'gate')} | {columns} "
              "| runs | score |", "|---|---|---|---|---|---|---|---|---|"]  # fmt: skip
+    best = min((m["score"] for m in measured.values() if m["score"] is not None), default=np.inf)
     for reading, m in measured.items():
         level = {name: " / ".join(f"{m['levels'][name][metric]:.3f}" for metric in metrics) for name in m["levels"]}
         cells = m["cells"]
         ours = "; ".join(" / ".join(f"{cells[f'{algo}/{metric}']:.3f}" if f"{algo}/{metric}" in cells else "—"
                                     for algo in scored) for metric in metrics)  # fmt: skip
-        score_cell = "—" if m["score"] is None else f"{m['score']:.3f}"
         runs = " / ".join(str(m["seeds"][algo]) for algo in scored)
         gates = gate_cell(row, m["gate"], metrics)
         lines.append(f"| {reading} | `{m['kwargs'] or 'registered'}` | {level['random']} | {level['stay']} | "
-                     f"{level['scripted']} | {gates} | {ours} | {runs} | {score_cell} |")  # fmt: skip
+                     f"{level['scripted']} | {gates} | {ours} | {runs} | {score_cell(m, best)} |")  # fmt: skip
     paper = "; ".join(" / ".join(f"{ROWS[row].paper[metric][algo].mean:.3f}" for algo in scored) for metric in metrics)
     lines.append(f"| paper | | | | | | {paper} | 5 | 0 |")
     return "\n".join(lines)
@@ -183,9 +195,9 @@ def main() -> None:
         for reading, kwargs in READINGS[row].items():
             if args.readings and reading not in args.readings:
                 continue
-            value, cells, seeds = score(row, reading, REPOSITORY / runs)
+            value, bound, cells, seeds = score(row, reading, REPOSITORY / runs)
             measured[reading] = {"kwargs": kwargs, "levels": levels(row, kwargs), "gate": gate(row, kwargs, args),
-                                 "cells": cells, "seeds": seeds, "score": value}  # fmt: skip
+                                 "cells": cells, "seeds": seeds, "score": value, "bound": bound}  # fmt: skip
             print(f"{row} {reading}: {measured[reading]}", flush=True)
         text = "\n".join([
             f"# Calibration of the {row} row on the paper's baseline columns", "",
