@@ -139,3 +139,26 @@ def test_four_room_random_walks_never_cross_a_wall_outside_a_doorway():
                     crossing = before + before[axis] / (before[axis] - after[axis]) * (after - before)
                     assert layout.in_doorway(crossing[1 - axis])
     assert crossings > 10
+
+
+@pytest.mark.parametrize(
+    ("start", "goal", "route"),
+    [
+        ((0.5, 0.5), (0.9, 0.9), "free"),  # far from the disc
+        ((-0.8, -0.3), (0.3, 0.8), "axis"),  # the line y = x + 0.5 passes 0.35 from the centre; y first misses
+        ((-0.8, 0.0), (0.8, 0.0), "detour"),  # straight through the centre: both axis-first paths are that line
+        ((-0.6, -0.6), (0.6, 0.6), "axis"),  # the diagonal is blocked, both L-shaped paths run 0.6 away
+        ((-0.8, 0.3), (0.3, -0.8), "axis"),  # the line passes 0.35 away; x first crosses at y = 0.3, y first misses
+    ],
+)
+def test_the_obstacles_route_says_how_the_disc_bears_on_start_and_goal(start, goal, route):
+    assert PointMassObstacleEnv().route_of(np.array(start), np.array(goal)) == route
+
+
+def test_every_obstacle_info_carries_the_route_of_its_episode():
+    env = PointMassObstacleEnv()
+    for seed in range(40):
+        _, info = env.reset(seed=seed)
+        start, goal = env.position.copy(), env.goal.copy()
+        infos = [info, *(env.step(env.action_space.sample())[-1] for _ in range(3))]
+        assert {i["route"] for i in infos} == {env.route_of(start, goal)}

@@ -237,3 +237,29 @@ def test_gcsl_draws_nearer_hindsight_goals_with_a_future_discount():
     assert model.future_discount == 0.9
     with pytest.raises(ValueError, match="future_discount"):
         GCSL("MultiInputPolicy", "sb3_gcslnf/PointMass-v0", future_discount=1.5)
+
+
+def test_the_obstacle_row_evaluates_500_episodes_by_route_and_its_curve_plays_the_first_of_them(tmp_path):
+    from sb3_gcslnf.algorithms import ALGORITHMS
+    from sb3_gcslnf.experiments.evaluation import evaluate
+    from sb3_gcslnf.experiments.spec import CURVE_SEED, FINAL_SEED
+
+    assert (RunSpec("gcsl", "obstacle", 0, 30_000).final_episodes, RunSpec("gcsl", "obstacle", 0, 1).curve_seed) == (
+        500, FINAL_SEED)  # fmt: skip
+    assert (RunSpec("gcsl", "four_room", 0, 1).final_episodes, RunSpec("gcsl", "four_room", 0, 1).curve_seed) == (
+        100, CURVE_SEED)  # fmt: skip
+    spec = RunSpec("gcsl", "obstacle", 0, steps=140, eval_freq=140, eval_episodes=4, final_episodes=30, keep_model=True)
+    assert configuration(spec)["curve_seed"] == FINAL_SEED and configuration(spec)["final_episodes"] == 30
+    final = run(spec, tmp_path)["final"]
+    routes = ("free", "axis", "detour")
+    assert sum(final[f"{route}/share"] for route in routes) == pytest.approx(1.0)
+    by_route = sum(final[f"{route}/share"] * final[f"{route}/distance"] for route in routes if f"{route}/distance" in final)
+    assert by_route == pytest.approx(final["distance"])
+    model = ALGORITHMS["gcsl"].model_class.load(spec.result_file(tmp_path).with_suffix(".zip"))
+    curve = json.loads(spec.result_file(tmp_path).read_text())["curve"]
+    assert curve[-1]["distance"] == evaluate(model, ROWS["obstacle"].env_id, 4, FINAL_SEED)["distance"]
+
+    main(["report", "--results", str(tmp_path), "--out", str(tmp_path / "report"), "--bounds", str(BOUNDS)])
+    tables = (tmp_path / "report" / "tables.md").read_text()
+    assert "### obstacle: the final distance by kind of episode" in tables
+    assert f"| GCSL | {final['distance']:.3f} ± 0.000 (1) |" in tables

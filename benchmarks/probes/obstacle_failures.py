@@ -12,7 +12,7 @@ at 0 where logits fall far below it, and BCE's gradient, sigmoid(x) - y, vanishe
 
 Blocked episodes are also split by whether a monotone path exists: with the four moves every path that never steps
 away from the goal is as short as the L1 distance, and such a path misses the disc unless both axis-first
-paths (x then y, y then x) cross it; only then does the shortest path need a detour.
+paths (x then y, y then x) cross it; only then does the shortest path need a detour (the env's ``info["route"]``).
 
 Variants: ``straight_line`` (the env's scripted policy), ``her_dqn`` (the paper's HER DQN), ``gcsl``, ``default``
 (GCSL-NF's defaults), GCSL-NF with ``threshold25`` (n = 25), ``adamw`` (AdamW, weight decay 0.01),
@@ -46,20 +46,6 @@ GCSLNF_VARIANTS = {
     "target_floor": {},
     "epsilon": {},
 }
-
-
-def blocked(start: np.ndarray, goal: np.ndarray, radius: float = 0.4) -> bool:
-    """Whether the straight segment from start to goal crosses the disc at the origin."""
-    direction = goal - start
-    closest = np.clip(-(start @ direction) / max(direction @ direction, 1e-12), 0.0, 1.0)
-    return bool(np.linalg.norm(start + closest * direction) < radius)
-
-
-def needs_detour(start: np.ndarray, goal: np.ndarray) -> bool:
-    """Whether both axis-first paths (all of x then all of y, and y then x) cross the disc: only then is the
-    shortest path of the four moves longer than the L1 distance."""
-    corners = (np.array([goal[0], start[1]]), np.array([start[0], goal[1]]))
-    return all(blocked(start, corner) or blocked(corner, goal) for corner in corners)
 
 
 def with_target_floor(model, floor: float = 0.05):
@@ -103,7 +89,7 @@ def train(variant: str, steps: int, seed: int):
 def play(model, episodes: int = 200, seed: int = FINAL_SEED) -> dict[str, dict[str, float]]:
     rows = []
     for steps in play_episodes(ENV, ENVIRONMENTS[ENV].scripted_policy if model is None else greedy(model), episodes, seed):
-        start, goal = steps[0].observation["achieved_goal"], steps[0].observation["desired_goal"]
+        goal, route = steps[0].observation["desired_goal"], steps[0].info["route"]  # the env's kind of episode
         closest, still = np.inf, 0
         for step in steps:
             after = step.next_observation["achieved_goal"]
@@ -112,8 +98,8 @@ def play(model, episodes: int = 200, seed: int = FINAL_SEED) -> dict[str, dict[s
             still += moved < 0.02 and away > 0.1  # moves are 0.05 (+ noise)
             closest = min(closest, away)
         end = steps[-1].next_observation["achieved_goal"]
-        rows.append((blocked(start, goal), np.linalg.norm(end - goal), np.linalg.norm(end) < 0.43, still / len(steps), closest,
-                     needs_detour(start, goal)))  # fmt: skip
+        rows.append((route != "free", np.linalg.norm(end - goal), np.linalg.norm(end) < 0.43, still / len(steps), closest,
+                     route == "detour"))  # fmt: skip
     table = np.array(rows, dtype=float)
     groups = {"free": table[:, 0] == 0, "blocked": table[:, 0] == 1, "around": (table[:, 0] == 1) & (table[:, 5] == 0),
               "detour": table[:, 5] == 1}  # fmt: skip

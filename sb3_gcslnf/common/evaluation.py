@@ -18,12 +18,15 @@ def evaluate_final_distance(
     n_episodes: int = 100,
     deterministic: bool = True,
     seed: int | None = None,
+    label_key: str | None = None,
 ) -> dict[str, np.ndarray]:
     """Run ``n_episodes`` episodes and return, per ``info`` key ending in ``distance`` (and ``is_success``),
     the value at each episode's last step, as an array of length ``n_episodes``.
 
     :param seed: reset seed of the first episode (a VecEnv's column i gets ``seed + i``), so that the same model
         meets the same goals at every call; None continues the env's own random stream.
+    :param label_key: an ``info`` key that labels each episode (e.g. the obstacle env's ``"route"``); its value at
+        each episode's last step is returned too, under that key (an array of strings).
     """
     if isinstance(n_episodes, bool) or not isinstance(n_episodes, int) or n_episodes < 1:
         raise ValueError(f"n_episodes must be an integer >= 1, got {n_episodes!r}")
@@ -35,6 +38,7 @@ def evaluate_final_distance(
     targets = np.array([(n_episodes + i) // env.num_envs for i in range(env.num_envs)])
     counts = np.zeros(env.num_envs, dtype=int)
     finals: dict[str, list[float]] = defaultdict(list)
+    labels: list[str] = []
     observation = env.reset()
     while np.any(counts < targets):
         action, _ = model.predict(cast(np.ndarray | dict[str, np.ndarray], observation), deterministic=deterministic)
@@ -45,7 +49,12 @@ def evaluate_final_distance(
                 for key, value in infos[column].items():
                     if key.endswith("distance") or key == "is_success":
                         finals[key].append(float(value))
-    return {key: np.asarray(values) for key, values in finals.items()}
+                if label_key is not None:
+                    labels.append(str(infos[column][label_key]))
+    result = {key: np.asarray(values) for key, values in finals.items()}
+    if label_key is not None:
+        result[label_key] = np.array(labels)
+    return result
 
 
 def as_trained(model: BaseAlgorithm, env: VecEnv) -> VecEnv:

@@ -5,9 +5,17 @@ A move whose end point lies in the disc, or whose segment crosses it, is
 refused: the agent stays where it was. Start and goal are sampled uniformly
 outside the disc. Horizon T = 70; the scripted policy is the point mass's
 straight line (it stalls at the disc).
+
+Each step's ``info["route"]`` says how the disc bears on the episode (its start and goal), so that evaluations
+can report the kinds of episode apart: ``"free"`` (the straight segment misses the disc), ``"axis"`` (the disc
+blocks the segment, but a path of the four moves that never steps away from the goal misses it: one of the two
+axis-first paths, all of x then all of y or y then x) or ``"detour"`` (both axis-first paths cross the disc,
+so the shortest path of the four moves is longer than the L1 distance).
 """
 
 from __future__ import annotations
+
+from typing import Any
 
 import numpy as np
 
@@ -24,6 +32,9 @@ def segment_distance_to_point(start: np.ndarray, end: np.ndarray, point: np.ndar
     return float(np.linalg.norm(start + along * direction - point))
 
 
+ROUTES = ("free", "axis", "detour")  # the values of ``info["route"]``, from the easiest kind of episode
+
+
 class PointMassObstacleEnv(PointMassEnv):
     """:param obstacle_radius: radius of the disc obstacle centred at ``obstacle_center``."""
 
@@ -31,6 +42,28 @@ class PointMassObstacleEnv(PointMassEnv):
         super().__init__(**kwargs)
         self.obstacle_radius = obstacle_radius
         self.obstacle_center = np.asarray(obstacle_center, dtype=float)
+        self.route = "free"
+
+    def crosses_disc(self, start: np.ndarray, end: np.ndarray) -> bool:
+        """Whether the straight segment from ``start`` to ``end`` passes through the disc."""
+        return segment_distance_to_point(start, end, self.obstacle_center) < self.obstacle_radius
+
+    def route_of(self, start: np.ndarray, goal: np.ndarray) -> str:
+        """The kind of episode from ``start`` to ``goal``, one of ``ROUTES`` (see the module's docstring)."""
+        if not self.crosses_disc(start, goal):
+            return "free"
+        corners = (np.array([goal[0], start[1]]), np.array([start[0], goal[1]]))
+        if all(self.crosses_disc(start, corner) or self.crosses_disc(corner, goal) for corner in corners):
+            return "detour"
+        return "axis"
+
+    def reset(self, *, seed: int | None = None, options: dict[str, Any] | None = None):
+        observation, info = super().reset(seed=seed, options=options)
+        self.route = self.route_of(self.position, self.goal)
+        return observation, {**info, "route": self.route}
+
+    def _info(self) -> dict[str, Any]:
+        return {**super()._info(), "route": self.route}
 
     def is_free(self, position: np.ndarray) -> bool:
         return float(np.linalg.norm(position - self.obstacle_center)) > self.obstacle_radius
@@ -62,4 +95,6 @@ POINT_MASS_OBSTACLE_ENTRY = EnvEntry(
     table_metrics=("distance",),
     scripted_policy=straight_line,
     scripted_policy_name="straight line",
+    episode_kind_key="route",
+    episode_kinds=ROUTES,
 )

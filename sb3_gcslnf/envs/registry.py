@@ -32,6 +32,9 @@ class EnvEntry:
     :param initial_bias_action: the action the initial-bias protocol (paper section 5.1.2) pushes up,
         None where the protocol does not apply.
     :param extra: the pip extra the env needs (``"robotics"``), None for the core dependencies.
+    :param episode_kind_key: an ``info`` key that sorts episodes into kinds (the obstacle env's ``"route"``), for
+        evaluations that report each kind apart; None where the env has none.
+    :param episode_kinds: the values of ``episode_kind_key``, in the order reports list them.
     """
 
     id: str
@@ -42,6 +45,8 @@ class EnvEntry:
     scripted_policy_name: str = ""
     initial_bias_action: int | None = None
     extra: str | None = None
+    episode_kind_key: str | None = None
+    episode_kinds: tuple[str, ...] = ()
 
     def __post_init__(self):
         if self.max_episode_steps <= 0:
@@ -50,6 +55,8 @@ class EnvEntry:
             raise ValueError(f"{self.id}: table_metrics must name at least one info key")
         if self.scripted_policy is not None and not self.scripted_policy_name:
             raise ValueError(f"{self.id}: a scripted_policy needs a scripted_policy_name")
+        if (self.episode_kind_key is None) != (not self.episode_kinds):
+            raise ValueError(f"{self.id}: episode_kind_key and episode_kinds go together")
 
     @property
     def name(self) -> str:

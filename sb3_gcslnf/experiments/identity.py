@@ -25,7 +25,7 @@ from stable_baselines3.common.base_class import BaseAlgorithm
 import sb3_gcslnf
 from sb3_gcslnf.common.initial_bias import apply_initial_bias
 from sb3_gcslnf.envs import ENVIRONMENTS
-from sb3_gcslnf.experiments.spec import CURVE_SEED, FINAL_SEED, RunSpec, build_model
+from sb3_gcslnf.experiments.spec import FINAL_SEED, RunSpec, build_model
 from sb3_gcslnf.experiments.tables import ROWS
 
 #: configuration keys (at any depth) that are recorded but cannot change a run's results, so are not hashed
@@ -163,7 +163,7 @@ def configuration(spec: RunSpec) -> dict[str, Any]:
     row = ROWS[spec.row]
     return {
         **plain(asdict(spec)),
-        "curve_seed": CURVE_SEED,
+        "curve_seed": spec.curve_seed,
         "final_seed": FINAL_SEED,
         "env_id": row.env_id,
         "env_kwargs": plain(spec.env_kwargs),

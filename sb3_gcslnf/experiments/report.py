@@ -16,6 +16,7 @@ from pathlib import Path
 import numpy as np
 
 from sb3_gcslnf.algorithms import ALGORITHMS
+from sb3_gcslnf.envs import ENVIRONMENTS
 from sb3_gcslnf.experiments.curves import Results, plot_curves
 from sb3_gcslnf.experiments.files import DamagedResult, load_result
 from sb3_gcslnf.experiments.identity import (
@@ -154,6 +155,33 @@ def table(columns: tuple[str, ...], results: Results, title: str, stale: set[str
     lines = [f"### {title}", "", "| row | metric | | " + " | ".join(names) + " |", "|---|---|---|" + "---|" * len(names)]
     for row in rows_of(columns):
         lines += row_lines(row, results, stale)
+    return "\n".join(lines)
+
+
+def kinds_table(row: TableRow, results: Results) -> str:
+    """For a row whose env sorts its episodes into kinds (``EnvEntry.episode_kinds``: the obstacle's routes), each
+    column's final distance on each kind apart (mean ± std over seeds), and each kind's share of the final episodes
+    (the same reset seeds for every column); "" for another row or without runs that record the kinds."""
+    entry = ENVIRONMENTS[row.env_id]
+    if not entry.episode_kinds:
+        return ""
+    share = f"{entry.episode_kinds[0]}/share"
+    recorded = {algo: runs for algo in row.all_algorithms
+                if (runs := results.get((row.name, algo))) and all(share in run["final"] for run in runs)}  # fmt: skip
+    if not recorded:
+        return ""
+    first = next(iter(recorded.values()))[0]["final"]
+    names = [f"{kind} ({first[f'{kind}/share']:.0%})" for kind in entry.episode_kinds]
+    lines = [f"### {row.name}: the final distance by kind of episode", "",
+             f"The final episodes split by `info[{entry.episode_kind_key!r}]` (the env's docstring says what each kind "
+             "is), with each kind's share of them.", "",
+             "| column | all | " + " | ".join(names) + " |", "|---|---|" + "---|" * len(names)]  # fmt: skip
+    for algo, runs in recorded.items():
+        cells = []
+        for metric in ("distance", *(f"{kind}/distance" for kind in entry.episode_kinds)):
+            values = np.array([run["final"].get(metric, np.nan) for run in runs])
+            cells.append(_cell(np.nanmean(values), np.nanstd(values), False, int(np.sum(~np.isnan(values)))))
+        lines.append(f"| {ALGORITHMS[algo].paper_name} | " + " | ".join(cells) + " |")
     return "\n".join(lines)
 
 
@@ -340,6 +368,7 @@ def report(results: Path, out: Path, bounds_file: Path = BOUNDS) -> str:
         "",
         table(TABLE_4, loaded, "Table 4: continuous actions", grid.stale),
         "",
+        *[text + "\n" for text in (kinds_table(row, loaded) for row in ROWS.values()) if text],
         configurations_section(grid, results),
         "",
         aggregate(TABLE_3, loaded, bounds, "Aggregate over Table 3"),

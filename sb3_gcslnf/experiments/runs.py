@@ -26,7 +26,7 @@ from sb3_gcslnf.common.torch_settings import configure_torch_for_small_networks
 from sb3_gcslnf.experiments.evaluation import evaluate
 from sb3_gcslnf.experiments.files import DamagedResult, RunLock, load_result, move_aside
 from sb3_gcslnf.experiments.identity import configuration, configuration_hash, differences
-from sb3_gcslnf.experiments.spec import CURVE_SEED, FINAL_SEED, RunSpec, build_model
+from sb3_gcslnf.experiments.spec import FINAL_SEED, RunSpec, build_model
 from sb3_gcslnf.experiments.tables import ROWS
 from sb3_gcslnf.instruments.checkpoints import latest_checkpoint, save_checkpoint, write_atomically
 from sb3_gcslnf.instruments.diagnostics import GoalDiagnostics
@@ -76,7 +76,7 @@ class EvaluateAndCheckpoint(BaseCallback):
         self.spec, self.folder, self.progress = spec, folder, progress
         self.env_id, self.env_kwargs = ROWS[spec.row].env_id, dict(spec.env_overrides)
         self.diagnostics = GoalDiagnostics(
-            self.env_id, spec.eval_freq, spec.eval_episodes, seed=CURVE_SEED, env_kwargs=self.env_kwargs
+            self.env_id, spec.eval_freq, spec.eval_episodes, seed=spec.curve_seed, env_kwargs=self.env_kwargs
         )
         self.evaluation_seconds = 0.0
         self.started, self.first_step = time.perf_counter(), 0
@@ -98,7 +98,7 @@ class EvaluateAndCheckpoint(BaseCallback):
             return True
         self.record_training_time()
         started = time.perf_counter()
-        evaluation = evaluate(self.model, self.env_id, self.spec.eval_episodes, CURVE_SEED, self.env_kwargs)
+        evaluation = evaluate(self.model, self.env_id, self.spec.eval_episodes, self.spec.curve_seed, self.env_kwargs)
         point = {**evaluation, **self.diagnostics.extras()}
         point.update({f"train/{key}": value for key, value in getattr(self.model, "last_train_means", {}).items()})
         self.progress["curve"].append({"steps": self.num_timesteps, "learn_seconds": self.progress["learn_seconds"], **point})
@@ -159,6 +159,7 @@ def run(spec: RunSpec, results: Path) -> dict[str, Any]:
         model, progress = resume_or_start(spec, folder, current, digest)
         callback = EvaluateAndCheckpoint(spec, folder, progress)
         model.learn(spec.steps - model.num_timesteps, callback=callback, reset_num_timesteps=not progress["resumed_at"])
+        assert spec.final_episodes is not None  # the spec resolves None to the row's
         result = {
             "format": RESULT_FORMAT,
             "configuration": current,

@@ -34,7 +34,7 @@ class RunSpec:
     :param steps: env steps (the row's budget), >= 1.
     :param eval_freq: env steps between two points of the learning curve (and two checkpoints), >= 1.
     :param eval_episodes: greedy episodes per point of the curve, >= 1.
-    :param final_episodes: greedy episodes of the final evaluation, >= 1.
+    :param final_episodes: greedy episodes of the final evaluation, >= 1; None: the row's (``TableRow.final_episodes``).
     :param variant: the name of a sweep's setting ("": the defaults).
     :param overrides: the variant's constructor arguments, as (name, value) pairs.
     :param env_overrides: the env's keyword arguments of the variant (an env reading, e.g. ``(("brake", "stop"),)``),
@@ -49,7 +49,7 @@ class RunSpec:
     steps: int
     eval_freq: int = 2_500
     eval_episodes: int = 20
-    final_episodes: int = 100
+    final_episodes: int | None = None
     variant: str = ""
     overrides: tuple[tuple[str, Any], ...] = ()
     keep_model: bool = False
@@ -61,6 +61,8 @@ class RunSpec:
         if self.row not in ROWS:
             raise ValueError(f"unknown row {self.row!r}; the rows are {', '.join(ROWS)}")
         check_count("seed", self.seed, minimum=0)
+        if self.final_episodes is None:
+            object.__setattr__(self, "final_episodes", ROWS[self.row].final_episodes)
         for name in ("steps", "eval_freq", "eval_episodes", "final_episodes"):
             check_count(name, getattr(self, name))
 
@@ -76,6 +78,11 @@ class RunSpec:
     def label(self) -> str:
         """The algorithm and its variant, e.g. ``gcslnf`` or ``gcslnf-batch512``."""
         return f"{self.algo}-{self.variant}" if self.variant else self.algo
+
+    @property
+    def curve_seed(self) -> int:
+        """The reset seed of the first episode of each curve point: the final evaluation's where the row asks."""
+        return FINAL_SEED if ROWS[self.row].curve_on_final_set else CURVE_SEED
 
     @property
     def env_kwargs(self) -> dict[str, Any]:

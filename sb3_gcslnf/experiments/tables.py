@@ -42,6 +42,9 @@ class TableRow:
     :param initial_bias: whether each model first gets the initial-bias protocol (section 5.1.2).
     :param algorithm_kwargs: algorithm name -> constructor arguments this row changes (the paper's exceptions).
     :param extra_algorithms: the columns after the paper's (registry names), which the paper has no figure for.
+    :param final_episodes: greedy episodes of each run's final evaluation (the same for every algorithm of the row).
+    :param curve_on_final_set: the learning curve's points play the first episodes of the final evaluation (the
+        same reset seeds), so that the curve's last point and the table agree up to the number of episodes.
     """
 
     name: str
@@ -51,6 +54,8 @@ class TableRow:
     initial_bias: bool = False
     algorithm_kwargs: dict[str, dict[str, Any]] = field(default_factory=dict)
     extra_algorithms: tuple[str, ...] = ()
+    final_episodes: int = 100
+    curve_on_final_set: bool = False
 
     @property
     def algorithms(self) -> tuple[str, ...]:
@@ -106,6 +111,9 @@ ROWS: dict[str, TableRow] = {
             30_000,
             TABLE_3,
             {"distance": "0.152 0.015 0.341 0.050 0.299 0.031 0.481 0.105 0.364 0.034 0.213 0.038"},
+            # which episodes the disc blocks moves a 100-episode figure by more than the columns differ
+            final_episodes=500,
+            curve_on_final_set=True,
         ),
         _row(
             "four_room",
