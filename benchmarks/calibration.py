@@ -24,7 +24,8 @@ Only readings whose every scored column has its ``SEEDS`` runs are scored; until
 runs finished so far (the table's "runs" column counts them). GCSL-NF never enters the score. Every term is >= 0,
 so the columns that have their runs bound a reading's score from below (the others' terms taken as 0): a reading
 whose bound is above a scored reading's score cannot be the best, and its other columns need no runs (the table's
-"out").
+"out"). A reading that differs from another only in the unit of a reported metric (``REPORTING_ONLY``: the same
+runs, other numbers) has that reading's runs, their figures rescaled.
 
     python benchmarks/calibration.py --rows lidar pusher car_four_room [--episodes 300 --steps 3000] [--runs DIR]
 
@@ -39,6 +40,7 @@ from collections.abc import Callable
 from pathlib import Path
 from typing import Any, NamedTuple
 
+import gymnasium as gym
 import numpy as np
 import torch as th
 
@@ -46,7 +48,7 @@ from sb3_gcslnf import configure_torch_for_small_networks
 from sb3_gcslnf.envs import ENVIRONMENTS
 from sb3_gcslnf.envs.point_mass import STAY as PUSHER_STAY
 from sb3_gcslnf.envs.rollout import play_episodes, run_episodes
-from sb3_gcslnf.experiments.readings import READINGS
+from sb3_gcslnf.experiments.readings import READINGS, REPORTING_ONLY
 from sb3_gcslnf.experiments.report import load_results
 from sb3_gcslnf.experiments.spec import CURVE_SEED
 from sb3_gcslnf.experiments.tables import ROWS
@@ -115,19 +117,34 @@ def puck_moves(kwargs: dict[str, Any], episodes: int = 200, seed: int = 0) -> di
     return {"moved_share": float(np.mean(np.array(moved) > 0.01)), "mean_displacement": float(np.mean(moved))}
 
 
+def runs_of(row: str, reading: str) -> tuple[str, dict[str, float]]:
+    """The reading whose runs ``reading`` has, and metric -> the factor from that reading's figures to its own:
+    itself, no factor, unless ``reading`` differs from another only by ``REPORTING_ONLY`` keywords."""
+    kwargs = READINGS[row][reading]
+    base = {key: value for key, value in kwargs.items() if key not in REPORTING_ONLY}
+    if base == kwargs:
+        return reading, {}
+    source = next(name for name, other in READINGS[row].items() if other == base)
+    envs = [gym.make(ROWS[row].env_id, **arguments).unwrapped for arguments in (base, kwargs)]
+    return source, {REPORTING_ONLY[key]: getattr(envs[0], key) / getattr(envs[1], key) for key in set(kwargs) - set(base)}
+
+
 def score(row: str, reading: str, runs: Path) -> tuple[float | None, float, dict[str, float], dict[str, int]]:
     """The reading's score (None until every scored cell has its ``SEEDS`` runs), its lower bound from the columns
     that have them, our mean of each scored cell over the runs finished so far, and how many runs each column has."""
     cells, seeds = {}, {}
+    source, factors = runs_of(row, reading)
     for algo in CALIBRATED[row].scored:
         results = load_results(runs / algo) if (runs / algo).exists() else {}
-        found = results.get((row, algo if reading == "default" else f"{algo}-{reading}"), [])
+        found = results.get((row, algo if source == "default" else f"{algo}-{source}"), [])
         seeds[algo] = len(found)
         for metric in ROWS[row].metrics:
             if found:
-                cells[f"{algo}/{metric}"] = float(np.mean([run["final"][metric] for run in found]))
-    gaps = [abs(np.log(cells[f"{algo}/{metric}"] / ROWS[row].paper[metric][algo].mean)) if seeds[algo] >= SEEDS else 0.0
-            for algo in CALIBRATED[row].scored for metric in ROWS[row].metrics]  # fmt: skip
+                mean = float(np.mean([run["final"][metric] for run in found]))
+                cells[f"{algo}/{metric}"] = factors.get(metric, 1.0) * mean
+    with np.errstate(divide="ignore"):  # a cell at 0, where the paper's is not, is infinitely far: never the best
+        gaps = [abs(np.log(cells[f"{algo}/{metric}"] / ROWS[row].paper[metric][algo].mean)) if seeds[algo] >= SEEDS else 0.0
+                for algo in CALIBRATED[row].scored for metric in ROWS[row].metrics]  # fmt: skip
     bound = float(np.mean(gaps))
     return (bound if min(seeds.values()) >= SEEDS else None), bound, cells, seeds
 
@@ -156,20 +173,26 @@ def gate_cell(row: str, measured: dict[str, float], metrics: tuple[str, ...]) ->
     return f"{measured['moved_share']:.2f}, {measured['mean_displacement']:.3f}" if row == "pusher" else "—"
 
 
-def table(row: str, measured: dict[str, dict[str, Any]]) -> str:
+def best_score(row: str, runs: Path) -> float:
+    """The lowest score of the row's readings (every one of them, measured here or not); inf while none is scored."""
+    return min((value for reading in READINGS[row] if (value := score(row, reading, runs)[0]) is not None), default=np.inf)
+
+
+def table(row: str, measured: dict[str, dict[str, Any]], best: float) -> str:
     metrics, scored = ROWS[row].metrics, CALIBRATED[row].scored
     names = " / ".join(metric.removesuffix("_distance") for metric in metrics)
     gate_name = {"lidar": "clone accuracy, clone drives to", "pusher": "random moves the puck, mean displacement"}
     columns = " / ".join(NAMES[algo] for algo in scored)
     lines = [f"| reading | env kwargs | random ({names}) | stay | scripted | {gate_name.get(row, 'gate')} | {columns} "
              "| runs | score |", "|---|---|---|---|---|---|---|---|---|"]  # fmt: skip
-    best = min((m["score"] for m in measured.values() if m["score"] is not None), default=np.inf)
     for reading, m in measured.items():
         level = {name: " / ".join(f"{m['levels'][name][metric]:.3f}" for metric in metrics) for name in m["levels"]}
         cells = m["cells"]
         ours = "; ".join(" / ".join(f"{cells[f'{algo}/{metric}']:.3f}" if f"{algo}/{metric}" in cells else "—"
                                     for algo in scored) for metric in metrics)  # fmt: skip
-        runs = " / ".join(str(m["seeds"][algo]) for algo in scored)
+        runs = " / ".join(str(m["seeds"][algo]) for algo in scored) + (
+            f" ({m['runs_of']}'s)" if m["runs_of"] != reading else ""
+        )
         gates = gate_cell(row, m["gate"], metrics)
         lines.append(f"| {reading} | `{m['kwargs'] or 'registered'}` | {level['random']} | {level['stay']} | "
                      f"{level['scripted']} | {gates} | {ours} | {runs} | {score_cell(m, best)} |")  # fmt: skip
@@ -197,14 +220,15 @@ def main() -> None:
                 continue
             value, bound, cells, seeds = score(row, reading, REPOSITORY / runs)
             measured[reading] = {"kwargs": kwargs, "levels": levels(row, kwargs), "gate": gate(row, kwargs, args),
-                                 "cells": cells, "seeds": seeds, "score": value, "bound": bound}  # fmt: skip
+                                 "cells": cells, "seeds": seeds, "score": value, "bound": bound,
+                                 "runs_of": runs_of(row, reading)[0]}  # fmt: skip
             print(f"{row} {reading}: {measured[reading]}", flush=True)
         text = "\n".join([
             f"# Calibration of the {row} row on the paper's baseline columns", "",
             f"Generated by `python benchmarks/calibration.py --rows {row} --episodes {args.episodes} --steps {args.steps}`"
             f" (levels: 100 episodes from reset seed {CURVE_SEED}); the RL cells are the means over the seeds of "
             f"`benchmarks/sweep.py` runs under `{runs}`, score as this script's docstring fixes it.", "",
-            versions_line(), "", table(row, measured), ""])  # fmt: skip
+            versions_line(), "", table(row, measured, best_score(row, REPOSITORY / runs)), ""])  # fmt: skip
         (RESULTS / f"{row}.md").write_text(text)
         (RESULTS / f"{row}.json").write_text(json.dumps({"args": {**vars(args), "runs": str(runs)},
                                                          "readings": measured}, indent=1) + "\n")  # fmt: skip

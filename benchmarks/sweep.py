@@ -2,9 +2,10 @@
 
 Each named variant is a set of constructor arguments of one algorithm; every (variant, row, seed) is a run
 of ``sb3_gcslnf.experiments`` (the row's budget, a curve with the training instruments every 2,500 steps,
-100 greedy final episodes), written under ``--results``. The script then prints and writes a table of
-the final distance per variant and row (mean ± std over seeds), the paper's figure beside it, to
-``<results>/<algo>__<rows>__<variants>.md``.
+the row's greedy final episodes: 100, the obstacle's 500), written under ``--results``. The script then prints
+and writes a table of the final distance per variant and row (mean ± std over seeds), the paper's figure beside
+it, to ``<results>/<algo>__<rows>__<variants>.md``. A sweep's obstacle runs of the 100-episode evaluation read
+as stale: rerun, they take the 500-episode one.
 
     python benchmarks/sweep.py --algo gcslnf --rows four_room obstacle --seeds 0 1 2 [--variants default batch512]
 """

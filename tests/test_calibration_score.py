@@ -4,6 +4,7 @@ from __future__ import annotations
 
 import math
 
+import numpy as np
 import pytest
 
 from sb3_gcslnf.experiments.tables import ROWS
@@ -20,7 +21,7 @@ def runs_at(factors: dict[str, tuple[float, int]]):
         algo = folder.name
         factor, seeds = factors.get(algo, (1.0, 0))
         final = {metric: factor * PAPER[metric][algo].mean for metric in PAPER}
-        return {("pusher", f"{algo}-reading"): [{"final": final}] * seeds}
+        return {("pusher", f"{algo}-goal_map"): [{"final": final}] * seeds}
 
     return load_results
 
@@ -34,7 +35,7 @@ def runs(tmp_path):
 
 def test_a_reading_is_scored_once_every_column_has_its_seeds(runs, monkeypatch):
     monkeypatch.setattr(calibration, "load_results", runs_at({"gcsl": (math.e, 3), "wgcsl": (1.0, 3), "her_dqn": (1.0, 3)}))
-    value, bound, cells, seeds = calibration.score("pusher", "reading", runs)
+    value, bound, cells, seeds = calibration.score("pusher", "goal_map", runs)
     assert value == pytest.approx(2 / 6)  # gcsl's two cells e times the paper's: |log e| each, over 6 cells
     assert bound == value
     assert seeds == {"gcsl": 3, "wgcsl": 3, "her_dqn": 3}
@@ -43,10 +44,38 @@ def test_a_reading_is_scored_once_every_column_has_its_seeds(runs, monkeypatch):
 
 def test_before_that_the_finished_columns_bound_the_score_and_rule_a_reading_out(runs, monkeypatch):
     monkeypatch.setattr(calibration, "load_results", runs_at({"gcsl": (math.e, 3), "wgcsl": (1.0, 3), "her_dqn": (5.0, 1)}))
-    value, bound, _, seeds = calibration.score("pusher", "reading", runs)
+    value, bound, _, seeds = calibration.score("pusher", "goal_map", runs)
     assert value is None and seeds["her_dqn"] == 1
     assert bound == pytest.approx(2 / 6)  # her_dqn's single run does not count towards the bound
     measured = {"score": value, "bound": bound}
     assert calibration.score_cell(measured, best=0.2) == ">= 0.333, out"
     assert calibration.score_cell(measured, best=0.5) == ">= 0.333"
     assert calibration.score_cell({"score": 0.25, "bound": 0.25}, best=0.2) == "0.250"
+
+
+def test_a_reading_of_another_unit_has_the_other_readings_runs_rescaled(runs, monkeypatch):
+    """LiDAR's position in units of the map's side (200) instead of half of it: the default's runs, halved."""
+    assert calibration.runs_of("lidar", "side_unit") == ("default", {"position_distance": 0.5})
+    assert calibration.runs_of("lidar", "center_start") == ("center_start", {})
+    paper = ROWS["lidar"].paper
+
+    def load_results(folder):
+        final = {metric: paper[metric][folder.name].mean for metric in paper}
+        return {("lidar", folder.name): [{"final": final}] * 3}
+
+    monkeypatch.setattr(calibration, "load_results", load_results)
+    for algo in calibration.CALIBRATED["lidar"].scored:
+        (runs / algo).mkdir(exist_ok=True)
+    value, _, cells, _ = calibration.score("lidar", "side_unit", runs)
+    assert cells["gcsl/position_distance"] == pytest.approx(0.5 * paper["position_distance"]["gcsl"].mean)
+    assert cells["gcsl/orientation_distance"] == paper["orientation_distance"]["gcsl"].mean
+    assert value == pytest.approx(np.log(2) / 2)  # the three position cells |log 0.5| each, over 6 cells
+
+
+def test_a_reading_without_runs_is_unbounded_and_a_cell_at_zero_is_infinitely_far(runs, monkeypatch):
+    monkeypatch.setattr(calibration, "load_results", runs_at({}))
+    value, bound, cells, _ = calibration.score("pusher", "goal_map", runs)
+    assert value is None and bound == 0.0 and cells == {}
+    assert calibration.score_cell({"score": value, "bound": bound}, best=0.5) == "—"
+    monkeypatch.setattr(calibration, "load_results", runs_at({"gcsl": (0.0, 3), "wgcsl": (1.0, 3), "her_dqn": (1.0, 3)}))
+    assert calibration.score("pusher", "goal_map", runs)[0] == np.inf

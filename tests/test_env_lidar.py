@@ -142,3 +142,19 @@ def test_the_range_limit_caps_every_beam():
         gym.make(ENV, max_range=0.0)
     with pytest.raises(ValueError, match="start must be one of"):
         gym.make(ENV, start="corner")
+
+
+def test_the_position_unit_changes_what_info_reports_and_nothing_else():
+    """The map's side as the unit: the same episode, the same scans, half the position error."""
+    half, side = gym.make(ENV), gym.make(ENV, position_unit=200.0)
+    (obs_half, _), (obs_side, _) = half.reset(seed=3), side.reset(seed=3)
+    for action in [0, 0, 3, 0, 1, 2, 0]:
+        obs_half, _, _, _, info_half = half.step(action)
+        obs_side, _, _, _, info_side = side.step(action)
+        for key in obs_half:
+            np.testing.assert_array_equal(obs_half[key], obs_side[key])
+        assert info_side["position_distance"] == pytest.approx(info_half["position_distance"] / 2)
+        assert info_side["orientation_distance"] == info_half["orientation_distance"]
+        assert info_side["is_success"] == info_half["is_success"]
+    with pytest.raises(ValueError, match="position_unit must be positive"):
+        gym.make(ENV, position_unit=-1.0)

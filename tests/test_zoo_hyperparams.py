@@ -4,6 +4,7 @@ rl-zoo3's own ExperimentManager; the Optuna samplers, converters and objective."
 from __future__ import annotations
 
 import argparse
+import dataclasses
 import functools
 import inspect
 from pathlib import Path
@@ -19,6 +20,7 @@ from stable_baselines3.common.env_util import make_vec_env
 
 from sb3_gcslnf import ALGORITHMS, ENVIRONMENTS
 from sb3_gcslnf.common.torch_layers import DEFAULT_NET_ARCH
+from sb3_gcslnf.experiments.tables import ROWS
 from sb3_gcslnf.her import (
     LearnedRewardHerReplayBuffer,
     her_ddpg_kwargs,
@@ -32,7 +34,15 @@ from sb3_gcslnf.her import (
 from sb3_gcslnf.her.her import TQC_ENTRIES
 from sb3_gcslnf.her.learned_reward_models import SAVING_P_PHI
 from sb3_gcslnf.zoo import register_with_zoo
-from sb3_gcslnf.zoo.hyperparams import HER_SETTINGS, LISTED, action_space_of, file_text, first_row, her_helper
+from sb3_gcslnf.zoo.hyperparams import (
+    HER_SETTINGS,
+    LISTED,
+    action_space_of,
+    file_text,
+    first_row,
+    her_helper,
+    package_settings,
+)
 from sb3_gcslnf.zoo.launcher import HYPERPARAMS
 from sb3_gcslnf.zoo.objective import FinalDistanceTrialEvalCallback
 from sb3_gcslnf.zoo.samplers import CONVERTERS, SAMPLERS
@@ -117,6 +127,13 @@ def test_a_rows_exception_reaches_the_zoo_entry_of_its_env():
     entries = yaml.safe_load((HYPERPARAMS / "gcslnf.yml").read_text())
     assert entries["sb3_gcslnf/CarFourRoom-v0"]["future_discount"] == 0.9
     assert entries["sb3_gcslnf/CarPointMass-v0"]["future_discount"] == "auto"
+
+
+def test_a_rows_exception_the_entry_cannot_hold_is_refused(monkeypatch):
+    row = ROWS["car_four_room"]
+    monkeypatch.setitem(ROWS, "car_four_room", dataclasses.replace(row, algorithm_kwargs={"gcslnf": {"device": "cpu"}}))
+    with pytest.raises(ValueError, match=r"exceptions \['device'\] of gcslnf have no place in its zoo entry"):
+        package_settings("gcslnf", "sb3_gcslnf/CarFourRoom-v0")
 
 
 def test_every_her_baseline_has_its_helpers_settings_and_the_papers_reward():

@@ -14,7 +14,7 @@ angle heading + 2 pi k / 64, cast analytically against the border and the
 obstacles and divided by ``length_scale`` = 100 (half the map side, so the
 map reads as [0, 2]^2 like the point mass's [-1, 1]^2). Desired goal: the
 scan at a uniformly sampled free pose. ``info`` adds the physical
-``position_distance`` (Euclidean, map units / length_scale) and
+``position_distance`` (Euclidean, map units / ``position_unit``, by default length_scale) and
 ``orientation_distance`` (absolute heading difference wrapped to [0, pi],
 radians), the two numbers of the paper's table 3. ``is_success`` thresholds the
 scan distance (default 1.0). Horizon T = 50. The scripted policy
@@ -57,7 +57,7 @@ def wrapped_angle_difference(a: float, b: float) -> float:
 
 class LidarNavEnv(GoalEnv):
     """:param obstacles: rectangles ``(x_min, y_min, x_max, y_max)`` inside ``[0, map_size]^2``.
-    :param length_scale: map units per unit of scan and of ``position_distance``.
+    :param length_scale: map units per unit of scan (and of ``position_distance`` unless ``position_unit``).
     :param distance_threshold: success threshold on the scan L2 distance (scaled units); 1.0 is
         about the median scan distance between two poses 5 map units apart (half a move).
     :param start: the readings of the start pose, which the paper does not state: ``"uniform"`` (a free pose
@@ -66,6 +66,8 @@ class LidarNavEnv(GoalEnv):
         the four headings the agent can face) or ``"uniform"`` (continuous in [0, 2 pi), which no pose of the
         agent matches exactly).
     :param max_range: the sensor's range in map units (beams longer than it read it); None: unlimited.
+    :param position_unit: map units per unit of the reported ``position_distance``, which the paper does not state;
+        None: ``length_scale`` (half the map's side). Only what ``info`` reports changes, never the scans.
     """
 
     STARTS = ("uniform", "center")
@@ -84,6 +86,7 @@ class LidarNavEnv(GoalEnv):
         start: str = "uniform",
         goal_heading: str = "quarter",
         max_range: float | None = None,
+        position_unit: float | None = None,
     ):
         super().__init__(reward_type=reward_type, distance_threshold=distance_threshold, render_mode=render_mode)
         if start not in self.STARTS:
@@ -92,6 +95,8 @@ class LidarNavEnv(GoalEnv):
             raise ValueError(f"goal_heading must be one of {self.GOAL_HEADINGS}, got {goal_heading!r}")
         if max_range is not None and not max_range > 0:
             raise ValueError(f"max_range must be positive or None, got {max_range!r}")
+        if position_unit is not None and not position_unit > 0:
+            raise ValueError(f"position_unit must be positive or None, got {position_unit!r}")
         self.start, self.goal_heading_reading, self.max_range = start, goal_heading, max_range
         self.map_size = map_size
         self.bounds = np.array([0.0, 0.0, map_size, map_size])
@@ -99,6 +104,7 @@ class LidarNavEnv(GoalEnv):
         self.beam_offsets = 2 * np.pi * np.arange(n_beams) / n_beams
         self.move_step = move_step
         self.length_scale = length_scale
+        self.position_unit = length_scale if position_unit is None else position_unit
         longest = map_size * np.sqrt(2) if max_range is None else min(max_range, map_size * np.sqrt(2))
         scan_box = spaces.Box(0.0, longest / length_scale, shape=(n_beams,), dtype=np.float32)
         self.observation_space = spaces.Dict({"observation": scan_box, "achieved_goal": scan_box, "desired_goal": scan_box})
@@ -159,7 +165,7 @@ class LidarNavEnv(GoalEnv):
 
     def _extra_distances(self) -> dict[str, float]:
         return {
-            "position_distance": float(np.linalg.norm(self.position - self.goal_position) / self.length_scale),
+            "position_distance": float(np.linalg.norm(self.position - self.goal_position) / self.position_unit),
             "orientation_distance": wrapped_angle_difference(self.heading, self.goal_heading),
         }
 

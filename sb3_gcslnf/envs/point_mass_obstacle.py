@@ -45,8 +45,8 @@ class PointMassObstacleEnv(PointMassEnv):
         self.route = "free"
 
     def crosses_disc(self, start: np.ndarray, end: np.ndarray) -> bool:
-        """Whether the straight segment from ``start`` to ``end`` passes through the disc."""
-        return segment_distance_to_point(start, end, self.obstacle_center) < self.obstacle_radius
+        """Whether the straight segment from ``start`` to ``end`` passes through the disc (a move along it is refused)."""
+        return not self.is_move_allowed(start, end)
 
     def route_of(self, start: np.ndarray, goal: np.ndarray) -> str:
         """The kind of episode from ``start`` to ``goal``, one of ``ROUTES`` (see the module's docstring)."""

@@ -61,7 +61,11 @@ def parser() -> argparse.ArgumentParser:
     run.add_argument("--eval-freq", type=_integer(1), default=RunSpec.eval_freq, help="env steps between points of the curve")
     run.add_argument("--eval-episodes", type=_integer(1), default=RunSpec.eval_episodes, help="greedy episodes per point")
     run.add_argument(
-        "--final-episodes", type=_integer(1), help="greedy episodes at the end (default: the row's, 100; obstacle 500)"
+        "--final-episodes",
+        type=_integer(1),
+        help="greedy episodes at the end (default: the row's, "
+        + ", ".join(f"{name} {row.final_episodes}" for name, row in ROWS.items())
+        + ")",
     )
     run.add_argument("--results", type=Path, default=RESULTS)
     run.add_argument("--address", help="a Ray cluster to join (default: RAY_ADDRESS, else Ray starts here)")

@@ -44,6 +44,7 @@ NEUTRAL_SETTINGS: dict[str, dict[str, Any]] = {
         "env.start": "uniform",
         "env.goal_heading": "quarter",
         "env.max_range": None,
+        "env.position_unit": None,
         "env.puck_region": "inside",
         "env.ee_size": 0.0,
         "env.goal_region": None,

@@ -6,15 +6,24 @@ from __future__ import annotations
 
 from typing import Any
 
+# LiDAR: what the agent meets (start, goal, sensor, map)
+LIDAR: dict[str, dict[str, Any]] = {
+    "default": {},
+    "center_start": {"start": "center"},  # the paper names no start; a fixed one puts HER near its columns
+    "uniform_heading": {"goal_heading": "uniform"},  # "(x, y, a) ... all uniformly sampled"
+    "center_start_uniform_heading": {"start": "center", "goal_heading": "uniform"},
+    "range50": {"max_range": 50.0},  # a sensor of limited range: scans see local structure only
+    # fewer, larger obstacles (the paper's Figure 4 shows its map; its text gives no coordinates)
+    "three_blocks": {"obstacles": ((40.0, 40.0, 90.0, 80.0), (120.0, 100.0, 170.0, 160.0), (30.0, 120.0, 70.0, 180.0))},
+}
+# ... and each of them with the position error in units of the map's side (200) instead of half of it: the paper
+# states no unit (the same runs, other numbers)
+SIDE_UNIT = {"position_unit": 200.0}
+
 READINGS: dict[str, dict[str, dict[str, Any]]] = {
     "lidar": {
-        "default": {},
-        "center_start": {"start": "center"},  # the paper names no start; a fixed one puts HER near its columns
-        "uniform_heading": {"goal_heading": "uniform"},  # "(x, y, a) ... all uniformly sampled"
-        "center_start_uniform_heading": {"start": "center", "goal_heading": "uniform"},
-        "range50": {"max_range": 50.0},  # a sensor of limited range: scans see local structure only
-        # fewer, larger obstacles (the paper's Figure 4 shows its map; its text gives no coordinates)
-        "three_blocks": {"obstacles": ((40.0, 40.0, 90.0, 80.0), (120.0, 100.0, 170.0, 160.0), (30.0, 120.0, 70.0, 180.0))},
+        **LIDAR,
+        **{("" if name == "default" else f"{name}_") + "side_unit": {**kwargs, **SIDE_UNIT} for name, kwargs in LIDAR.items()},
     },
     "pusher": {
         "default": {},
@@ -31,3 +40,7 @@ READINGS: dict[str, dict[str, dict[str, Any]]] = {
         "brake_stop": {"brake": "stop"},  # the brake slows the car towards rest
     },
 }
+
+# env keyword arguments that change only the unit in which ``info`` reports a metric (keyword -> that metric): a
+# reading that differs from another only by them has the other's runs, its figures rescaled
+REPORTING_ONLY = {"position_unit": "position_distance"}

@@ -158,10 +158,11 @@ def table(columns: tuple[str, ...], results: Results, title: str, stale: set[str
     return "\n".join(lines)
 
 
-def kinds_table(row: TableRow, results: Results) -> str:
+def kinds_table(row: TableRow, results: Results, stale: set[str] | None = None) -> str:
     """For a row whose env sorts its episodes into kinds (``EnvEntry.episode_kinds``: the obstacle's routes), each
-    column's final distance on each kind apart (mean ± std over seeds), and each kind's share of the final episodes
-    (the same reset seeds for every column); "" for another row or without runs that record the kinds."""
+    column's final distance on each kind apart (mean ± std over seeds; † where its configuration is not the current
+    code's, as in ``row_lines``), and each kind's share of the final episodes (the same reset seeds for every
+    column); "" for another row or without runs that record the kinds."""
     entry = ENVIRONMENTS[row.env_id]
     if not entry.episode_kinds:
         return ""
@@ -179,9 +180,10 @@ def kinds_table(row: TableRow, results: Results) -> str:
     for algo, runs in recorded.items():
         cells = []
         for metric in ("distance", *(f"{kind}/distance" for kind in entry.episode_kinds)):
-            values = np.array([run["final"].get(metric, np.nan) for run in runs])
-            cells.append(_cell(np.nanmean(values), np.nanstd(values), False, int(np.sum(~np.isnan(values)))))
-        lines.append(f"| {ALGORITHMS[algo].paper_name} | " + " | ".join(cells) + " |")
+            values = np.array([value for run in runs if not np.isnan(value := run["final"].get(metric, np.nan))])
+            cells.append(_cell(values.mean(), values.std(), False, len(values)) if len(values) else "—")
+        mark = " †" if _hash_of(results, row.name, algo) in (stale or set()) else ""
+        lines.append(f"| {ALGORITHMS[algo].paper_name}{mark} | " + " | ".join(cells) + " |")
     return "\n".join(lines)
 
 
@@ -368,7 +370,7 @@ def report(results: Path, out: Path, bounds_file: Path = BOUNDS) -> str:
         "",
         table(TABLE_4, loaded, "Table 4: continuous actions", grid.stale),
         "",
-        *[text + "\n" for text in (kinds_table(row, loaded) for row in ROWS.values()) if text],
+        *[text + "\n" for text in (kinds_table(row, loaded, grid.stale) for row in ROWS.values()) if text],
         configurations_section(grid, results),
         "",
         aggregate(TABLE_3, loaded, bounds, "Aggregate over Table 3"),

@@ -14,7 +14,9 @@ from sb3_gcslnf.common.initial_bias import apply_initial_bias
 from sb3_gcslnf.envs import ENVIRONMENTS
 from sb3_gcslnf.experiments.tables import ROWS
 
-CURVE_SEED = 10_000  # the evaluation episodes' reset seeds: the same goals at every point of every curve
+# the evaluation episodes' reset seeds: the same goals at every point of every curve (a row whose curve plays the
+# first episodes of its final evaluation, ``TableRow.curve_on_final_set``, takes FINAL_SEED for both)
+CURVE_SEED = 10_000
 FINAL_SEED = 20_000
 
 

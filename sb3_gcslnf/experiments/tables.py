@@ -112,7 +112,7 @@ ROWS: dict[str, TableRow] = {
             30_000,
             TABLE_3,
             {"distance": "0.152 0.015 0.341 0.050 0.299 0.031 0.481 0.105 0.364 0.034 0.213 0.038"},
-            # which episodes the disc blocks moves a 100-episode figure by more than the columns differ
+            # with 100 final episodes, which of them the disc blocks moved a figure by more than the columns differ
             final_episodes=500,
             curve_on_final_set=True,
         ),

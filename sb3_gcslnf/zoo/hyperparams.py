@@ -125,7 +125,10 @@ def package_settings(name: str, env_id: str) -> dict[str, Any]:
     exceptions on ``env_id`` (``TableRow.algorithm_kwargs``), with its policy's network and, for GCSL-NF, its
     distance by registry name and neighbourhood, in rl-zoo3's words."""
     model_class = ALGORITHMS[name].model_class
-    found = {**defaults(model_class.__init__), **first_row(env_id).algorithm_kwargs.get(name, {})}
+    exceptions = first_row(env_id).algorithm_kwargs.get(name, {})
+    if unlisted := (set(exceptions) - set(LISTED)) | (set(exceptions) & {"distance_class", "distance_kwargs"}):
+        raise ValueError(f"the {env_id} row's exceptions {sorted(unlisted)} of {name} have no place in its zoo entry")
+    found = {**defaults(model_class.__init__), **exceptions}
     settings: dict[str, Any] = {key: found[key] for key in LISTED if key in found}
     if "distance_class" in settings:
         distance = settings["distance_class"]
