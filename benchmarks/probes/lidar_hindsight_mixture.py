@@ -12,7 +12,7 @@ accuracy on their offset-1 rows whose scan changed (where one action is right) a
 
     python benchmarks/probes/lidar_hindsight_mixture.py [--offsets uniform] [--episodes 1000 --steps 5000]
 
-Writes benchmarks/results/lidar_hindsight_mixture/<reading>__<offsets>.md.
+Writes benchmarks/results/lidar_hindsight_mixture/<reading>__<offsets>__<episodes>.md.
 """
 
 from __future__ import annotations
@@ -112,7 +112,7 @@ def main() -> None:
         f"| {args.variant} | {args.offsets} | {one_move:.3f} | " + " | ".join(f"{value:.3f}" for value in bands) + " |",
         ""])  # fmt: skip
     RESULTS.mkdir(parents=True, exist_ok=True)
-    (RESULTS / f"{args.variant}__{args.offsets}.md").write_text(text)
+    (RESULTS / f"{args.variant}__{args.offsets}__{args.episodes}.md").write_text(text)
     print(text)
 
 
