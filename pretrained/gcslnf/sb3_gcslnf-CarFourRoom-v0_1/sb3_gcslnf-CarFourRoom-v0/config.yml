@@ -14,7 +14,7 @@
   - - distance_kwargs
     - threshold: 5
   - - future_discount
-    - auto
+    - 0.9
   - - gamma
     - 0.98
   - - gradient_steps
