@@ -8,7 +8,8 @@ episodes of a reading (reset seeds 0, 1, ...), makes one hindsight row per trans
 distribution (``--offsets``: ``next`` = 1 only, ``uniform`` = U{1..T-t} as GCSL's default, ``geometric09`` =
 0.9^(k-1) truncated to the episode), trains the paper's [400, 300] SiLU network by cross-entropy on the rows of 90%
 of the episodes (``--steps`` Adam steps of 256, learning rate 1e-3) and reports, on the held-out episodes, the
-accuracy on their offset-1 rows whose scan changed (where one action is right) and on their rows of each offset.
+accuracy on their offset-1 rows whose scan changed (where one action is right) and on their rows of each offset;
+then the network drives 100 episodes greedily from the grid's curve seeds, beside the stay policy.
 
     python benchmarks/probes/lidar_hindsight_mixture.py [--offsets uniform] [--episodes 1000 --steps 5000]
 
@@ -24,8 +25,10 @@ import numpy as np
 import torch as th
 
 from sb3_gcslnf import configure_torch_for_small_networks
-from sb3_gcslnf.envs.rollout import play_episodes
+from sb3_gcslnf.envs.lidar_nav import STAY
+from sb3_gcslnf.envs.rollout import play_episodes, run_episodes
 from sb3_gcslnf.experiments.readings import READINGS
+from sb3_gcslnf.experiments.spec import CURVE_SEED
 from sb3_gcslnf.instruments.cloning import train_classifier
 from sb3_gcslnf.instruments.versions import versions_line
 
@@ -81,6 +84,18 @@ def accuracy(net: th.nn.Module, inputs: np.ndarray, actions: np.ndarray) -> floa
         return float((net(th.as_tensor(inputs)).argmax(1).numpy() == actions).mean())
 
 
+def drives(net: th.nn.Module | None, reading: str) -> str:
+    """Final position / orientation distance of 100 greedy episodes of ``net`` (None: the stay policy)."""
+
+    def greedy(env, obs) -> int:
+        with th.no_grad():
+            return int(net(th.as_tensor(np.concatenate([obs["observation"], obs["desired_goal"]]))[None]).argmax())
+
+    finals = run_episodes("sb3_gcslnf/LidarNav-v0", greedy if net else lambda env, obs: STAY, 100, CURVE_SEED,
+                          **READINGS["lidar"][reading])  # fmt: skip
+    return f"{finals['position_distance'].mean():.3f} / {finals['orientation_distance'].mean():.3f}"
+
+
 def main() -> None:
     parser = argparse.ArgumentParser(description=__doc__.splitlines()[0])
     parser.add_argument("--variant", default="default", choices=list(READINGS["lidar"]))
@@ -107,10 +122,12 @@ def main() -> None:
         f"{split} episodes; held-out accuracy on {len(played) - split} episodes' offset-1 rows whose scan changed, and "
         "on their rows of each offset (uniform offsets, the action taken as the label; chance about 0.2).", "",
         versions_line(), "",
-        "| reading | training offsets | one move, scan changed | " + " | ".join(names) + " |",
-        "|---|---|---|" + "---|" * len(names),
-        f"| {args.variant} | {args.offsets} | {one_move:.3f} | " + " | ".join(f"{value:.3f}" for value in bands) + " |",
-        ""])  # fmt: skip
+        "| reading | training offsets | one move, scan changed | " + " | ".join(names) + " | drives to | stay |",
+        "|---|---|---|" + "---|" * (len(names) + 2),
+        f"| {args.variant} | {args.offsets} | {one_move:.3f} | " + " | ".join(f"{value:.3f}" for value in bands)
+        + f" | {drives(net, args.variant)} | {drives(None, args.variant)} |", "",
+        "Drives to / stay: final position / orientation distance of 100 greedy episodes (reset seed "
+        f"{CURVE_SEED} on).", ""])  # fmt: skip
     RESULTS.mkdir(parents=True, exist_ok=True)
     (RESULTS / f"{args.variant}__{args.offsets}__{args.episodes}.md").write_text(text)
     print(text)
