@@ -29,7 +29,7 @@ from sb3_gcslnf.envs.lidar_nav import STAY
 from sb3_gcslnf.envs.rollout import play_episodes, run_episodes
 from sb3_gcslnf.experiments.readings import READINGS
 from sb3_gcslnf.experiments.spec import CURVE_SEED
-from sb3_gcslnf.instruments.cloning import train_classifier
+from sb3_gcslnf.instruments.cloning import goal_conditioned_policy, predicted_actions, train_classifier
 from sb3_gcslnf.instruments.versions import versions_line
 
 RESULTS = Path(__file__).parents[1] / "results" / "lidar_hindsight_mixture"
@@ -80,19 +80,13 @@ def one_move_rows(played) -> tuple[np.ndarray, np.ndarray]:
 
 
 def accuracy(net: th.nn.Module, inputs: np.ndarray, actions: np.ndarray) -> float:
-    with th.no_grad():
-        return float((net(th.as_tensor(inputs)).argmax(1).numpy() == actions).mean())
+    return float((predicted_actions(net, inputs) == actions).mean())
 
 
 def drives(net: th.nn.Module | None, reading: str) -> str:
     """Final position / orientation distance of 100 greedy episodes of ``net`` (None: the stay policy)."""
-
-    def greedy(env, obs) -> int:
-        with th.no_grad():
-            return int(net(th.as_tensor(np.concatenate([obs["observation"], obs["desired_goal"]]))[None]).argmax())
-
-    finals = run_episodes("sb3_gcslnf/LidarNav-v0", greedy if net else lambda env, obs: STAY, 100, CURVE_SEED,
-                          **READINGS["lidar"][reading])  # fmt: skip
+    policy = goal_conditioned_policy(net) if net else lambda env, obs: STAY
+    finals = run_episodes("sb3_gcslnf/LidarNav-v0", policy, 100, CURVE_SEED, **READINGS["lidar"][reading])
     return f"{finals['position_distance'].mean():.3f} / {finals['orientation_distance'].mean():.3f}"
 
 

@@ -29,7 +29,7 @@ from sb3_gcslnf import configure_torch_for_small_networks
 from sb3_gcslnf.envs.lidar_nav import LidarNavEnv, lidar_straight_line
 from sb3_gcslnf.envs.rollout import play_episodes, run_episodes
 from sb3_gcslnf.experiments.spec import CURVE_SEED
-from sb3_gcslnf.instruments.cloning import train_classifier
+from sb3_gcslnf.instruments.cloning import predicted_actions, train_classifier
 from sb3_gcslnf.instruments.versions import versions_line
 
 ENV = "sb3_gcslnf/LidarNav-v0"
@@ -88,9 +88,7 @@ def main() -> None:
     results = {"scripted policy": {"held_out_accuracy": 1.0, **drive(None, "poses")}}
     for inputs in ("scans", "poses"):
         net = train_classifier(data[inputs][:split], data["action"][:split], args.steps, args.seed)
-        with th.no_grad():
-            predicted = net(th.as_tensor(data[inputs][split:])).argmax(1).numpy()
-        accuracy = float(np.mean(predicted == data["action"][split:]))
+        accuracy = float(np.mean(predicted_actions(net, data[inputs][split:]) == data["action"][split:]))
         results[f"cloned from {inputs}"] = {"held_out_accuracy": accuracy, **drive(net, inputs)}
     lines = [
         "# Behaviour cloning of the scripted LiDAR policy",

@@ -18,12 +18,11 @@ import argparse
 from pathlib import Path
 
 import numpy as np
-import torch as th
 
 from sb3_gcslnf import configure_torch_for_small_networks
 from sb3_gcslnf.envs.rollout import play_episodes
 from sb3_gcslnf.experiments.readings import READINGS
-from sb3_gcslnf.instruments.cloning import train_classifier
+from sb3_gcslnf.instruments.cloning import predicted_actions, train_classifier
 from sb3_gcslnf.instruments.versions import versions_line
 
 RESULTS = Path(__file__).parents[1] / "results" / "lidar_inverse_dynamics.md"
@@ -56,8 +55,7 @@ def main() -> None:
     split = int(0.9 * len(actions))
     net = train_classifier(inputs[:split], actions[:split], args.steps, args.seed)
     held_out = actions[split:]
-    with th.no_grad():
-        right = net(th.as_tensor(inputs[split:])).argmax(1).numpy() == held_out
+    right = predicted_actions(net, inputs[split:]) == held_out
     cells = [f"{right[held_out == a].mean():.3f}" for a in range(len(ACTIONS))]
     chance = np.bincount(held_out, minlength=len(ACTIONS)).max() / len(held_out)
     text = "\n".join([

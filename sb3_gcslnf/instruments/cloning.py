@@ -1,7 +1,10 @@
 """A classifier of the discrete action from given inputs, with the paper's network: the behaviour-cloning and
-inverse-dynamics probes of the LiDAR calibration."""
+inverse-dynamics probes of the LiDAR calibration, its predictions, and the greedy policy it makes."""
 
 from __future__ import annotations
+
+from collections.abc import Callable
+from typing import Any
 
 import numpy as np
 import torch as th
@@ -25,3 +28,18 @@ def train_classifier(x: np.ndarray, y: np.ndarray, steps: int, seed: int, action
         loss.backward()
         optimizer.step()
     return net
+
+
+def predicted_actions(net: th.nn.Module, x: np.ndarray) -> np.ndarray:
+    """The classifier's action (its largest output) for each row of ``x``."""
+    with th.no_grad():
+        return net(th.as_tensor(x)).argmax(1).numpy()
+
+
+def goal_conditioned_policy(net: th.nn.Module) -> Callable[[Any, dict[str, np.ndarray]], int]:
+    """The greedy policy ``(env, obs) -> action`` of a classifier of (observation, desired goal)."""
+
+    def policy(env: Any, obs: dict[str, np.ndarray]) -> int:
+        return int(predicted_actions(net, np.concatenate([obs["observation"], obs["desired_goal"]])[None])[0])
+
+    return policy
