@@ -110,14 +110,21 @@ def puck_moves(kwargs: dict[str, Any], episodes: int = 200, seed: int = 0) -> di
     return {"moved_share": float(np.mean(np.array(moved) > 0.01)), "mean_displacement": float(np.mean(moved))}
 
 
-def runs_of(row: str, reading: str) -> tuple[str, dict[str, float]]:
-    """The reading whose runs ``reading`` has, and metric -> the factor from that reading's figures to its own:
-    itself, no factor, unless ``reading`` differs from another only by ``REPORTING_ONLY`` keywords."""
+def source_of(row: str, reading: str) -> str:
+    """The reading whose runs ``reading`` has: itself, unless it differs from another only by ``REPORTING_ONLY``
+    keywords."""
     kwargs = READINGS[row][reading]
     base = {key: value for key, value in kwargs.items() if key not in REPORTING_ONLY}
-    if base == kwargs:
+    return reading if base == kwargs else next(name for name, other in READINGS[row].items() if other == base)
+
+
+def runs_of(row: str, reading: str) -> tuple[str, dict[str, float]]:
+    """The reading whose runs ``reading`` has, and metric -> the factor from that reading's figures to its own
+    (none for a reading that has its own runs)."""
+    source = source_of(row, reading)
+    if source == reading:
         return reading, {}
-    source = next(name for name, other in READINGS[row].items() if other == base)
+    kwargs, base = READINGS[row][reading], READINGS[row][source]
     envs = [gym.make(ROWS[row].env_id, **arguments).unwrapped for arguments in (base, kwargs)]
     return source, {REPORTING_ONLY[key]: getattr(envs[0], key) / getattr(envs[1], key) for key in set(kwargs) - set(base)}
 
@@ -212,7 +219,7 @@ def main() -> None:
             value, bound, cells, seeds = scores[reading]
             measured[reading] = {"kwargs": kwargs, "levels": levels(row, kwargs), "gate": gate(row, kwargs, args),
                                  "cells": cells, "seeds": seeds, "score": value, "bound": bound,
-                                 "runs_of": runs_of(row, reading)[0]}  # fmt: skip
+                                 "runs_of": source_of(row, reading)}  # fmt: skip
             print(f"{row} {reading}: {measured[reading]}", flush=True)
         text = "\n".join([
             f"# Calibration of the {row} row on the paper's baseline columns", "",

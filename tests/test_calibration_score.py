@@ -57,6 +57,7 @@ def test_a_reading_of_another_unit_has_the_other_readings_runs_rescaled(runs, mo
     """LiDAR's position in units of the map's side (200) instead of half of it: the default's runs, halved."""
     assert calibration.runs_of("lidar", "side_unit") == ("default", {"position_distance": 0.5})
     assert calibration.runs_of("lidar", "center_start") == ("center_start", {})
+    assert calibration.source_of("lidar", "center_start_side_unit") == "center_start"
     paper = ROWS["lidar"].paper
 
     def load_results(folder):
