@@ -29,6 +29,10 @@ runs, other numbers) has that reading's runs, their figures rescaled.
 
     python benchmarks/calibration.py --rows lidar pusher car_four_room [--episodes 300 --steps 3000] [--runs DIR]
 
+The levels and gates need no RL run and do not change as runs finish: each is kept from the row's json where it
+was measured on the same env kwargs with the same ``--episodes`` and ``--steps`` (``--remeasure`` measures them
+again), so the table is rewritten in seconds after a run.
+
 Writes benchmarks/results/calibration/<row>.{md,json}.
 """
 
@@ -196,6 +200,20 @@ def table(row: str, measured: dict[str, dict[str, Any]], best: float) -> str:
     return "\n".join(lines)
 
 
+def kept_measurements(row: str, args: argparse.Namespace) -> dict[str, dict[str, Any]]:
+    """reading -> its levels and gate from the row's json, where they were measured on the same env kwargs with the
+    same ``--episodes`` and ``--steps`` (they need no RL run, and the LiDAR gates take minutes)."""
+    path = RESULTS / f"{row}.json"
+    if not path.exists():
+        return {}
+    previous = json.loads(path.read_text())
+    if (previous["args"]["episodes"], previous["args"]["steps"]) != (args.episodes, args.steps):
+        return {}
+    return {reading: {"levels": entry["levels"], "gate": entry["gate"]}
+            for reading, entry in previous["readings"].items()
+            if reading in READINGS[row] and json.loads(json.dumps(READINGS[row][reading])) == entry["kwargs"]}  # fmt: skip
+
+
 def main() -> None:
     parser = argparse.ArgumentParser(description=__doc__.splitlines()[0])
     parser.add_argument("--rows", nargs="+", choices=list(READINGS), default=list(READINGS))
@@ -203,6 +221,8 @@ def main() -> None:
     parser.add_argument("--episodes", type=int, default=300, help="LiDAR: scripted episodes to clone")
     parser.add_argument("--steps", type=int, default=3000, help="LiDAR: Adam steps of the clone")
     parser.add_argument("--runs", type=Path, help="the sweep's results of the readings (default: the row's folder)")
+    parser.add_argument("--remeasure", action="store_true", help="measure the levels and gates again (default: kept "
+                        "from the row's json where its reading and --episodes/--steps are the same)")  # fmt: skip
     args = parser.parse_args()
     configure_torch_for_small_networks(1)
     RESULTS.mkdir(parents=True, exist_ok=True)
@@ -212,14 +232,15 @@ def main() -> None:
         # every reading's score, measured here or not: the best of them rules readings out
         scores = {reading: score(row, reading, REPOSITORY / runs) for reading in READINGS[row]}
         best = min((scored[0] for scored in scores.values() if scored[0] is not None), default=np.inf)
+        kept = {} if args.remeasure else kept_measurements(row, args)
         measured = {}
         for reading, kwargs in READINGS[row].items():
             if args.readings and reading not in args.readings:
                 continue
             value, bound, cells, seeds = scores[reading]
-            measured[reading] = {"kwargs": kwargs, "levels": levels(row, kwargs), "gate": gate(row, kwargs, args),
-                                 "cells": cells, "seeds": seeds, "score": value, "bound": bound,
-                                 "runs_of": source_of(row, reading)}  # fmt: skip
+            no_rl = kept.get(reading) or {"levels": levels(row, kwargs), "gate": gate(row, kwargs, args)}
+            measured[reading] = {"kwargs": kwargs, **no_rl, "cells": cells, "seeds": seeds, "score": value,
+                                 "bound": bound, "runs_of": source_of(row, reading)}  # fmt: skip
             print(f"{row} {reading}: {measured[reading]}", flush=True)
         text = "\n".join([
             f"# Calibration of the {row} row on the paper's baseline columns", "",

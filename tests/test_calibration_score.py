@@ -2,6 +2,8 @@
 
 from __future__ import annotations
 
+import argparse
+import json
 import math
 
 import numpy as np
@@ -80,3 +82,19 @@ def test_a_reading_without_runs_is_unbounded_and_a_cell_at_zero_is_infinitely_fa
     assert calibration.score_cell({"score": value, "bound": bound}, best=0.5) == "—"
     monkeypatch.setattr(calibration, "load_results", runs_at({"gcsl": (0.0, 3), "wgcsl": (1.0, 3), "her_dqn": (1.0, 3)}))
     assert calibration.score("pusher", "goal_map", runs)[0] == np.inf
+
+
+def test_the_levels_and_gates_are_kept_where_reading_and_arguments_are_the_same(tmp_path, monkeypatch):
+    monkeypatch.setattr(calibration, "RESULTS", tmp_path)
+    three_blocks = calibration.READINGS["lidar"]["three_blocks"]  # tuples in the code, lists in the json
+    readings = {
+        "three_blocks": {"kwargs": three_blocks, "levels": {"stay": 1}, "gate": {"held_out_accuracy": 0.7}},
+        "range50": {"kwargs": {"max_range": 60.0}, "levels": {"stay": 2}, "gate": {}},  # measured on other kwargs
+        "gone": {"kwargs": {}, "levels": {}, "gate": {}},  # a reading no longer listed
+    }
+    (tmp_path / "lidar.json").write_text(json.dumps({"args": {"episodes": 300, "steps": 3000}, "readings": readings}))
+    same = argparse.Namespace(episodes=300, steps=3000)
+    kept = calibration.kept_measurements("lidar", same)
+    assert kept == {"three_blocks": {"levels": {"stay": 1}, "gate": {"held_out_accuracy": 0.7}}}
+    assert calibration.kept_measurements("lidar", argparse.Namespace(episodes=300, steps=1000)) == {}
+    assert calibration.kept_measurements("pusher", same) == {}  # no json for the row
