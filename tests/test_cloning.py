@@ -22,5 +22,11 @@ def test_the_greedy_policy_acts_as_the_classifier_on_observation_and_goal():
     policy = goal_conditioned_policy(net)
     actions = [policy(None, {"observation": row[:4], "desired_goal": row[4:]}) for row in x[:50]]
     assert actions == list(predicted_actions(net, x[:50]))
+
+
+def test_predicted_actions_are_the_argmax_of_a_hand_made_net():
+    x = np.random.default_rng(0).normal(size=(200, 8)).astype(np.float32)
+    net = th.nn.Linear(8, 5, bias=False)  # logits are the first five inputs
     with th.no_grad():
-        assert np.array_equal(predicted_actions(net, x), net(th.as_tensor(x)).argmax(1).numpy())
+        net.weight.copy_(th.cat([th.eye(5), th.zeros(5, 3)], dim=1))
+    assert np.array_equal(predicted_actions(net, x), x[:, :5].argmax(1))
