@@ -101,7 +101,7 @@ def play(model, episodes: int = 200, seed: int = FINAL_SEED) -> dict[str, dict[s
         rows.append((route != "free", np.linalg.norm(end - goal), np.linalg.norm(end) < 0.43, still / len(steps), closest,
                      route == "detour"))  # fmt: skip
     table = np.array(rows, dtype=float)
-    groups = {"free": table[:, 0] == 0, "blocked": table[:, 0] == 1, "around": (table[:, 0] == 1) & (table[:, 5] == 0),
+    groups = {"free": table[:, 0] == 0, "blocked": table[:, 0] == 1, "axis": (table[:, 0] == 1) & (table[:, 5] == 0),
               "detour": table[:, 5] == 1}  # fmt: skip
     return {
         name: {"episodes": int(mask.sum()), "final_distance": float(table[mask, 1].mean()),
@@ -129,7 +129,7 @@ def report(results: dict) -> str:
         f"One model per variant, seed {results['seed']}, {results['steps']} env steps; 200 greedy episodes (reset seeds "
         f"20000..20199); {versions_line()}. Blocked: the straight start-goal segment crosses the disc. Still steps: "
         "steps that move less than 0.02 while more than 0.1 from the goal (pushing into the disc or a wall, staying). "
-        f"Of the {groups['blocked']['episodes']} blocked episodes, {groups['around']['episodes']} have a monotone path "
+        f"Of the {groups['blocked']['episodes']} blocked episodes, {groups['axis']['episodes']} have a monotone path "
         f"around the disc and {groups['detour']['episodes']} need a detour. "
         "Logits over 512 random (state, goal) pairs (medians; saturated: greedy logit < -5).",
         "",
@@ -145,7 +145,7 @@ def report(results: dict) -> str:
         lines.append(
             f"| {name} | {free['final_distance']:.3f} | {blocked_['final_distance']:.3f} | {blocked_['ends_at_disc']:.2f} "
             f"| {free['still_steps']:.2f} / {blocked_['still_steps']:.2f} | {free['closest']:.3f} / {blocked_['closest']:.3f} "
-            f"| {row['around']['final_distance']:.3f} | {row['detour']['final_distance']:.3f} | {logits} |"
+            f"| {row['axis']['final_distance']:.3f} | {row['detour']['final_distance']:.3f} | {logits} |"
         )
     return "\n".join(lines) + "\n"
 
