@@ -30,8 +30,9 @@ runs, other numbers) has that reading's runs, their figures rescaled.
     python benchmarks/calibration.py --rows lidar pusher car_four_room [--episodes 300 --steps 3000] [--runs DIR]
 
 The levels and gates need no RL run and do not change as runs finish: each is kept from the row's json where it
-was measured on the same env kwargs with the same ``--episodes`` and ``--steps`` (``--remeasure`` measures them
-again), so the table is rewritten in seconds after a run.
+was measured on the same env (its resolved arguments, the registration's defaults included) with the same
+``--episodes`` and ``--steps`` (``--remeasure`` measures them again), so the table is rewritten in seconds after a
+run.
 
 Writes benchmarks/results/calibration/<row>.{md,json}.
 """
@@ -51,6 +52,7 @@ from sb3_gcslnf import configure_torch_for_small_networks
 from sb3_gcslnf.envs import ENVIRONMENTS
 from sb3_gcslnf.envs.point_mass import STAY as PUSHER_STAY
 from sb3_gcslnf.envs.rollout import play_episodes, run_episodes
+from sb3_gcslnf.experiments.identity import env_configuration
 from sb3_gcslnf.experiments.readings import READINGS, REPORTING_ONLY
 from sb3_gcslnf.experiments.report import load_results
 from sb3_gcslnf.experiments.spec import CURVE_SEED
@@ -200,9 +202,16 @@ def table(row: str, measured: dict[str, dict[str, Any]], best: float) -> str:
     return "\n".join(lines)
 
 
+def resolved_env(row: str, kwargs: dict[str, Any]) -> dict[str, Any]:
+    """The env a reading builds: its keywords over the registration's and the signature's defaults (as in a json),
+    so that a reading measured before a default changed is not taken for the same one after."""
+    return json.loads(json.dumps(env_configuration(ROWS[row].env_id, kwargs)))
+
+
 def kept_measurements(row: str, args: argparse.Namespace) -> dict[str, dict[str, Any]]:
-    """reading -> its levels and gate from the row's json, where they were measured on the same env kwargs with the
-    same ``--episodes`` and ``--steps`` (they need no RL run, and the LiDAR gates take minutes)."""
+    """reading -> its levels and gate from the row's json, where they were measured on the same env (its resolved
+    arguments) with the same ``--episodes`` and ``--steps`` (they need no RL run, and the LiDAR gates take
+    minutes)."""
     path = RESULTS / f"{row}.json"
     if not path.exists():
         return {}
@@ -211,7 +220,7 @@ def kept_measurements(row: str, args: argparse.Namespace) -> dict[str, dict[str,
         return {}
     return {reading: {"levels": entry["levels"], "gate": entry["gate"]}
             for reading, entry in previous["readings"].items()
-            if reading in READINGS[row] and json.loads(json.dumps(READINGS[row][reading])) == entry["kwargs"]}  # fmt: skip
+            if reading in READINGS[row] and resolved_env(row, READINGS[row][reading]) == entry.get("env")}  # fmt: skip
 
 
 def main() -> None:
@@ -239,8 +248,9 @@ def main() -> None:
                 continue
             value, bound, cells, seeds = scores[reading]
             no_rl = kept.get(reading) or {"levels": levels(row, kwargs), "gate": gate(row, kwargs, args)}
-            measured[reading] = {"kwargs": kwargs, **no_rl, "cells": cells, "seeds": seeds, "score": value,
-                                 "bound": bound, "runs_of": source_of(row, reading)}  # fmt: skip
+            measured[reading] = {"kwargs": kwargs, "env": resolved_env(row, kwargs), **no_rl, "cells": cells,
+                                 "seeds": seeds, "score": value, "bound": bound,
+                                 "runs_of": source_of(row, reading)}  # fmt: skip
             print(f"{row} {reading}: {measured[reading]}", flush=True)
         text = "\n".join([
             f"# Calibration of the {row} row on the paper's baseline columns", "",

@@ -84,13 +84,16 @@ def test_a_reading_without_runs_is_unbounded_and_a_cell_at_zero_is_infinitely_fa
     assert calibration.score("pusher", "goal_map", runs)[0] == np.inf
 
 
-def test_the_levels_and_gates_are_kept_where_reading_and_arguments_are_the_same(tmp_path, monkeypatch):
+def test_the_levels_and_gates_are_kept_where_the_env_and_arguments_are_the_same(tmp_path, monkeypatch):
     monkeypatch.setattr(calibration, "RESULTS", tmp_path)
     three_blocks = calibration.READINGS["lidar"]["three_blocks"]  # tuples in the code, lists in the json
+    env = calibration.resolved_env("lidar", three_blocks)
     readings = {
-        "three_blocks": {"kwargs": three_blocks, "levels": {"stay": 1}, "gate": {"held_out_accuracy": 0.7}},
-        "range50": {"kwargs": {"max_range": 60.0}, "levels": {"stay": 2}, "gate": {}},  # measured on other kwargs
-        "gone": {"kwargs": {}, "levels": {}, "gate": {}},  # a reading no longer listed
+        "three_blocks": {"env": env, "levels": {"stay": 1}, "gate": {"held_out_accuracy": 0.7}},
+        # measured on another env: another sensor range, or the same keywords before a default changed
+        "range50": {"env": {**env, "max_range": 60.0}, "levels": {"stay": 2}, "gate": {}},
+        "default": {"env": {**calibration.resolved_env("lidar", {}), "start": "center"}, "levels": {}, "gate": {}},
+        "gone": {"env": env, "levels": {}, "gate": {}},  # a reading no longer listed
     }
     (tmp_path / "lidar.json").write_text(json.dumps({"args": {"episodes": 300, "steps": 3000}, "readings": readings}))
     same = argparse.Namespace(episodes=300, steps=3000)
