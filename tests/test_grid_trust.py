@@ -25,7 +25,7 @@ from sb3_gcslnf.experiments.__main__ import main
 from sb3_gcslnf.experiments.files import RunLock, RunLocked
 from sb3_gcslnf.experiments.grid import grid, pending, run_or_skip
 from sb3_gcslnf.experiments.identity import NEUTRAL_SETTINGS, cell_hash, configuration, configuration_hash, differences
-from sb3_gcslnf.experiments.migrate import adopt, migrate_file
+from sb3_gcslnf.experiments.migrate import adopt, migrate_file, move_to_reading
 from sb3_gcslnf.experiments.ray_watchdog import watch
 from sb3_gcslnf.experiments.report import load_grid, report
 from sb3_gcslnf.experiments.runs import finished_result, run
@@ -545,3 +545,33 @@ def test_the_zoo_checks_a_yml_files_values_and_refuses_an_empty_one(tmp_path):
         zoo_arguments("train", ["--algo", "gcslnf", "--env", "sb3_gcslnf/PointMass-v0", "-conf", str(empty)])
     with pytest.raises(SystemExit, match="has no entry for --env sb3_gcslnf/FourRoom-v0"):
         zoo_arguments("train", ["--algo", "gcslnf", "--env", "sb3_gcslnf/FourRoom-v0", "-conf", str(bad)])
+
+
+def _pusher_result(folder: Path, variant: str, env_overrides: dict, drop: str | None = None) -> Path:
+    """A finished GCSL pusher run of an env reading, as the sweep writes it; ``drop``: an env argument it did not
+    record (one added to the env after the run)."""
+    spec = RunSpec("gcsl", "pusher", 0, 300, variant=variant, env_overrides=tuple(env_overrides.items()))
+    recorded = configuration(spec)
+    recorded["env"] = {key: value for key, value in recorded["env"].items() if key != drop}
+    path = spec.result_file(folder)
+    path.parent.mkdir(parents=True)
+    path.write_text(json.dumps({"format": 2, "configuration": recorded, "configuration_hash": "x",
+                                "final": {"puck_distance": 0.4}, "curve": []}))  # fmt: skip
+    return path
+
+
+def test_a_changed_env_default_moves_the_runs_of_a_reading_to_its_new_name(tmp_path):
+    source = _pusher_result(tmp_path, "", {}, drop="goal_region")  # the registered env, before goal_region existed
+    with pytest.raises(ValueError, match=r"not a run of the reading 'ee_body': ee_size 0\.0 -> 0\.05"):  # recorded
+        move_to_reading(source, "ee_body", {"ee_size": 0.05}, why="no")
+    path = move_to_reading(source, "goal_inside", {"goal_region": None}, why="the goal map became the default")
+    assert not source.exists() and path.name == "pusher__gcsl-goal_inside__seed0.json"
+    moved = json.loads(path.read_text())
+    assert moved["configuration"]["env"]["goal_region"] is None  # the unrecorded argument, as the reading names it
+    assert moved["configuration"]["env_overrides"] == [["goal_region", None]] and moved["final"] == {"puck_distance": 0.4}
+    assert moved["configuration_hash"] == configuration_hash(moved["configuration"])
+    assert moved["relabelled"]["why"] == "the goal map became the default"
+    other = _pusher_result(tmp_path / "other", "goal_map", {"goal_region": "map"})
+    (tmp_path / "other" / "pusher" / "pusher__gcsl-goal_inside__seed0.json").write_text("{}")
+    with pytest.raises(ValueError, match="holds another run"):
+        move_to_reading(other, "goal_inside", {"goal_region": "map"}, why="no")

@@ -1,6 +1,7 @@
 """Result files of older formats, brought to the current one in place: finished runs are core-hours, so a change
 of format migrates them rather than rerunning them; and a sweep's run adopted as another spec's when both are
-one configuration (a variant whose setting became the default).
+one configuration (a variant whose setting became the default), or moved to another env reading's name when an
+env default changes.
 
 Format 1 recorded the spec, the env's given kwargs, the model class and the model's constructor arguments, but
 no configuration hash and not the resolved arguments of the env, the policy, the replay buffer or the distance.
@@ -18,9 +19,17 @@ from pathlib import Path
 from typing import Any
 
 from sb3_gcslnf.experiments.files import DamagedResult, load_result
-from sb3_gcslnf.experiments.identity import configuration, configuration_hash, current_configuration, differences, plain
+from sb3_gcslnf.experiments.identity import (
+    configuration,
+    configuration_hash,
+    current_configuration,
+    differences,
+    env_configuration,
+    plain,
+)
 from sb3_gcslnf.experiments.runs import RESULT_FORMAT
 from sb3_gcslnf.experiments.spec import RunSpec
+from sb3_gcslnf.experiments.tables import ROWS
 from sb3_gcslnf.instruments.checkpoints import write_atomically
 
 ASSUMED = "env, policy, replay buffer and distance arguments beyond those recorded: the defaults of the migrating code"
@@ -99,4 +108,35 @@ def adopt(source: Path, spec: RunSpec, results: Path, why: str) -> Path:
     path = spec.result_file(results)
     path.parent.mkdir(parents=True, exist_ok=True)
     write_atomically(path, json.dumps(adopted, indent=1))
+    return path
+
+
+def move_to_reading(source: Path, reading: str, env_overrides: dict[str, Any], why: str) -> Path:
+    """Rewrite the finished run in ``source`` (``<results>/<row>/<name>.json``) as a run of the env reading
+    ``reading`` (the variant of that name, "" for the registered env, with the env keywords ``env_overrides``) in
+    the same results folder, and remove ``source``: when an env default changes, the former default's runs become
+    a named reading's, and the runs of the reading that became the default the default's.
+
+    The run's recorded env must be what the reading's keywords resolve to now, on every argument it recorded. An
+    argument it did not record (added to the env after the run, off by default) takes its value now, so a default
+    that changed since the run must be named in ``env_overrides``. A ValueError naming the differences otherwise,
+    for a run with algorithm overrides (not an env reading's alone), and where the new name holds another run."""
+    result = load_result(source)
+    recorded = result["configuration"]
+    if recorded["overrides"]:
+        raise ValueError(f"{source} is not an env reading's run alone: its overrides are {recorded['overrides']}")
+    spec = replace(RunSpec.of(recorded), variant=reading, env_overrides=tuple(env_overrides.items()))
+    env = json.loads(json.dumps(plain(env_configuration(ROWS[spec.row].env_id, spec.env_kwargs))))
+    changed = [f"{key} {value!r} -> {env.get(key)!r}" for key, value in recorded["env"].items() if env.get(key) != value]
+    if changed:
+        raise ValueError(f"{source} is not a run of the reading {reading!r}: {'; '.join(changed)}")
+    path = spec.result_file(source.parents[1])
+    if path != source and path.exists():
+        raise ValueError(f"{path} holds another run; move it to its own reading first")
+    moved = {**recorded, "variant": reading, "env_overrides": plain(spec.env_overrides),
+             "env_kwargs": plain(spec.env_kwargs), "env": env}  # fmt: skip
+    write_atomically(path, json.dumps({**result, "configuration": moved, "configuration_hash": configuration_hash(moved),
+                                       "relabelled": {"from": str(source), "why": why}}, indent=1))  # fmt: skip
+    if path != source:
+        source.unlink()
     return path
