@@ -23,7 +23,7 @@ def runs_at(factors: dict[str, tuple[float, int]]):
         algo = folder.name
         factor, seeds = factors.get(algo, (1.0, 0))
         final = {metric: factor * PAPER[metric][algo].mean for metric in PAPER}
-        return {("pusher", f"{algo}-goal_map"): [{"final": final}] * seeds}
+        return {("pusher", f"{algo}-goal_inside"): [{"final": final}] * seeds}
 
     return load_results
 
@@ -37,7 +37,7 @@ def runs(tmp_path):
 
 def test_a_reading_is_scored_once_every_column_has_its_seeds(runs, monkeypatch):
     monkeypatch.setattr(calibration, "load_results", runs_at({"gcsl": (math.e, 3), "wgcsl": (1.0, 3), "her_dqn": (1.0, 3)}))
-    value, bound, cells, seeds = calibration.score("pusher", "goal_map", runs)
+    value, bound, cells, seeds = calibration.score("pusher", "goal_inside", runs)
     assert value == pytest.approx(2 / 6)  # gcsl's two cells e times the paper's: |log e| each, over 6 cells
     assert bound == value
     assert seeds == {"gcsl": 3, "wgcsl": 3, "her_dqn": 3}
@@ -46,7 +46,7 @@ def test_a_reading_is_scored_once_every_column_has_its_seeds(runs, monkeypatch):
 
 def test_before_that_the_finished_columns_bound_the_score_and_rule_a_reading_out(runs, monkeypatch):
     monkeypatch.setattr(calibration, "load_results", runs_at({"gcsl": (math.e, 3), "wgcsl": (1.0, 3), "her_dqn": (5.0, 1)}))
-    value, bound, _, seeds = calibration.score("pusher", "goal_map", runs)
+    value, bound, _, seeds = calibration.score("pusher", "goal_inside", runs)
     assert value is None and seeds["her_dqn"] == 1
     assert bound == pytest.approx(2 / 6)  # her_dqn's single run does not count towards the bound
     measured = {"score": value, "bound": bound}
@@ -77,11 +77,11 @@ def test_a_reading_of_another_unit_has_the_other_readings_runs_rescaled(runs, mo
 
 def test_a_reading_without_runs_is_unbounded_and_a_cell_at_zero_is_infinitely_far(runs, monkeypatch):
     monkeypatch.setattr(calibration, "load_results", runs_at({}))
-    value, bound, cells, _ = calibration.score("pusher", "goal_map", runs)
+    value, bound, cells, _ = calibration.score("pusher", "goal_inside", runs)
     assert value is None and bound == 0.0 and cells == {}
     assert calibration.score_cell({"score": value, "bound": bound}, best=0.5) == "—"
     monkeypatch.setattr(calibration, "load_results", runs_at({"gcsl": (0.0, 3), "wgcsl": (1.0, 3), "her_dqn": (1.0, 3)}))
-    assert calibration.score("pusher", "goal_map", runs)[0] == np.inf
+    assert calibration.score("pusher", "goal_inside", runs)[0] == np.inf
 
 
 def test_the_levels_and_gates_are_kept_where_the_env_and_arguments_are_the_same(tmp_path, monkeypatch):

@@ -77,7 +77,7 @@ def test_info_reports_puck_and_end_effector_distances(env):
 
 
 def test_starts_and_goals_keep_the_pusher_outside_a_puck_on_the_map():
-    env = PusherEnv()
+    env = PusherEnv(goal_region=None)  # goals where starts are
     for seed in range(200):
         obs, _ = env.reset(seed=seed)
         for state in (obs["observation"], obs["desired_goal"]):
@@ -101,8 +101,9 @@ def test_the_puck_region_map_lets_starts_goals_and_pushes_reach_the_border():
         PusherEnv(puck_region="corner")
 
 
-def test_the_goal_region_map_spreads_the_goals_only():
-    env = PusherEnv(goal_region="map")
+def test_the_goals_spread_over_the_map_by_default_and_the_starts_do_not():
+    env = PusherEnv()
+    assert env.goal_region == "map"
     starts, goals = [], []
     for seed in range(300):
         obs, _ = env.reset(seed=seed)
@@ -110,7 +111,7 @@ def test_the_goal_region_map_spreads_the_goals_only():
         goals.append(obs["desired_goal"][2:])
     assert np.abs(np.array(starts)).max() <= 0.4  # a whole puck on the map at the start
     assert np.abs(np.array(goals)).max() > 0.45 and np.abs(np.array(goals)).max() <= 0.5
-    np.testing.assert_array_equal(PusherEnv().reset(seed=3)[0]["observation"], env.reset(seed=3)[0]["observation"])
+    np.testing.assert_array_equal(PusherEnv(goal_region=None).reset(seed=3)[0]["observation"], env.reset(seed=3)[0]["observation"])
     with pytest.raises(ValueError, match="goal_region must be one of"):
         PusherEnv(goal_region="inside")
 

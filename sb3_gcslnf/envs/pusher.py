@@ -10,8 +10,10 @@ the end effector pushes: the puck translates by the same noisy move, its
 centre clipped to ``[-0.4, 0.4]^2`` so it stays wholly on the map, and the end
 effector advances by the puck's actual displacement. The end effector thus
 never enters the puck, and a puck against the border does not move further.
-Starts and goals are uniform (end effector on the map, puck centre in
-``[-0.4, 0.4]^2``) with the end effector outside the puck. ``info`` adds
+Starts are uniform (end effector on the map, puck centre in ``[-0.4, 0.4]^2``)
+with the end effector outside the puck; goals are uniform with the puck's centre
+anywhere on the map (``goal_region="map"``, the reading the calibration on the
+paper's baseline columns chose; ``goal_region=None`` keeps goals where starts are). ``info`` adds
 ``puck_distance`` and ``ee_distance``. Horizon T = 50. The scripted policy
 :func:`push_then_return` pushes the puck to its goal, then brings the end
 effector to its own.
@@ -39,15 +41,15 @@ class PusherEnv(GoalEnv):
         open: ``"inside"`` (the whole puck on the map, centre in ``[-(bound - puck_size/2), bound - puck_size/2]^2``)
         or ``"map"`` (the centre anywhere on the map, as "initial states and goals are uniformly selected from the
         state space" reads for the observation's range).
-    :param goal_region: where the puck's goal centre may lie: None (as ``puck_region``) or ``"map"`` (anywhere on the
-        map, the observation's range, while starts and pushes keep to ``puck_region``: goals "uniformly selected
-        from the state space", starts of a whole puck).
+    :param goal_region: where the puck's goal centre may lie: ``"map"`` (anywhere on the map, the observation's
+        range, while starts and pushes keep to ``puck_region``: goals "uniformly selected from the state space",
+        starts of a whole puck) or None (as ``puck_region``).
     :param ee_size: side of the end effector's square body (0: a point); it pushes when its body at a move's end
         point overlaps the puck.
     """
 
     PUCK_REGIONS = ("inside", "map")
-    GOAL_REGIONS = (None, "map")
+    GOAL_REGIONS = ("map", None)
 
     def __init__(
         self,
@@ -60,7 +62,7 @@ class PusherEnv(GoalEnv):
         render_mode: str | None = None,
         puck_region: str = "inside",
         ee_size: float = 0.0,
-        goal_region: str | None = None,
+        goal_region: str | None = "map",
     ):
         super().__init__(reward_type=reward_type, distance_threshold=distance_threshold, render_mode=render_mode)
         if puck_region not in self.PUCK_REGIONS:

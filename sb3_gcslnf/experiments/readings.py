@@ -19,6 +19,8 @@ LIDAR: dict[str, dict[str, Any]] = {
 # ... and each of them with the position error in units of the map's side (200) instead of half of it: the paper
 # states no unit (the same runs, other numbers)
 SIDE_UNIT = {"position_unit": 200.0}
+# the pusher's puck goals where its starts are, as registered until the calibration chose goals over the whole map
+GOALS_AS_STARTS: dict[str, Any] = {"goal_region": None}
 
 READINGS: dict[str, dict[str, dict[str, Any]]] = {
     "lidar": {
@@ -26,14 +28,17 @@ READINGS: dict[str, dict[str, dict[str, Any]]] = {
         **{("" if name == "default" else f"{name}_") + "side_unit": {**kwargs, **SIDE_UNIT} for name, kwargs in LIDAR.items()},
     },
     "pusher": {
+        # starts of a whole puck, goals over the observation's range (goal_region="map", the registered reading,
+        # chosen by the calibration): the no-move level 0.47 is the paper's non-learning columns' (HER DQN 0.463,
+        # HER A2C 0.458, CGCRL 0.465)
         "default": {},
-        "puck_map": {"puck_region": "map"},  # "initial states and goals are uniformly selected from the state space"
-        # starts of a whole puck, goals over the observation's range: the no-move level 0.47 is the paper's
-        # non-learning columns' (HER DQN 0.463, HER A2C 0.458, CGCRL 0.465)
-        "goal_map": {"goal_region": "map"},
-        "ee_body": {"ee_size": 0.05},  # an end effector with a body of one step
-        "puck_map_ee_body": {"puck_region": "map", "ee_size": 0.05},
-        "step0025": {"step_size": 0.025},  # point mass's step scaled to a map half its side
+        # the others keep the goals where the starts are (goal_region=None, the registration before the calibration)
+        "goal_inside": GOALS_AS_STARTS,
+        "puck_map": {**GOALS_AS_STARTS, "puck_region": "map"},  # "initial states and goals are uniformly selected
+        # from the state space"
+        "ee_body": {**GOALS_AS_STARTS, "ee_size": 0.05},  # an end effector with a body of one step
+        "puck_map_ee_body": {**GOALS_AS_STARTS, "puck_region": "map", "ee_size": 0.05},
+        "step0025": {**GOALS_AS_STARTS, "step_size": 0.025},  # point mass's step scaled to a map half its side
     },
     "car_four_room": {  # the paper's "gas usage and braking force"
         "default": {},  # brake="reverse": the brake pedal pushes towards -x / -y
