@@ -518,22 +518,17 @@ def test_the_final_distance_repeats_for_a_seed():
         evaluate_final_distance(model, env, n_episodes=0)
 
 
-# a default changed on purpose: row -> the difference it makes, listed until the grid reruns the row's runs
-CHANGED_ON_PURPOSE = {"pusher": "env.goal_region missing -> map"}
-
-
 def test_every_committed_grid_result_holds_the_current_codes_configuration():
     """A change that moves a hash by accident (a new option not registered in NEUTRAL_SETTINGS) shows here, before
-    it silently makes the committed grid stale; a default changed on purpose lists its rows until they are rerun."""
+    it silently makes the committed grid stale; a default changed on purpose lists its rows until their runs are
+    rerun or set aside (``keep_stale``)."""
     results = Path(__file__).parents[1] / "experiments" / "results"
     stale = []
     for path in sorted(results.glob("*/*__seed0.json")):
         result = json.loads(path.read_text())
         current = configuration(RunSpec.of(result["configuration"]))
         if configuration_hash(current) != result["configuration_hash"]:
-            changed = "; ".join(differences(result["configuration"], current))
-            if CHANGED_ON_PURPOSE.get(result["configuration"]["row"]) != changed:
-                stale.append(f"{path.name}: {changed}")
+            stale.append(f"{path.name}: {'; '.join(differences(result['configuration'], current))}")
     assert not stale
 
 
