@@ -111,7 +111,8 @@ def test_the_goals_spread_over_the_map_by_default_and_the_starts_do_not():
         goals.append(obs["desired_goal"][2:])
     assert np.abs(np.array(starts)).max() <= 0.4  # a whole puck on the map at the start
     assert np.abs(np.array(goals)).max() > 0.45 and np.abs(np.array(goals)).max() <= 0.5
-    np.testing.assert_array_equal(PusherEnv(goal_region=None).reset(seed=3)[0]["observation"], env.reset(seed=3)[0]["observation"])
+    as_starts = PusherEnv(goal_region=None)  # the same starts, goals where the starts are
+    np.testing.assert_array_equal(as_starts.reset(seed=3)[0]["observation"], env.reset(seed=3)[0]["observation"])
     with pytest.raises(ValueError, match="goal_region must be one of"):
         PusherEnv(goal_region="inside")
 
