@@ -133,6 +133,10 @@ def test_the_report_marks_a_cell_whose_configuration_is_not_the_current_codes(tm
     path.write_text(json.dumps(result))
     text = report(tmp_path, tmp_path / "out")
     assert " (1) † |" in text and "- point_mass / gcslnf: alpha 0.3 -> 0.2" in text
+    summary = (tmp_path / "out" / "summary.md").read_text()  # the README's table marks it too
+    line = next(line for line in summary.splitlines() if line.startswith("| point_mass |"))
+    assert " (1) † |" in line and line.endswith(" † |")  # GCSL-NF's cell and the best column's, GCSL-NF here
+    assert "†: a configuration that is not the current code's" in summary
 
 
 def test_migration_keeps_recorded_values_and_gives_format_1_files_the_hash_of_their_configuration(tmp_path):

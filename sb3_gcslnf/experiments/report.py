@@ -324,24 +324,29 @@ def _settings(results: Results) -> str:
             f"{_setting(results, 'eval_freq')} env steps from {_setting(results, 'eval_episodes')} episodes")  # fmt: skip
 
 
-def summary(results: Results, source: Path) -> str:
+def summary(results: Results, source: Path, stale: set[str] | None = None) -> str:
     """One line per row and metric: GCSL-NF here (mean ± std, seeds), the paper's GCSL-NF, and the best column
-    here (the paper's and the extra ones), with a line saying where it comes from; what the README shows."""
+    here (the paper's and the extra ones), with a line saying where it comes from; what the README shows. A cell
+    whose configuration hash is in ``stale`` (not the current code's) is marked †, as in the tables."""
+    stale = stale or set()
     lines = ["| row | metric | GCSL-NF here | GCSL-NF, paper | best column here |", "|---|---|---|---|---|"]
     for row in ROWS.values():
         for metric in row.metrics:
             ours = {algo: finals(results, row.name, algo, metric) for algo in row.all_algorithms}
             present = {algo: values for algo, values in ours.items() if len(values)}
+            mark = {algo: " †" if _hash_of(results, row.name, algo) in stale else "" for algo in present}
             mine = ours["gcslnf"]
-            here = _cell(mine.mean(), mine.std(), False, len(mine)) if len(mine) else "missing"
+            here = _cell(mine.mean(), mine.std(), False, len(mine)) + mark["gcslnf"] if len(mine) else "missing"
             best = min(present, key=lambda algo: present[algo].mean()) if present else None
-            best_cell = f"{ALGORITHMS[best].paper_name} {present[best].mean():.3f}" if best else "missing"
+            best_cell = f"{ALGORITHMS[best].paper_name} {present[best].mean():.3f}{mark[best]}" if best else "missing"
             paper = row.paper[metric]["gcslnf"]
             lines.append(
                 f"| {row.name} | {METRIC_NAMES[metric]} | {here} | {paper.mean:.3f} ± {paper.std:.3f} | {best_cell} |"
             )
     note = (f"Written by `python -m sb3_gcslnf.experiments report` from the runs in `{source}` (seeds in brackets; "
-            f"{_settings(results)}; {_versions(results)}).")  # fmt: skip
+            f"{_settings(results)}; {_versions(results)})."
+            + (" †: a configuration that is not the current code's, until its runs are redone (the tables say what "
+               "changed)." if any("†" in line for line in lines) else ""))  # fmt: skip
     return "\n".join([*lines, "", note])
 
 
@@ -384,5 +389,5 @@ def report(results: Path, out: Path, bounds_file: Path = BOUNDS) -> str:
     text = "\n".join(sections) + "\n"
     out.mkdir(parents=True, exist_ok=True)
     (out / "tables.md").write_text(text)
-    (out / "summary.md").write_text(summary(loaded, results) + "\n")
+    (out / "summary.md").write_text(summary(loaded, results, grid.stale) + "\n")
     return text
