@@ -13,8 +13,8 @@ never enters the puck, and a puck against the border does not move further.
 Starts are uniform (end effector on the map, puck centre in ``[-0.4, 0.4]^2``)
 with the end effector outside the puck; goals are uniform with the puck's centre
 anywhere on the map (``goal_region="map"``, the reading the calibration on the
-paper's baseline columns chose; ``goal_region=None`` keeps goals where starts are). ``info`` adds
-``puck_distance`` and ``ee_distance``. Horizon T = 50. The scripted policy
+paper's baseline columns chose; ``goal_region=None`` keeps goals where starts
+are). ``info`` adds ``puck_distance`` and ``ee_distance``. Horizon T = 50. The scripted policy
 :func:`push_then_return` pushes the puck to its goal, then brings the end
 effector to its own.
 """
