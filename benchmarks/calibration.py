@@ -52,7 +52,7 @@ from sb3_gcslnf import configure_torch_for_small_networks
 from sb3_gcslnf.envs import ENVIRONMENTS
 from sb3_gcslnf.envs.point_mass import STAY as PUSHER_STAY
 from sb3_gcslnf.envs.rollout import play_episodes, run_episodes
-from sb3_gcslnf.experiments.identity import env_configuration
+from sb3_gcslnf.experiments.identity import env_configuration, plain
 from sb3_gcslnf.experiments.readings import READINGS, REPORTING_ONLY
 from sb3_gcslnf.experiments.report import load_results
 from sb3_gcslnf.experiments.spec import CURVE_SEED
@@ -205,7 +205,7 @@ def table(row: str, measured: dict[str, dict[str, Any]], best: float) -> str:
 def resolved_env(row: str, kwargs: dict[str, Any]) -> dict[str, Any]:
     """The env a reading builds: its keywords over the registration's and the signature's defaults (as in a json),
     so that a reading measured before a default changed is not taken for the same one after."""
-    return json.loads(json.dumps(env_configuration(ROWS[row].env_id, kwargs)))
+    return plain(env_configuration(ROWS[row].env_id, kwargs))
 
 
 def kept_measurements(row: str, args: argparse.Namespace) -> dict[str, dict[str, Any]]:

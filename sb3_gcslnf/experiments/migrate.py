@@ -126,7 +126,7 @@ def move_to_reading(source: Path, reading: str, env_overrides: dict[str, Any], w
     if recorded["overrides"]:
         raise ValueError(f"{source} is not an env reading's run alone: its overrides are {recorded['overrides']}")
     spec = replace(RunSpec.of(recorded), variant=reading, env_overrides=tuple(env_overrides.items()))
-    env = json.loads(json.dumps(plain(env_configuration(ROWS[spec.row].env_id, spec.env_kwargs))))
+    env = plain(env_configuration(ROWS[spec.row].env_id, spec.env_kwargs))  # in the form a result's json holds
     changed = [f"{key} {value!r} -> {env.get(key)!r}" for key, value in recorded["env"].items() if env.get(key) != value]
     if changed:
         raise ValueError(f"{source} is not a run of the reading {reading!r}: {'; '.join(changed)}")

@@ -120,12 +120,16 @@ def _hash_of(results: Results, row: str, algo: str) -> str:
     return cell_hash(runs[0]["configuration"]) if "configuration_hash" in runs[0] else "format 1"
 
 
+def _stale_mark(results: Results, row: str, algo: str, stale: set[str] | None) -> str:
+    """ " †" where (row, algo)'s configuration hash is in ``stale`` (not the current code's), else ""."""
+    return " †" if _hash_of(results, row, algo) in (stale or set()) else ""
+
+
 def row_lines(row: TableRow, results: Results, stale: set[str] | None = None) -> list[str]:
     """Two lines per metric of ``row``, one cell per column (the paper's, then the extra ones): ours (mean ± std
     over seeds, the number of seeds) and the paper's, whose extra cells are "—" (not in the paper); the lowest
     mean of each line in bold (ours: over every column), a cell without runs marked missing, a cell whose
     configuration hash is in ``stale`` (not the current code's) marked †."""
-    stale = stale or set()
     lines = []
     for metric in row.metrics:
         ours = {algo: finals(results, row.name, algo, metric) for algo in row.all_algorithms}
@@ -133,9 +137,7 @@ def row_lines(row: TableRow, results: Results, stale: set[str] | None = None) ->
         best_ours = min(present.values()) if present else None
         best_paper = min(figure.mean for figure in row.paper[metric].values())
         cells = [_cell(v.mean(), v.std(), v.mean() == best_ours, len(v)) if len(v) else "missing" for v in ours.values()]
-        cells = [
-            cell + (" †" if _hash_of(results, row.name, algo) in stale else "") for cell, algo in zip(cells, ours, strict=True)
-        ]
+        cells = [cell + _stale_mark(results, row.name, algo, stale) for cell, algo in zip(cells, ours, strict=True)]
         paper = [_cell(f.mean, f.std, f.mean == best_paper) for f in row.paper[metric].values()]
         paper += [NOT_IN_PAPER] * len(row.extra_algorithms)
         label = f"{row.name} ({_budget(row, results)})"
@@ -182,8 +184,9 @@ def kinds_table(row: TableRow, results: Results, stale: set[str] | None = None) 
         for metric in ("distance", *(f"{kind}/distance" for kind in entry.episode_kinds)):
             values = np.array([value for run in runs if not np.isnan(value := run["final"].get(metric, np.nan))])
             cells.append(_cell(values.mean(), values.std(), False, len(values)) if len(values) else "—")
-        mark = " †" if _hash_of(results, row.name, algo) in (stale or set()) else ""
-        lines.append(f"| {ALGORITHMS[algo].paper_name}{mark} | " + " | ".join(cells) + " |")
+        lines.append(
+            f"| {ALGORITHMS[algo].paper_name}{_stale_mark(results, row.name, algo, stale)} | " + " | ".join(cells) + " |"
+        )
     return "\n".join(lines)
 
 
@@ -328,13 +331,12 @@ def summary(results: Results, source: Path, stale: set[str] | None = None) -> st
     """One line per row and metric: GCSL-NF here (mean ± std, seeds), the paper's GCSL-NF, and the best column
     here (the paper's and the extra ones), with a line saying where it comes from; what the README shows. A cell
     whose configuration hash is in ``stale`` (not the current code's) is marked †, as in the tables."""
-    stale = stale or set()
     lines = ["| row | metric | GCSL-NF here | GCSL-NF, paper | best column here |", "|---|---|---|---|---|"]
     for row in ROWS.values():
         for metric in row.metrics:
             ours = {algo: finals(results, row.name, algo, metric) for algo in row.all_algorithms}
             present = {algo: values for algo, values in ours.items() if len(values)}
-            mark = {algo: " †" if _hash_of(results, row.name, algo) in stale else "" for algo in present}
+            mark = {algo: _stale_mark(results, row.name, algo, stale) for algo in present}
             mine = ours["gcslnf"]
             here = _cell(mine.mean(), mine.std(), False, len(mine)) + mark["gcslnf"] if len(mine) else "missing"
             best = min(present, key=lambda algo: present[algo].mean()) if present else None
