@@ -45,7 +45,6 @@ from collections.abc import Callable
 from pathlib import Path
 from typing import Any, NamedTuple
 
-import gymnasium as gym
 import numpy as np
 
 from sb3_gcslnf import configure_torch_for_small_networks
@@ -53,7 +52,7 @@ from sb3_gcslnf.envs import ENVIRONMENTS
 from sb3_gcslnf.envs.point_mass import STAY as PUSHER_STAY
 from sb3_gcslnf.envs.rollout import play_episodes, run_episodes
 from sb3_gcslnf.experiments.identity import env_configuration, plain
-from sb3_gcslnf.experiments.readings import READINGS, REPORTING_ONLY
+from sb3_gcslnf.experiments.readings import READINGS, REPORTING_ONLY, reporting_factors
 from sb3_gcslnf.experiments.report import load_results
 from sb3_gcslnf.experiments.spec import CURVE_SEED
 from sb3_gcslnf.experiments.tables import ROWS
@@ -117,22 +116,19 @@ def puck_moves(kwargs: dict[str, Any], episodes: int = 200, seed: int = 0) -> di
 
 
 def source_of(row: str, reading: str) -> str:
-    """The reading whose runs ``reading`` has: itself, unless it differs from another only by ``REPORTING_ONLY``
-    keywords."""
-    kwargs = READINGS[row][reading]
-    base = {key: value for key, value in kwargs.items() if key not in REPORTING_ONLY}
-    return reading if base == kwargs else next(name for name, other in READINGS[row].items() if other == base)
+    """The reading whose runs ``reading`` has: the one that resolves to its env with the ``REPORTING_ONLY``
+    keywords at the value the runs report at (itself where they are)."""
+    env_id, readings = ROWS[row].env_id, READINGS[row]
+    resolved = {name: plain(env_configuration(env_id, kwargs)) for name, kwargs in readings.items()}
+    recorded = {**resolved[reading], **{key: value for key, (_, value) in REPORTING_ONLY.items() if key in resolved[reading]}}
+    return reading if resolved[reading] == recorded else next(name for name in readings if resolved[name] == recorded)
 
 
 def runs_of(row: str, reading: str) -> tuple[str, dict[str, float]]:
     """The reading whose runs ``reading`` has, and metric -> the factor from that reading's figures to its own
     (none for a reading that has its own runs)."""
     source = source_of(row, reading)
-    if source == reading:
-        return reading, {}
-    kwargs, base = READINGS[row][reading], READINGS[row][source]
-    envs = [gym.make(ROWS[row].env_id, **arguments).unwrapped for arguments in (base, kwargs)]
-    return source, {REPORTING_ONLY[key]: getattr(envs[0], key) / getattr(envs[1], key) for key in set(kwargs) - set(base)}
+    return source, reporting_factors(ROWS[row].env_id, READINGS[row][reading], READINGS[row][source])
 
 
 def score(row: str, reading: str, runs: Path) -> tuple[float | None, float, dict[str, float], dict[str, int]]:

@@ -56,20 +56,22 @@ def test_before_that_the_finished_columns_bound_the_score_and_rule_a_reading_out
 
 
 def test_a_reading_of_another_unit_has_the_other_readings_runs_rescaled(runs, monkeypatch):
-    """LiDAR's position in units of the map's side (200) instead of half of it: the default's runs, halved."""
-    assert calibration.runs_of("lidar", "side_unit") == ("default", {"position_distance": 0.5})
+    """LiDAR's position in units of the map's side (200) instead of half of it: the half-side reading's runs,
+    halved; the registered reading (in units of the side) has the runs of its half-side twin."""
+    assert calibration.runs_of("lidar", "default") == ("center_start_uniform_heading", {"position_distance": 0.5})
     assert calibration.runs_of("lidar", "center_start") == ("center_start", {})
     assert calibration.source_of("lidar", "center_start_side_unit") == "center_start"
+    assert calibration.runs_of("pusher", "ee_body") == ("ee_body", {})  # no unit keyword: its own runs
     paper = ROWS["lidar"].paper
 
     def load_results(folder):
         final = {metric: paper[metric][folder.name].mean for metric in paper}
-        return {("lidar", folder.name): [{"final": final}] * 3}
+        return {("lidar", f"{folder.name}-uniform_start_quarter_heading"): [{"final": final}] * 3}
 
     monkeypatch.setattr(calibration, "load_results", load_results)
     for algo in calibration.CALIBRATED["lidar"].scored:
         (runs / algo).mkdir(exist_ok=True)
-    value, _, cells, _ = calibration.score("lidar", "side_unit", runs)
+    value, _, cells, _ = calibration.score("lidar", "uniform_start_quarter_heading_side_unit", runs)
     assert cells["gcsl/position_distance"] == pytest.approx(0.5 * paper["position_distance"]["gcsl"].mean)
     assert cells["gcsl/orientation_distance"] == paper["orientation_distance"]["gcsl"].mean
     assert value == pytest.approx(np.log(2) / 2)  # the three position cells |log 0.5| each, over 6 cells
@@ -92,7 +94,7 @@ def test_the_levels_and_gates_are_kept_where_the_env_and_arguments_are_the_same(
         "three_blocks": {"env": env, "levels": {"stay": 1}, "gate": {"held_out_accuracy": 0.7}},
         # measured on another env: another sensor range, or the same keywords before a default changed
         "range50": {"env": {**env, "max_range": 60.0}, "levels": {"stay": 2}, "gate": {}},
-        "default": {"env": {**calibration.resolved_env("lidar", {}), "start": "center"}, "levels": {}, "gate": {}},
+        "default": {"env": {**calibration.resolved_env("lidar", {}), "start": "uniform"}, "levels": {}, "gate": {}},
         "gone": {"env": env, "levels": {}, "gate": {}},  # a reading no longer listed
     }
     (tmp_path / "lidar.json").write_text(json.dumps({"args": {"episodes": 300, "steps": 3000}, "readings": readings}))

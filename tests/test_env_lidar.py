@@ -91,8 +91,17 @@ def test_moves_through_a_thin_obstacle_or_off_the_map_are_refused():
     np.testing.assert_array_equal(env.position, [5.0, 50.0])
 
 
-def test_reset_samples_free_poses_with_right_angle_headings_and_goal_scans():
-    env = LidarNavEnv()
+def test_the_registered_reading_starts_at_the_centre_facing_heading_0_with_goals_of_any_heading():
+    env = gym.make(ENV).unwrapped
+    assert (env.start, env.goal_heading_reading, env.position_unit) == ("center", "uniform", 200.0)
+    for seed in range(3):
+        env.reset(seed=seed)
+        assert env.position.tolist() == [100.0, 100.0] and env.heading_index == 0
+        assert env.is_free(env.goal_position) and env.goal_heading % (np.pi / 2) != 0
+
+
+def test_uniform_starts_and_quarter_goal_headings_sample_free_poses_with_right_angle_headings_and_goal_scans():
+    env = LidarNavEnv(start="uniform", goal_heading="quarter")
     headings = []
     for seed in range(200):
         obs, _ = env.reset(seed=seed)
@@ -107,13 +116,13 @@ def test_info_reports_physical_distances(env):
     set_pose(env, 100.0, 95.0, heading_index=0)
     env.goal_position, env.goal_heading_index = np.array([130.0, 135.0]), 3
     info = env._info()
-    assert info["position_distance"] == pytest.approx(0.5)  # 50 map units / 100
+    assert info["position_distance"] == pytest.approx(0.25)  # 50 map units / the side, 200
     assert info["orientation_distance"] == pytest.approx(np.pi / 2)
     assert wrapped_angle_difference(0.1, 2 * np.pi - 0.1) == pytest.approx(0.2)
 
 
 def test_the_start_reading_center_starts_at_the_centre_and_meets_the_same_goals():
-    uniform, center = gym.make(ENV).unwrapped, gym.make(ENV, start="center").unwrapped
+    uniform, center = gym.make(ENV, start="uniform").unwrapped, gym.make(ENV).unwrapped
     for seed in range(5):
         a, b = uniform.reset(seed=seed)[0], center.reset(seed=seed)[0]
         np.testing.assert_array_equal(a["desired_goal"], b["desired_goal"])
@@ -121,7 +130,7 @@ def test_the_start_reading_center_starts_at_the_centre_and_meets_the_same_goals(
 
 
 def test_the_goal_heading_reading_uniform_draws_continuous_angles_the_scan_and_metric_follow():
-    env = gym.make(ENV, goal_heading="uniform").unwrapped
+    env = gym.make(ENV).unwrapped
     angles = []
     for seed in range(20):
         obs, _ = env.reset(seed=seed)
@@ -145,8 +154,8 @@ def test_the_range_limit_caps_every_beam():
 
 
 def test_the_position_unit_changes_what_info_reports_and_nothing_else():
-    """The map's side as the unit: the same episode, the same scans, half the position error."""
-    half, side = gym.make(ENV), gym.make(ENV, position_unit=200.0)
+    """The map's side as the unit (the default): the same episode, the same scans, half the error in half-sides."""
+    half, side = gym.make(ENV, position_unit=None), gym.make(ENV)
     (obs_half, _), (obs_side, _) = half.reset(seed=3), side.reset(seed=3)
     for action in [0, 0, 3, 0, 1, 2, 0]:
         obs_half, _, _, _, info_half = half.step(action)

@@ -170,6 +170,26 @@ def test_a_variants_run_is_adopted_only_by_a_spec_of_the_same_configuration(tmp_
         adopt(source, replace(tiny(), overrides=(("alpha", 0.3),)), tmp_path / "grid", why="no")
 
 
+def test_a_run_that_reported_in_another_unit_is_adopted_with_that_metric_rescaled(tmp_path):
+    """A LiDAR run of the half-side unit (position_unit=None) adopted by the registered reading (the side, 200)."""
+    half = RunSpec("gcsl", "lidar", 0, 300, variant="half", env_overrides=(("position_unit", None),))
+    recorded = configuration(half)
+    source = half.result_file(tmp_path / "sweep")
+    source.parent.mkdir(parents=True)
+    final, curve = {"position_distance": 0.8, "orientation_distance": 1.5}, [{"steps": 150, "position_distance": 1.0}]
+    source.write_text(json.dumps({"format": 2, "configuration": recorded, "configuration_hash": "x", "final": final,
+                                  "curve": curve}))  # fmt: skip
+    registered = RunSpec("gcsl", "lidar", 0, 300)
+    adopted = json.loads(adopt(source, registered, tmp_path / "grid", why="the side became the unit").read_text())
+    assert adopted["final"] == {"position_distance": 0.4, "orientation_distance": 1.5}
+    assert adopted["curve"] == [{"steps": 150, "position_distance": 0.5}]
+    assert adopted["relabelled"]["rescaled"] == {"position_distance": 0.5}
+    assert adopted["configuration"]["env"]["position_unit"] == 200.0 and adopted["configuration"]["env_overrides"] == []
+    assert adopted["configuration_hash"] == configuration_hash(configuration(registered))
+    with pytest.raises(ValueError, match=r"not a run of lidar__gcsl__seed0: env\.start center"):  # not only a unit
+        adopt(source, replace(registered, env_overrides=(("start", "uniform"),)), tmp_path / "grid", why="no")
+
+
 # ------------------------------------------------------------------ one writer per run
 
 

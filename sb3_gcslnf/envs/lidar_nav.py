@@ -2,9 +2,9 @@
 
 Map ``[0, 200]^2`` with the rectangles of ``DEFAULT_OBSTACLES`` (an
 asymmetric layout of five blocks, one touching the top border, so that no two
-poses see the same scan by symmetry). Pose (x, y, heading); the heading is a
-multiple of pi/2 (the start heading is drawn uniformly from the four
-multiples and turns are +-pi/2). Actions in the paper's order: forward,
+poses see the same scan by symmetry). Pose (x, y, heading); the agent's heading is
+a multiple of pi/2 and turns are +-pi/2. Each episode starts at the map's centre
+facing heading 0. Actions in the paper's order: forward,
 backward (10 map units along the heading), turn right, turn left (pi/2),
 stay. A move that would end in or pass through an obstacle, or leave the map,
 is refused (the pose is unchanged); the dynamics are deterministic.
@@ -13,10 +13,11 @@ Observation and achieved goal: a 64-beam 360-degree range scan, beam k at
 angle heading + 2 pi k / 64, cast analytically against the border and the
 obstacles and divided by ``length_scale`` = 100 (half the map side, so the
 map reads as [0, 2]^2 like the point mass's [-1, 1]^2). Desired goal: the
-scan at a uniformly sampled free pose. ``info`` adds the physical
-``position_distance`` (Euclidean, map units / ``position_unit``, by default length_scale) and
+scan at a uniformly sampled free pose, its heading uniform in [0, 2 pi). ``info`` adds the physical
+``position_distance`` (Euclidean, in units of the map's side, ``position_unit`` = 200) and
 ``orientation_distance`` (absolute heading difference wrapped to [0, pi],
-radians), the two numbers of the paper's table 3. ``is_success`` thresholds the
+radians), the two numbers of the paper's table 3. The start, the goal heading and the unit are the
+paper's open points; the defaults are the reading its baseline columns chose (``benchmarks/calibration.py``). ``is_success`` thresholds the
 scan distance (default 1.0). Horizon T = 50. The scripted policy
 :func:`lidar_straight_line` drives towards the goal using the true pose.
 """
@@ -60,14 +61,15 @@ class LidarNavEnv(GoalEnv):
     :param length_scale: map units per unit of scan (and of ``position_distance`` unless ``position_unit``).
     :param distance_threshold: success threshold on the scan L2 distance (scaled units); 1.0 is
         about the median scan distance between two poses 5 map units apart (half a move).
-    :param start: the readings of the start pose, which the paper does not state: ``"uniform"`` (a free pose
-        and one of the four headings, uniformly, as the goal's) or ``"center"`` (the map's centre, heading 0).
-    :param goal_heading: the goal's rotation angle a, "uniformly sampled" in the paper: ``"quarter"`` (one of
-        the four headings the agent can face) or ``"uniform"`` (continuous in [0, 2 pi), which no pose of the
-        agent matches exactly).
+    :param start: the readings of the start pose, which the paper does not state: ``"center"`` (the map's
+        centre, heading 0) or ``"uniform"`` (a free pose and one of the four headings, uniformly).
+    :param goal_heading: the goal's rotation angle a, "uniformly sampled" in the paper: ``"uniform"``
+        (continuous in [0, 2 pi), which no pose of the agent matches exactly) or ``"quarter"`` (one of the four
+        headings the agent can face).
     :param max_range: the sensor's range in map units (beams longer than it read it); None: unlimited.
-    :param position_unit: map units per unit of the reported ``position_distance``, which the paper does not state;
-        None: ``length_scale`` (half the map's side). Only what ``info`` reports changes, never the scans.
+    :param position_unit: map units per unit of the reported ``position_distance``, which the paper does not
+        state: 200 (the default map's side) or None (``length_scale``, half of it). Only what ``info`` reports
+        changes, never the scans.
     """
 
     STARTS = ("uniform", "center")
@@ -83,10 +85,10 @@ class LidarNavEnv(GoalEnv):
         reward_type: str = "sparse",
         distance_threshold: float = 1.0,
         render_mode: str | None = None,
-        start: str = "uniform",
-        goal_heading: str = "quarter",
+        start: str = "center",
+        goal_heading: str = "uniform",
         max_range: float | None = None,
-        position_unit: float | None = None,
+        position_unit: float | None = 200.0,
     ):
         super().__init__(reward_type=reward_type, distance_threshold=distance_threshold, render_mode=render_mode)
         if start not in self.STARTS:

@@ -27,6 +27,7 @@ from sb3_gcslnf.experiments.identity import (
     env_configuration,
     plain,
 )
+from sb3_gcslnf.experiments.readings import REPORTING_ONLY, reporting_factors
 from sb3_gcslnf.experiments.runs import RESULT_FORMAT
 from sb3_gcslnf.experiments.spec import RunSpec
 from sb3_gcslnf.experiments.tables import ROWS
@@ -94,21 +95,35 @@ def migrate_folder(results: Path) -> Iterator[str]:
 
 def adopt(source: Path, spec: RunSpec, results: Path, why: str) -> Path:
     """Write the finished run in ``source`` as ``spec``'s result under ``results``, when the run's configuration,
-    with ``spec``'s variant and overrides, hashes as ``spec``'s does with the current code (the run of a variant
-    whose setting became the default); its recorded values are kept, and ``relabelled`` names its source and
-    ``why``. A ValueError naming the differences otherwise."""
+    with ``spec``'s variant, overrides and env keywords, hashes as ``spec``'s does with the current code (the run
+    of a variant or an env reading whose setting became the default). Its recorded values are kept, but for the
+    ``REPORTING_ONLY`` env arguments: a run that reported a metric in another unit has it rescaled (``final`` and
+    every curve point). ``relabelled`` names its source, ``why`` and the factors. A ValueError naming the
+    differences otherwise."""
     result = load_result(source)
-    recorded = {**result["configuration"], "variant": spec.variant, "overrides": plain(spec.overrides)}
     current = configuration(spec)
+    env_id, env_kwargs = ROWS[spec.row].env_id, dict(spec.env_kwargs)
+    recorded_env = result["configuration"]["env"]
+    units = {key: recorded_env.get(key, value) for key, (_, value) in REPORTING_ONLY.items() if key in current["env"]}
+    factors = reporting_factors(env_id, env_kwargs, {**env_kwargs, **units})
+    recorded = {**result["configuration"], "variant": spec.variant, "overrides": plain(spec.overrides),
+                "env_overrides": current["env_overrides"], "env_kwargs": current["env_kwargs"],
+                "env": {**recorded_env, **{key: current["env"][key] for key in units}}}  # fmt: skip
     digest = configuration_hash(current)
     if configuration_hash(recorded) != digest:
         raise ValueError(f"{source} is not a run of {spec.name}: {'; '.join(differences(recorded, current))}")
     adopted = {**result, "configuration": recorded, "configuration_hash": digest,
-               "relabelled": {"from": str(source), "why": why}}  # fmt: skip
+               "final": rescaled(result["final"], factors), "curve": [rescaled(point, factors) for point in result["curve"]],
+               "relabelled": {"from": str(source), "why": why, **({"rescaled": factors} if factors else {})}}  # fmt: skip
     path = spec.result_file(results)
     path.parent.mkdir(parents=True, exist_ok=True)
     write_atomically(path, json.dumps(adopted, indent=1))
     return path
+
+
+def rescaled(figures: dict[str, Any], factors: dict[str, float]) -> dict[str, Any]:
+    """``figures`` with each metric of ``factors`` multiplied by its factor."""
+    return {key: value * factors[key] if key in factors else value for key, value in figures.items()}
 
 
 def move_to_reading(source: Path, reading: str, env_overrides: dict[str, Any], why: str) -> Path:

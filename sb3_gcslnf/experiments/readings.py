@@ -6,26 +6,39 @@ from __future__ import annotations
 
 from typing import Any
 
-# LiDAR: what the agent meets (start, goal, sensor, map)
+import gymnasium as gym
+
+# LiDAR: what the agent meets (start, goal, sensor, map). The registered reading starts at the centre, draws goal
+# headings in [0, 2 pi) and reports the position error in units of the map's side (chosen by the calibration); the
+# others spell the registration before it (a uniform start, quarter goal headings, the error in half-sides)
+LIDAR_FORMER: dict[str, Any] = {"start": "uniform", "goal_heading": "quarter", "position_unit": None}
 LIDAR: dict[str, dict[str, Any]] = {
-    "default": {},
-    "center_start": {"start": "center"},  # the paper names no start; a fixed one puts HER near its columns
-    "uniform_heading": {"goal_heading": "uniform"},  # "(x, y, a) ... all uniformly sampled"
-    "center_start_uniform_heading": {"start": "center", "goal_heading": "uniform"},
-    "range50": {"max_range": 50.0},  # a sensor of limited range: scans see local structure only
+    "uniform_start_quarter_heading": LIDAR_FORMER,
+    "center_start": {**LIDAR_FORMER, "start": "center"},  # the paper names no start; a fixed one puts HER near its columns
+    "uniform_heading": {**LIDAR_FORMER, "goal_heading": "uniform"},  # "(x, y, a) ... all uniformly sampled"
+    "center_start_uniform_heading": {**LIDAR_FORMER, "start": "center", "goal_heading": "uniform"},
+    "range50": {**LIDAR_FORMER, "max_range": 50.0},  # a sensor of limited range: scans see local structure only
     # fewer, larger obstacles (the paper's Figure 4 shows its map; its text gives no coordinates)
-    "three_blocks": {"obstacles": ((40.0, 40.0, 90.0, 80.0), (120.0, 100.0, 170.0, 160.0), (30.0, 120.0, 70.0, 180.0))},
+    "three_blocks": {
+        **LIDAR_FORMER,
+        "obstacles": ((40.0, 40.0, 90.0, 80.0), (120.0, 100.0, 170.0, 160.0), (30.0, 120.0, 70.0, 180.0)),
+    },
 }
 # ... and each of them with the position error in units of the map's side (200) instead of half of it: the paper
-# states no unit (the same runs, other numbers)
+# states no unit (the same runs, other numbers); the central start's with uniform goal headings is the registered
 SIDE_UNIT = {"position_unit": 200.0}
 # the pusher's puck goals where its starts are, as registered until the calibration chose goals over the whole map
 GOALS_AS_STARTS: dict[str, Any] = {"goal_region": None}
 
 READINGS: dict[str, dict[str, dict[str, Any]]] = {
     "lidar": {
+        "default": {},
         **LIDAR,
-        **{("" if name == "default" else f"{name}_") + "side_unit": {**kwargs, **SIDE_UNIT} for name, kwargs in LIDAR.items()},
+        **{
+            f"{name}_side_unit": {**kwargs, **SIDE_UNIT}
+            for name, kwargs in LIDAR.items()
+            if name != "center_start_uniform_heading"
+        },
     },
     "pusher": {
         # starts of a whole puck, goals over the observation's range (goal_region="map", the registered reading,
@@ -46,6 +59,17 @@ READINGS: dict[str, dict[str, dict[str, Any]]] = {
     },
 }
 
-# env keyword arguments that change only the unit in which ``info`` reports a metric (keyword -> that metric): a
-# reading that differs from another only by them has the other's runs, its figures rescaled
-REPORTING_ONLY = {"position_unit": "position_distance"}
+# env keyword arguments that change only the unit in which ``info`` reports a metric (keyword -> that metric, and
+# the value at which the calibration's runs report it): a reading that differs from another only by them has the
+# runs of the one at that value, their figures rescaled
+REPORTING_ONLY: dict[str, tuple[str, Any]] = {"position_unit": ("position_distance", None)}
+
+
+def reporting_factors(env_id: str, kwargs: dict[str, Any], source: dict[str, Any]) -> dict[str, float]:
+    """Metric -> the factor from the figures of a run of ``env_id`` made with the keywords ``source`` to those of
+    the same run made with ``kwargs``, for each ``REPORTING_ONLY`` keyword whose resolved value differs."""
+    envs = [gym.make(env_id, **arguments).unwrapped for arguments in (source, kwargs)]
+    units = [{key: getattr(env, key, None) for key in REPORTING_ONLY} for env in envs]
+    return {
+        metric: units[0][key] / units[1][key] for key, (metric, _) in REPORTING_ONLY.items() if units[0][key] != units[1][key]
+    }
