@@ -139,6 +139,22 @@ def test_the_report_marks_a_cell_whose_configuration_is_not_the_current_codes(tm
     assert "†: a configuration that is not the current code's" in summary
 
 
+def test_the_best_cell_is_of_the_current_codes_configurations_where_there_is_one(tmp_path):
+    current = run(RunSpec("gcsl", "point_mass", 0, 300, **TINY), tmp_path)
+    stale = run(tiny(), tmp_path)
+    stale["configuration"]["hyperparameters"]["alpha"] = 0.3
+    stale["configuration_hash"] = configuration_hash(stale["configuration"])
+    stale["final"]["distance"] = current["final"]["distance"] / 2  # the lower mean, but another configuration
+    tiny().result_file(tmp_path).write_text(json.dumps(stale))
+    report(tmp_path, tmp_path / "out")
+    summary = (tmp_path / "out" / "summary.md").read_text()
+    line = next(line for line in summary.splitlines() if line.startswith("| point_mass |"))
+    assert line.endswith(f"| GCSL {current['final']['distance']:.3f} |")
+    tables = (tmp_path / "out" / "tables.md").read_text()
+    line = next(line for line in tables.splitlines() if line.startswith("| point_mass (300 steps) |"))
+    assert f"**{current['final']['distance']:.3f}" in line and line.count("**") == 2
+
+
 def test_migration_keeps_recorded_values_and_gives_format_1_files_the_hash_of_their_configuration(tmp_path):
     result = run(tiny(), tmp_path)
     path = tiny().result_file(tmp_path)

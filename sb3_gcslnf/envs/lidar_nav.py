@@ -1,24 +1,20 @@
 """2D LiDAR navigation with obstacles (paper section 5.1.5).
 
-Map ``[0, 200]^2`` with the rectangles of ``DEFAULT_OBSTACLES`` (an
-asymmetric layout of five blocks, one touching the top border, so that no two
-poses see the same scan by symmetry). Pose (x, y, heading); the agent's heading is
-a multiple of pi/2 and turns are +-pi/2. Each episode starts at the map's centre
-facing heading 0. Actions in the paper's order: forward,
-backward (10 map units along the heading), turn right, turn left (pi/2),
-stay. A move that would end in or pass through an obstacle, or leave the map,
-is refused (the pose is unchanged); the dynamics are deterministic.
+Map ``[0, 200]^2`` with the rectangles of ``DEFAULT_OBSTACLES`` (an asymmetric layout of five blocks, one touching
+the top border, so that no two poses see the same scan by symmetry). Pose (x, y, heading); the agent's heading is a
+multiple of pi/2 and turns are +-pi/2. Each episode starts at the map's centre facing heading 0. Actions in the
+paper's order: forward, backward (10 map units along the heading), turn right, turn left (pi/2), stay. A move that
+would end in or pass through an obstacle, or leave the map, is refused (the pose is unchanged); the dynamics are
+deterministic.
 
-Observation and achieved goal: a 64-beam 360-degree range scan, beam k at
-angle heading + 2 pi k / 64, cast analytically against the border and the
-obstacles and divided by ``length_scale`` = 100 (half the map side, so the
-map reads as [0, 2]^2 like the point mass's [-1, 1]^2). Desired goal: the
-scan at a uniformly sampled free pose, its heading uniform in [0, 2 pi). ``info`` adds the physical
-``position_distance`` (Euclidean, in units of the map's side, ``position_unit`` = 200) and
-``orientation_distance`` (absolute heading difference wrapped to [0, pi],
-radians), the two numbers of the paper's table 3. The start, the goal heading and the unit are the
-paper's open points; the defaults are the reading its baseline columns chose (``benchmarks/calibration.py``). ``is_success`` thresholds the
-scan distance (default 1.0). Horizon T = 50. The scripted policy
+Observation and achieved goal: a 64-beam 360-degree range scan, beam k at angle heading + 2 pi k / 64, cast
+analytically against the border and the obstacles and divided by ``length_scale`` = 100 (half the map side, so
+the map reads as [0, 2]^2 like the point mass's [-1, 1]^2). Desired goal: the scan at a uniformly sampled free
+pose, its heading uniform in [0, 2 pi). ``info`` adds the physical ``position_distance`` (Euclidean, in units of
+the map's side, ``position_unit`` = 200) and ``orientation_distance`` (absolute heading difference wrapped to
+[0, pi], radians), the two numbers of the paper's table 3. The start, the goal heading and the unit are open in
+the paper; the defaults are the reading its baseline columns chose (``benchmarks/calibration.py``).
+``is_success`` thresholds the scan distance (default 1.0). Horizon T = 50. The scripted policy
 :func:`lidar_straight_line` drives towards the goal using the true pose.
 """
 

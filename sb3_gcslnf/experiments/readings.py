@@ -69,7 +69,6 @@ def reporting_factors(env_id: str, kwargs: dict[str, Any], source: dict[str, Any
     """Metric -> the factor from the figures of a run of ``env_id`` made with the keywords ``source`` to those of
     the same run made with ``kwargs``, for each ``REPORTING_ONLY`` keyword whose resolved value differs."""
     envs = [gym.make(env_id, **arguments).unwrapped for arguments in (source, kwargs)]
-    units = [{key: getattr(env, key, None) for key in REPORTING_ONLY} for env in envs]
-    return {
-        metric: units[0][key] / units[1][key] for key, (metric, _) in REPORTING_ONLY.items() if units[0][key] != units[1][key]
-    }
+    units = [{key: getattr(env, key) for key in REPORTING_ONLY if hasattr(env, key)} for env in envs]
+    return {metric: units[0][key] / units[1][key] for key, (metric, _) in REPORTING_ONLY.items()
+            if key in units[1] and units[0][key] != units[1][key]}  # fmt: skip

@@ -128,13 +128,15 @@ def _stale_mark(results: Results, row: str, algo: str, stale: set[str] | None) -
 def row_lines(row: TableRow, results: Results, stale: set[str] | None = None) -> list[str]:
     """Two lines per metric of ``row``, one cell per column (the paper's, then the extra ones): ours (mean ± std
     over seeds, the number of seeds) and the paper's, whose extra cells are "—" (not in the paper); the lowest
-    mean of each line in bold (ours: over every column), a cell without runs marked missing, a cell whose
-    configuration hash is in ``stale`` (not the current code's) marked †."""
+    mean of each line in bold (ours: over the columns of the current code's configurations, every column where
+    none is), a cell without runs marked missing, a cell whose configuration hash is in ``stale`` (not the current
+    code's) marked †."""
     lines = []
     for metric in row.metrics:
         ours = {algo: finals(results, row.name, algo, metric) for algo in row.all_algorithms}
         present = {algo: values.mean() for algo, values in ours.items() if len(values)}
-        best_ours = min(present.values()) if present else None
+        current = {algo: mean for algo, mean in present.items() if not _stale_mark(results, row.name, algo, stale)}
+        best_ours = min((current or present).values()) if present else None
         best_paper = min(figure.mean for figure in row.paper[metric].values())
         cells = [_cell(v.mean(), v.std(), v.mean() == best_ours, len(v)) if len(v) else "missing" for v in ours.values()]
         cells = [cell + _stale_mark(results, row.name, algo, stale) for cell, algo in zip(cells, ours, strict=True)]
@@ -329,8 +331,9 @@ def _settings(results: Results) -> str:
 
 def summary(results: Results, source: Path, stale: set[str] | None = None) -> str:
     """One line per row and metric: GCSL-NF here (mean ± std, seeds), the paper's GCSL-NF, and the best column
-    here (the paper's and the extra ones), with a line saying where it comes from; what the README shows. A cell
-    whose configuration hash is in ``stale`` (not the current code's) is marked †, as in the tables."""
+    here (the paper's and the extra ones; of the current code's configurations where one is), with a line saying
+    where it comes from; what the README shows. A cell whose configuration hash is in ``stale`` (not the current
+    code's) is marked †, as in the tables."""
     lines = ["| row | metric | GCSL-NF here | GCSL-NF, paper | best column here |", "|---|---|---|---|---|"]
     for row in ROWS.values():
         for metric in row.metrics:
@@ -339,7 +342,8 @@ def summary(results: Results, source: Path, stale: set[str] | None = None) -> st
             mark = {algo: _stale_mark(results, row.name, algo, stale) for algo in present}
             mine = ours["gcslnf"]
             here = _cell(mine.mean(), mine.std(), False, len(mine)) + mark["gcslnf"] if len(mine) else "missing"
-            best = min(present, key=lambda algo: present[algo].mean()) if present else None
+            candidates = {algo: values for algo, values in present.items() if not mark[algo]} or present
+            best = min(candidates, key=lambda algo: candidates[algo].mean()) if present else None
             best_cell = f"{ALGORITHMS[best].paper_name} {present[best].mean():.3f}{mark[best]}" if best else "missing"
             paper = row.paper[metric]["gcslnf"]
             lines.append(
