@@ -62,8 +62,12 @@ VARIANTS: dict[str, dict[str, dict]] = {
     "gcsl": {
         "default": {},  # hindsight offsets uniform
         "geometric09": {"future_discount": 0.9},  # hindsight goals nearer, as GCSL-NF's Discrete default
+        "train_freq4": {"train_freq": 4, "gradient_steps": 1},  # GCSL-NF's update rate (the default: every step)
     },
-    "her_dqn": {"default": {}},  # the paper's HER DQN; the calibration runs it on the env readings
+    "her_dqn": {  # the paper's HER DQN; the calibration runs it on the env readings
+        "default": {},
+        "train_freq4": {"train_freq": 4, "gradient_steps": 1},  # GCSL-NF's update rate (the default: every step)
+    },
     "her_dqn_learned": {  # how p_phi's proximity p becomes HER's reward (LearnedRewardHerReplayBuffer's reward_form)
         "default": {},  # p - 1
         "log_proximity": {"replay_buffer_kwargs": {**HER_KWARGS, "reward_form": "log_proximity"}},  # log p
@@ -72,6 +76,7 @@ VARIANTS: dict[str, dict[str, dict]] = {
     "wgcsl": {  # appendix A states the exception "except Point Mass Navigation with Initial Bias" for GCSL only
         "default": {},  # 200 random trajectories first, in every row (appendix A's W-GCSL paragraph)
         "no_random_start": {"random_episodes": 0},  # GCSL's exception on the initial-bias row applied to W-GCSL too
+        "train_freq4": {"train_freq": 4, "gradient_steps": 1},  # GCSL-NF's update rate (the default: every step)
     },
     "crl": {  # what the paper's appendix A leaves open; the first sweep is in sweeps/crl_lr1e3_uniform
         "default": {},  # Adam 3e-4, goals weighted 0.5^(k-1); the other variants were run from Adam 1e-3, uniform goals
