@@ -51,7 +51,7 @@ from sb3_gcslnf import configure_torch_for_small_networks
 from sb3_gcslnf.envs import ENVIRONMENTS
 from sb3_gcslnf.envs.point_mass import STAY as PUSHER_STAY
 from sb3_gcslnf.envs.rollout import play_episodes, run_episodes
-from sb3_gcslnf.experiments.identity import env_configuration, plain
+from sb3_gcslnf.experiments.identity import NEUTRAL_SETTINGS, env_configuration, plain
 from sb3_gcslnf.experiments.readings import READINGS, REPORTING_ONLY, reporting_factors
 from sb3_gcslnf.experiments.report import load_results
 from sb3_gcslnf.experiments.spec import CURVE_SEED
@@ -117,11 +117,16 @@ def puck_moves(kwargs: dict[str, Any], episodes: int = 200, seed: int = 0) -> di
 
 def source_of(row: str, reading: str) -> str:
     """The reading whose runs ``reading`` has: the one that resolves to its env with the ``REPORTING_ONLY``
-    keywords at the value the runs report at (itself where they are)."""
-    env_id, readings = ROWS[row].env_id, READINGS[row]
-    resolved = {name: plain(env_configuration(env_id, kwargs)) for name, kwargs in readings.items()}
-    recorded = {**resolved[reading], **{key: value for key, (_, value) in REPORTING_ONLY.items() if key in resolved[reading]}}
-    return reading if resolved[reading] == recorded else next(name for name in readings if resolved[name] == recorded)
+    keywords at their former default, at which the runs were made (itself where they are there)."""
+    resolved = {name: resolved_env(row, kwargs) for name, kwargs in READINGS[row].items()}
+    former = {key: NEUTRAL_SETTINGS["*"][f"env.{key}"] for key in REPORTING_ONLY if key in resolved[reading]}
+    recorded = {**resolved[reading], **former}
+    if resolved[reading] == recorded:
+        return reading
+    source = next((name for name, env in resolved.items() if env == recorded), None)
+    if source is None:
+        raise ValueError(f"no {row} reading has the runs of {reading!r}: none is it at {former}")
+    return source
 
 
 def runs_of(row: str, reading: str) -> tuple[str, dict[str, float]]:

@@ -23,7 +23,7 @@ from sb3_gcslnf.envs import ENVIRONMENTS
 os.environ.setdefault("MUJOCO_GL", "egl")  # headless rendering for the Fetch envs
 
 DEFAULT_SEED = 3
-FIGURE_SEEDS = {"sb3_gcslnf/LidarNav-v0": 1}  # a pose in the open, where the beams show
+FIGURE_SEEDS = {"sb3_gcslnf/LidarNav-v0": 1}  # a goal in the open, away from the agent at the centre
 
 
 def write_png(path: Path, image: np.ndarray) -> None:

@@ -103,10 +103,11 @@ def test_scripted_policy_acts_in_the_action_space_and_beats_random(entry, envs_b
 
     scripted = run_episodes(entry.id, checked_policy, episodes=10, seed=0)
     random = run_episodes(entry.id, None, episodes=10, seed=0)
-    # the goal distance or a metric of the paper's table by a clear margin (LiDAR's goals of any heading keep the
-    # scan distance high at the goal's position), none of them worse (the seeds are fixed, so no flakiness)
+    # the goal distance by a clear margin (the seeds are fixed, so no flakiness); on LiDAR the goal's position, as
+    # goal headings of any angle keep the scan distance high there, and no table metric worse than random's
     ratios = {metric: scripted[metric].mean() / random[metric].mean() for metric in ("distance", *entry.table_metrics)}
-    assert min(ratios.values()) < 0.75 and max(ratios.values()) < 1.1, ratios
+    assert ratios["position_distance" if entry.id == "sb3_gcslnf/LidarNav-v0" else "distance"] < 0.75, ratios
+    assert max(ratios.values()) < 1.1, ratios
 
 
 def test_every_core_env_has_a_scripted_policy():

@@ -13,7 +13,7 @@ import pytest
 from sb3_gcslnf.experiments import runs
 from sb3_gcslnf.experiments.__main__ import main
 from sb3_gcslnf.experiments.grid import grid, pending
-from sb3_gcslnf.experiments.identity import configuration, configuration_hash, plain
+from sb3_gcslnf.experiments.identity import cell_hash, configuration, configuration_hash, plain
 from sb3_gcslnf.experiments.readings import READINGS
 from sb3_gcslnf.experiments.report import BOUNDS, aggregate, load_results, normalised_scores, report, row_lines
 from sb3_gcslnf.experiments.runs import run
@@ -160,6 +160,12 @@ def test_the_aggregate_takes_an_extra_column_only_where_it_has_runs_on_every_tas
     np.testing.assert_allclose(scores["her_dqn_tuned"], np.full((2, 2), 0.8))  # on the 2 seeds every column has
     assert scores["gcslnf"].shape == (2, 2)
     assert "| HER DQN (tuned) | 0.800 |" in aggregate(TABLE_3, load_results(tmp_path), bounds, "Table 3", reps=50)
+    # a cell kept from another configuration (†) counts as no runs: its column, or its task, is left out
+    tuned, gcsl = (cell_hash(configuration(RunSpec(algo, "obstacle", 0, 30_000))) for algo in ("her_dqn_tuned", "gcsl"))
+    scores, tasks = normalised_scores(TABLE_3, load_results(tmp_path), bounds, {tuned})
+    assert list(scores) == list(TABLE_3) and len(tasks) == 2
+    scores, tasks = normalised_scores(TABLE_3, load_results(tmp_path), bounds, {gcsl})
+    assert tasks == ["point_mass/final distance"] and list(scores) == [*TABLE_3, "her_dqn_tuned"]
 
 
 def test_the_aggregate_is_the_interquartile_mean_of_bound_normalised_scores(tmp_path):

@@ -202,6 +202,13 @@ def test_a_run_that_reported_in_another_unit_is_adopted_with_that_metric_rescale
     assert adopted["relabelled"]["rescaled"] == {"position_distance": 0.5}
     assert adopted["configuration"]["env"]["position_unit"] == 200.0 and adopted["configuration"]["env_overrides"] == []
     assert adopted["configuration_hash"] == configuration_hash(configuration(registered))
+    del recorded["env"]["position_unit"]  # a run from before the option: it reported in half-sides
+    source.write_text(json.dumps({"format": 2, "configuration": recorded, "configuration_hash": "x", "final": final,
+                                  "curve": curve}))  # fmt: skip
+    unrecorded = json.loads(adopt(source, registered, tmp_path / "grid2", why="the side became the unit").read_text())
+    assert unrecorded["final"]["position_distance"] == 0.4 and unrecorded["relabelled"]["rescaled"] == {
+        "position_distance": 0.5
+    }
     with pytest.raises(ValueError, match=r"not a run of lidar__gcsl__seed0: env\.start center"):  # not only a unit
         adopt(source, replace(registered, env_overrides=(("start", "uniform"),)), tmp_path / "grid", why="no")
 

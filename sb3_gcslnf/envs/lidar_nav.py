@@ -54,7 +54,7 @@ def wrapped_angle_difference(a: float, b: float) -> float:
 
 class LidarNavEnv(GoalEnv):
     """:param obstacles: rectangles ``(x_min, y_min, x_max, y_max)`` inside ``[0, map_size]^2``.
-    :param length_scale: map units per unit of scan (and of ``position_distance`` unless ``position_unit``).
+    :param length_scale: map units per unit of scan (and of ``position_distance`` where ``position_unit`` is None).
     :param distance_threshold: success threshold on the scan L2 distance (scaled units); 1.0 is
         about the median scan distance between two poses 5 map units apart (half a move).
     :param start: the readings of the start pose, which the paper does not state: ``"center"`` (the map's

@@ -13,7 +13,7 @@ import gymnasium as gym
 # others spell the registration before it (a uniform start, quarter goal headings, the error in half-sides)
 LIDAR_FORMER: dict[str, Any] = {"start": "uniform", "goal_heading": "quarter", "position_unit": None}
 LIDAR: dict[str, dict[str, Any]] = {
-    "uniform_start_quarter_heading": LIDAR_FORMER,
+    "uniform_start_quarter_heading": dict(LIDAR_FORMER),
     "center_start": {**LIDAR_FORMER, "start": "center"},  # the paper names no start; a fixed one puts HER near its columns
     "uniform_heading": {**LIDAR_FORMER, "goal_heading": "uniform"},  # "(x, y, a) ... all uniformly sampled"
     "center_start_uniform_heading": {**LIDAR_FORMER, "start": "center", "goal_heading": "uniform"},
@@ -25,7 +25,7 @@ LIDAR: dict[str, dict[str, Any]] = {
     },
 }
 # ... and each of them with the position error in units of the map's side (200) instead of half of it: the paper
-# states no unit (the same runs, other numbers); the central start's with uniform goal headings is the registered
+# states no unit (the same runs, other numbers); that of the central start with uniform goal headings is "default"
 SIDE_UNIT = {"position_unit": 200.0}
 # the pusher's puck goals where its starts are, as registered until the calibration chose goals over the whole map
 GOALS_AS_STARTS: dict[str, Any] = {"goal_region": None}
@@ -59,16 +59,21 @@ READINGS: dict[str, dict[str, dict[str, Any]]] = {
     },
 }
 
-# env keyword arguments that change only the unit in which ``info`` reports a metric (keyword -> that metric, and
-# the value at which the calibration's runs report it): a reading that differs from another only by them has the
-# runs of the one at that value, their figures rescaled
-REPORTING_ONLY: dict[str, tuple[str, Any]] = {"position_unit": ("position_distance", None)}
+# env keyword arguments that change only the unit in which ``info`` reports a metric (keyword -> that metric): a
+# reading that differs from another only by them has the runs of the one at their former default (the value of
+# ``identity.NEUTRAL_SETTINGS``, at which the runs were made), their figures rescaled
+REPORTING_ONLY = {"position_unit": "position_distance"}
 
 
 def reporting_factors(env_id: str, kwargs: dict[str, Any], source: dict[str, Any]) -> dict[str, float]:
     """Metric -> the factor from the figures of a run of ``env_id`` made with the keywords ``source`` to those of
     the same run made with ``kwargs``, for each ``REPORTING_ONLY`` keyword whose resolved value differs."""
-    envs = [gym.make(env_id, **arguments).unwrapped for arguments in (source, kwargs)]
-    units = [{key: getattr(env, key) for key in REPORTING_ONLY if hasattr(env, key)} for env in envs]
-    return {metric: units[0][key] / units[1][key] for key, (metric, _) in REPORTING_ONLY.items()
+    if not set(REPORTING_ONLY) & {*source, *kwargs}:
+        return {}
+    units = []
+    for arguments in (source, kwargs):
+        env = gym.make(env_id, **arguments)
+        units.append({key: getattr(env.unwrapped, key) for key in REPORTING_ONLY if hasattr(env.unwrapped, key)})
+        env.close()
+    return {metric: units[0][key] / units[1][key] for key, metric in REPORTING_ONLY.items()
             if key in units[1] and units[0][key] != units[1][key]}  # fmt: skip

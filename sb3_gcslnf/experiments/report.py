@@ -135,11 +135,11 @@ def row_lines(row: TableRow, results: Results, stale: set[str] | None = None) ->
     for metric in row.metrics:
         ours = {algo: finals(results, row.name, algo, metric) for algo in row.all_algorithms}
         present = {algo: values.mean() for algo, values in ours.items() if len(values)}
-        current = {algo: mean for algo, mean in present.items() if not _stale_mark(results, row.name, algo, stale)}
-        best_ours = min((current or present).values()) if present else None
+        mark = {algo: _stale_mark(results, row.name, algo, stale) for algo in ours}
+        best_ours = min(({algo: mean for algo, mean in present.items() if not mark[algo]} or present).values(), default=None)
         best_paper = min(figure.mean for figure in row.paper[metric].values())
-        cells = [_cell(v.mean(), v.std(), v.mean() == best_ours, len(v)) if len(v) else "missing" for v in ours.values()]
-        cells = [cell + _stale_mark(results, row.name, algo, stale) for cell, algo in zip(cells, ours, strict=True)]
+        cells = [(_cell(v.mean(), v.std(), v.mean() == best_ours, len(v)) if len(v) else "missing") + mark[algo]
+                 for algo, v in ours.items()]  # fmt: skip
         paper = [_cell(f.mean, f.std, f.mean == best_paper) for f in row.paper[metric].values()]
         paper += [NOT_IN_PAPER] * len(row.extra_algorithms)
         label = f"{row.name} ({_budget(row, results)})"
@@ -192,25 +192,29 @@ def kinds_table(row: TableRow, results: Results, stale: set[str] | None = None) 
     return "\n".join(lines)
 
 
-def _has_runs(results: Results, algo: str, tasks: list[tuple[TableRow, str]]) -> bool:
-    """Whether ``algo`` has runs on every (row, metric) task."""
-    return all(len(finals(results, row.name, algo, metric)) for row, metric in tasks)
+def _has_runs(results: Results, algo: str, tasks: list[tuple[TableRow, str]], stale: set[str] | None) -> bool:
+    """Whether ``algo`` has runs of the current code's configuration (not in ``stale``) on every (row, metric)
+    task."""
+    return all(len(finals(results, row.name, algo, metric)) and not _stale_mark(results, row.name, algo, stale)
+               for row, metric in tasks)  # fmt: skip
 
 
 def normalised_scores(
-    columns: tuple[str, ...], results: Results, bounds: dict[str, dict[str, dict[str, float]]]
+    columns: tuple[str, ...], results: Results, bounds: dict[str, dict[str, dict[str, float]]], stale: set[str] | None = None
 ) -> tuple[dict[str, np.ndarray], list[str]]:
     """algo -> (seeds, tasks) scores (random - x) / (random - scripted), 1 = the scripted policy, 0 = random.
 
     The tasks are the (row, metric) pairs of the rows whose paper columns are ``columns`` where every one of
     the paper's algorithms has runs; the algorithms are the paper's and those extra columns (``EXTRAS``) that
     have runs on every one of these tasks (an extra column with runs on only some is left out), so that every
-    score covers the same tasks, on the first seeds that all of them have."""
+    score covers the same tasks, on the first seeds that all of them have. Runs count only where their
+    configuration is the current code's (not in ``stale``): a cell kept from a former env reading is of another
+    env than the bounds'."""
     tasks = [(row, metric) for row in rows_of(columns) for metric in row.metrics
-             if all(_has_runs(results, algo, [(row, metric)]) for algo in columns)]  # fmt: skip
+             if all(_has_runs(results, algo, [(row, metric)], stale) for algo in columns)]  # fmt: skip
     if not tasks:
         return {}, []
-    scored = [algo for algo in (*columns, *EXTRAS[columns]) if _has_runs(results, algo, tasks)]
+    scored = [algo for algo in (*columns, *EXTRAS[columns]) if _has_runs(results, algo, tasks, stale)]
     seeds = min(len(finals(results, row.name, algo, metric)) for row, metric in tasks for algo in scored)
     scores = {}
     for algo in scored:
@@ -234,13 +238,15 @@ def _numpy_global_seed(seed: int) -> Iterator[None]:
         np.random.set_state(state)
 
 
-def aggregate(columns: tuple[str, ...], results: Results, bounds: dict, title: str, reps: int = 2000) -> str:
+def aggregate(
+    columns: tuple[str, ...], results: Results, bounds: dict, title: str, stale: set[str] | None = None, reps: int = 2000
+) -> str:
     """The interquartile mean of the normalised scores with 95% stratified bootstrap intervals (rliable), one line
     per algorithm that ``normalised_scores`` scores."""
     from rliable import library as rly
     from rliable import metrics
 
-    scores, tasks = normalised_scores(columns, results, bounds)
+    scores, tasks = normalised_scores(columns, results, bounds, stale)
     if not tasks:
         return f"### {title}\n\nNo aggregate yet: no row has runs of every algorithm of the paper's columns."
     with _numpy_global_seed(0):  # the same results give the same intervals
@@ -384,9 +390,9 @@ def report(results: Path, out: Path, bounds_file: Path = BOUNDS) -> str:
         *[text + "\n" for text in (kinds_table(row, loaded, grid.stale) for row in ROWS.values()) if text],
         configurations_section(grid, results),
         "",
-        aggregate(TABLE_3, loaded, bounds, "Aggregate over Table 3"),
+        aggregate(TABLE_3, loaded, bounds, "Aggregate over Table 3", grid.stale),
         "",
-        aggregate(TABLE_4, loaded, bounds, "Aggregate over Table 4"),
+        aggregate(TABLE_4, loaded, bounds, "Aggregate over Table 4", grid.stale),
         "",
         "### Learning curves",
         "",
