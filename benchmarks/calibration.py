@@ -51,8 +51,8 @@ from sb3_gcslnf import configure_torch_for_small_networks
 from sb3_gcslnf.envs import ENVIRONMENTS
 from sb3_gcslnf.envs.point_mass import STAY as PUSHER_STAY
 from sb3_gcslnf.envs.rollout import play_episodes, run_episodes
-from sb3_gcslnf.experiments.identity import NEUTRAL_SETTINGS, env_configuration, plain
-from sb3_gcslnf.experiments.readings import READINGS, REPORTING_ONLY, reporting_factors
+from sb3_gcslnf.experiments.identity import env_configuration, plain
+from sb3_gcslnf.experiments.readings import FORMER_UNITS, READINGS, reporting_factors
 from sb3_gcslnf.experiments.report import load_results
 from sb3_gcslnf.experiments.spec import CURVE_SEED
 from sb3_gcslnf.experiments.tables import ROWS
@@ -119,7 +119,7 @@ def source_of(row: str, reading: str) -> str:
     """The reading whose runs ``reading`` has: the one that resolves to its env with the ``REPORTING_ONLY``
     keywords at their former default, at which the runs were made (itself where they are there)."""
     resolved = {name: resolved_env(row, kwargs) for name, kwargs in READINGS[row].items()}
-    former = {key: NEUTRAL_SETTINGS["*"][f"env.{key}"] for key in REPORTING_ONLY if key in resolved[reading]}
+    former = {key: value for key, value in FORMER_UNITS.items() if key in resolved[reading]}
     recorded = {**resolved[reading], **former}
     if resolved[reading] == recorded:
         return reading

@@ -20,7 +20,6 @@ from typing import Any
 
 from sb3_gcslnf.experiments.files import DamagedResult, load_result
 from sb3_gcslnf.experiments.identity import (
-    NEUTRAL_SETTINGS,
     configuration,
     configuration_hash,
     current_configuration,
@@ -28,7 +27,7 @@ from sb3_gcslnf.experiments.identity import (
     env_configuration,
     plain,
 )
-from sb3_gcslnf.experiments.readings import REPORTING_ONLY, reporting_factors
+from sb3_gcslnf.experiments.readings import FORMER_UNITS, REPORTING_ONLY, reporting_factors
 from sb3_gcslnf.experiments.runs import RESULT_FORMAT
 from sb3_gcslnf.experiments.spec import RunSpec
 from sb3_gcslnf.experiments.tables import ROWS
@@ -105,8 +104,7 @@ def adopt(source: Path, spec: RunSpec, results: Path, why: str) -> Path:
     current = configuration(spec)
     env_id, env_kwargs = ROWS[spec.row].env_id, dict(spec.env_kwargs)
     recorded_env = result["configuration"]["env"]
-    former = NEUTRAL_SETTINGS["*"]  # an argument a run did not record had the value that reproduces it
-    units = {key: recorded_env.get(key, former[f"env.{key}"]) for key in REPORTING_ONLY if key in current["env"]}
+    units = {key: recorded_env.get(key, FORMER_UNITS[key]) for key in REPORTING_ONLY if key in current["env"]}
     factors = reporting_factors(env_id, env_kwargs, {**env_kwargs, **units})
     recorded = {**result["configuration"], "variant": spec.variant, "overrides": plain(spec.overrides),
                 "env_overrides": current["env_overrides"], "env_kwargs": current["env_kwargs"],

@@ -8,6 +8,8 @@ from typing import Any
 
 import gymnasium as gym
 
+from sb3_gcslnf.experiments.identity import NEUTRAL_SETTINGS
+
 # LiDAR: what the agent meets (start, goal, sensor, map). The registered reading starts at the centre, draws goal
 # headings in [0, 2 pi) and reports the position error in units of the map's side (chosen by the calibration); the
 # others spell the registration before it (a uniform start, quarter goal headings, the error in half-sides)
@@ -63,6 +65,8 @@ READINGS: dict[str, dict[str, dict[str, Any]]] = {
 # reading that differs from another only by them has the runs of the one at their former default (the value of
 # ``identity.NEUTRAL_SETTINGS``, at which the runs were made), their figures rescaled
 REPORTING_ONLY = {"position_unit": "position_distance"}
+# ... and that former default of each: a run that does not name its unit reported in it
+FORMER_UNITS = {key: NEUTRAL_SETTINGS["*"][f"env.{key}"] for key in REPORTING_ONLY}
 
 
 def reporting_factors(env_id: str, kwargs: dict[str, Any], source: dict[str, Any]) -> dict[str, float]:

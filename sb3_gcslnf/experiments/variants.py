@@ -11,7 +11,8 @@ from sb3_gcslnf.experiments.readings import READINGS
 from sb3_gcslnf.experiments.spec import RunSpec
 from sb3_gcslnf.her.her import HER_KWARGS
 
-CRL_TUNED = {"learning_rate": 3e-4, "future_discount": 0.9, "train_freq": 4, "gradient_steps": 1}
+GCSLNF_RATE = {"train_freq": 4, "gradient_steps": 1}  # GCSL-NF's update rate: one update per 4 env steps
+CRL_TUNED = {"learning_rate": 3e-4, "future_discount": 0.9, **GCSLNF_RATE}
 ENV = "env"  # a variant's key for the env's keyword arguments (an env reading), beside the constructor arguments
 # algorithm -> variant -> constructor arguments (and under "env" the env's); "default" is the package's defaults
 VARIANTS: dict[str, dict[str, dict]] = {
@@ -30,7 +31,7 @@ VARIANTS: dict[str, dict[str, dict]] = {
         # the compute a step costs (the default: one update per 4 env steps)
         "every_step": {"train_freq": 1, "gradient_steps": -1},  # the default before the train_freq sweep
         "train_freq2": {"train_freq": 2, "gradient_steps": 1},
-        "train_freq4": {"train_freq": 4, "gradient_steps": 1},
+        "train_freq4": GCSLNF_RATE,
         "train_freq8": {"train_freq": 8, "gradient_steps": 1},
         "batch128": {"batch_size": 128},
         "distance_every2": {"distance_interval": 2},  # p_phi costs about as much as Q per step
@@ -62,11 +63,11 @@ VARIANTS: dict[str, dict[str, dict]] = {
     "gcsl": {
         "default": {},  # hindsight offsets uniform
         "geometric09": {"future_discount": 0.9},  # hindsight goals nearer, as GCSL-NF's Discrete default
-        "train_freq4": {"train_freq": 4, "gradient_steps": 1},  # GCSL-NF's update rate (the default: every step)
+        "train_freq4": GCSLNF_RATE,  # the default: one update per env step
     },
     "her_dqn": {  # the paper's HER DQN; the calibration runs it on the env readings
         "default": {},
-        "train_freq4": {"train_freq": 4, "gradient_steps": 1},  # GCSL-NF's update rate (the default: every step)
+        "train_freq4": GCSLNF_RATE,  # the default: one update per env step
     },
     "her_dqn_learned": {  # how p_phi's proximity p becomes HER's reward (LearnedRewardHerReplayBuffer's reward_form)
         "default": {},  # p - 1
@@ -76,7 +77,7 @@ VARIANTS: dict[str, dict[str, dict]] = {
     "wgcsl": {  # appendix A states the exception "except Point Mass Navigation with Initial Bias" for GCSL only
         "default": {},  # 200 random trajectories first, in every row (appendix A's W-GCSL paragraph)
         "no_random_start": {"random_episodes": 0},  # GCSL's exception on the initial-bias row applied to W-GCSL too
-        "train_freq4": {"train_freq": 4, "gradient_steps": 1},  # GCSL-NF's update rate (the default: every step)
+        "train_freq4": GCSLNF_RATE,  # the default: one update per env step
     },
     "crl": {  # what the paper's appendix A leaves open; the first sweep is in sweeps/crl_lr1e3_uniform
         "default": {},  # Adam 3e-4, goals weighted 0.5^(k-1); the other variants were run from Adam 1e-3, uniform goals
@@ -87,7 +88,7 @@ VARIANTS: dict[str, dict[str, dict]] = {
         "random_start": {"learning_starts": 10_000},  # 200 random trajectories first, as GCSL and W-GCSL (appendix A)
         "geometric099": {"future_discount": 0.99},  # goals k steps ahead with weight 0.99^k, as the original CRL
         "geometric09": {"future_discount": 0.9},  # the same, mean 10 steps ahead: a more local critic
-        "train_freq4": {"train_freq": 4, "gradient_steps": 1},  # GCSL-NF's update rate
+        "train_freq4": GCSLNF_RATE,
         "softmax1": {"policy_kwargs": {"sampling_temperature": 1.0}},  # collect with a ~ softmax(f(s, ., g))
         # the greedy action flips between evaluations (curves jump by 0.05-0.1): slower and more local critics
         "lr1e4": {"learning_rate": 1e-4},
