@@ -117,16 +117,14 @@ def puck_moves(kwargs: dict[str, Any], episodes: int = 200, seed: int = 0) -> di
 
 def source_of(row: str, reading: str) -> str:
     """The reading whose runs ``reading`` has: the one that resolves to its env with the ``REPORTING_ONLY``
-    keywords at their former default, at which the runs were made (itself where they are there)."""
+    keywords at their former default, at which the runs were made (itself where they are there, or where no
+    reading is its env at them: a reading added since has runs in its own unit)."""
     resolved = {name: resolved_env(row, kwargs) for name, kwargs in READINGS[row].items()}
     former = {key: value for key, value in FORMER_UNITS.items() if key in resolved[reading]}
     recorded = {**resolved[reading], **former}
     if resolved[reading] == recorded:
         return reading
-    source = next((name for name, env in resolved.items() if env == recorded), None)
-    if source is None:
-        raise ValueError(f"no {row} reading has the runs of {reading!r}: none is it at {former}")
-    return source
+    return next((name for name, env in resolved.items() if env == recorded), reading)
 
 
 def runs_of(row: str, reading: str) -> tuple[str, dict[str, float]]:

@@ -62,6 +62,7 @@ def test_a_reading_of_another_unit_has_the_other_readings_runs_rescaled(runs, mo
     assert calibration.runs_of("lidar", "center_start") == ("center_start", {})
     assert calibration.source_of("lidar", "center_start_side_unit") == "center_start"
     assert calibration.runs_of("pusher", "ee_body") == ("ee_body", {})  # no unit keyword: its own runs
+    assert calibration.runs_of("lidar", "raw_scan") == ("raw_scan", {})  # added on the side unit: its own runs
     paper = ROWS["lidar"].paper
 
     def load_results(folder):

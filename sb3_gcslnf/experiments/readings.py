@@ -41,6 +41,9 @@ READINGS: dict[str, dict[str, dict[str, Any]]] = {
             for name, kwargs in LIDAR.items()
             if name != "center_start_uniform_heading"
         },
+        # the registered reading with the scan in map units, as the sensor measures it (the paper states no scaling;
+        # ours divides by half the side), the success test on the same distance in map units
+        "raw_scan": {"length_scale": 1.0, "distance_threshold": 100.0},
     },
     "pusher": {
         # starts of a whole puck, goals over the observation's range (goal_region="map", the registered reading,
