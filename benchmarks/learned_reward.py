@@ -1,6 +1,6 @@
 """HER rewarded by the learned distance p_phi (``LearnedRewardHerReplayBuffer``) beside HER's L2 reward and GCSL-NF:
-final distances per reward form, heatmaps of both rewards on four-room and LiDAR, and how each ranks four-room's
-shortest path.
+final distances per reward form, heatmaps of both rewards on four-room and LiDAR, how each ranks four-room's
+shortest path, and how much each reward form varies over four-room's near and far pairs.
 
     python benchmarks/sweep.py --algo her_dqn_learned --rows four_room obstacle --keep-models \\
         --variants default log_proximity threshold --seeds 0 1 2 --results benchmarks/results/sweeps/learned_reward
@@ -16,6 +16,7 @@ from __future__ import annotations
 import argparse
 import json
 from pathlib import Path
+from typing import Any
 
 import gymnasium as gym
 import matplotlib
@@ -28,6 +29,8 @@ from sb3_gcslnf.experiments.report import finals, load_results
 from sb3_gcslnf.experiments.spec import CURVE_SEED
 from sb3_gcslnf.experiments.tables import ROWS
 from sb3_gcslnf.her import LearnedRewardDQN, LearnedRewardHerReplayBuffer
+from sb3_gcslnf.her.learned_reward import REWARD_FORMS
+from sb3_gcslnf.instruments.diagnostics import probe_observations
 from sb3_gcslnf.instruments.distance_ranks import rank_correlations
 from sb3_gcslnf.instruments.heatmaps import goal_map, plot_goal_map
 from sb3_gcslnf.instruments.versions import versions_line
@@ -41,6 +44,8 @@ FOUR_ROOM = "sb3_gcslnf/FourRoom-v0"
 REFERENCES = {"four_room": (-0.6, -0.6), "lidar": (100.0, 90.0)}  # the goal marked on each heatmap
 GOAL_KWARGS = {"four_room": {}, "lidar": {"heading_index": 0}}
 FORMS = {"her_dqn_learned": "p - 1", "her_dqn_learned-log_proximity": "log p", "her_dqn_learned-threshold": "threshold"}
+SPREAD_PAIRS = 4096
+NEAR = 5 * 0.05  # p_phi's threshold n = 5 moves of 0.05: the path length within which eq. 9 calls a pair near
 
 
 class L2Proximity:
@@ -72,6 +77,25 @@ def comparison(results: Path, rows: list[str]) -> str:
     return "\n".join(lines)
 
 
+def reward_spread(buffer: LearnedRewardHerReplayBuffer, seed: int, pairs: int = SPREAD_PAIRS) -> dict[str, dict[str, float]]:
+    """How much each reward form (on one p_phi), and the L2 reward, tells four-room's pairs apart: the standard
+    deviation of the reward over pairs of seeded reset states (x, g) whose shortest path is within p_phi's
+    threshold (``NEAR``) and beyond it. A reward that is nearly constant over far pairs gives HER's Q-learning
+    no more than the sparse reward does about how far a goal is."""
+    env: Any = gym.make(FOUR_ROOM).unwrapped
+    probes = probe_observations(FOUR_ROOM, pairs, seed=seed)
+    x, g, space = probes["achieved_goal"], probes["desired_goal"], env.observation_space["achieved_goal"]
+    offsets = np.random.default_rng(seed).uniform(-NEAR, NEAR, x[: pairs // 2].shape)
+    x[: pairs // 2] = np.clip(g[: pairs // 2] + offsets, space.low, space.high)  # half the pairs near each other
+    with th.no_grad():
+        logits = buffer.distance.logits(th.as_tensor(x, dtype=th.float32), th.as_tensor(g, dtype=th.float32))
+    rewards = {form: reward(logits).numpy().ravel() for form, reward in REWARD_FORMS.items()}
+    rewards["L2"] = l2_reward(x, g)
+    near = env.shortest_path_lengths(x, g) <= NEAR
+    return {form: {"near": float(r[near].std()), "far": float(r[~near].std()), "far mean": float(r[~near].mean())}
+            for form, r in rewards.items()}  # fmt: skip
+
+
 def draw_row(
     row: str, buffer: LearnedRewardHerReplayBuffer, axes: np.ndarray, l2_ranks: dict[str, float]
 ) -> dict[str, dict[str, float]]:
@@ -100,12 +124,24 @@ def learned_reward_of(model_file: Path, env_id: str) -> LearnedRewardHerReplayBu
     return model.replay_buffer
 
 
+def kept_model(results: Path, row: str) -> Path:
+    """The sweep's kept seed-0 model of the default reward form on ``row``."""
+    return results / "her_dqn_learned" / row / f"{row}__her_dqn_learned__seed0.zip"
+
+
+def spread_table(spread: dict[str, dict[str, float]]) -> str:
+    """``reward_spread``'s figures as a markdown table, a row per reward."""
+    lines = ["| reward | std, pairs within n steps | std, pairs beyond | mean, pairs beyond |", "|---|---|---|---|"]
+    lines += [f"| {form} | {s['near']:.3g} | {s['far']:.3g} | {s['far mean']:.3g} |" for form, s in spread.items()]
+    return "\n".join(lines)
+
+
 def heatmaps(results: Path, path: Path, l2_ranks: dict[str, float]) -> dict[str, dict[str, float]]:
     """For each row with a kept seed-0 model: its p_phi reward and the L2 reward towards the marked goal."""
     numbers: dict[str, dict[str, float]] = {}
     panels = []
     for row in REFERENCES:
-        model_file = results / "her_dqn_learned" / row / f"{row}__her_dqn_learned__seed0.zip"
+        model_file = kept_model(results, row)
         if model_file.exists():
             panels.append((row, learned_reward_of(model_file, ROWS[row].env_id)))
     if not panels:
@@ -129,12 +165,19 @@ def main() -> None:
     text = (f"# HER DQN rewarded by p_phi ({Path(__file__).name})\n\nFinal distance, mean ± std (seeds), of HER DQN "
             f"with the paper's L2 reward and GCSL-NF (the grid, `experiments/results`) and of HER DQN rewarded by "
             f"p_phi in each form (`benchmarks/sweep.py --algo her_dqn_learned`); {versions_line()}.\n\n{table}\n")  # fmt: skip
+    spread = {}
+    if kept_model(args.results, "four_room").exists():
+        spread = reward_spread(learned_reward_of(kept_model(args.results, "four_room"), FOUR_ROOM), seed=CURVE_SEED)
+        text += (f"\nHow each reward tells four-room's pairs apart: its standard deviation over {SPREAD_PAIRS} pairs "
+                 f"of reset states (in half of them x within 0.25, n = 5 moves, of g per coordinate), each form on "
+                 f"the p_phi of the default form's kept seed-0 model:\n\n{spread_table(spread)}\n")  # fmt: skip
     args.results.mkdir(parents=True, exist_ok=True)
     (args.results / "comparison.md").write_text(text)
     print(text)
     numbers = {"L2 reward": rank_correlations(L2Proximity(), FOUR_ROOM, seed=CURVE_SEED)}
     numbers.update(heatmaps(args.results, DOCS / "learned_reward_heatmaps.png", numbers["L2 reward"]))  # p_phi's, once kept
-    (args.results / "figures.json").write_text(json.dumps({"four_room_spearman": numbers}, indent=2) + "\n")
+    figures = {"four_room_spearman": numbers, "four_room_reward_spread": spread}
+    (args.results / "figures.json").write_text(json.dumps(figures, indent=2) + "\n")
     print(json.dumps(numbers, indent=2))
 
 
