@@ -3,7 +3,7 @@ final distances per reward form, heatmaps of both rewards on four-room and LiDAR
 shortest path, and how much each reward form varies over four-room's near and far pairs.
 
     python benchmarks/sweep.py --algo her_dqn_learned --rows four_room obstacle --keep-models \\
-        --variants default log_proximity threshold --seeds 0 1 2 --results benchmarks/results/sweeps/learned_reward
+        --variants default proximity_minus_one threshold --seeds 0 1 2 --results benchmarks/results/sweeps/learned_reward
     python benchmarks/learned_reward.py [--results benchmarks/results/sweeps/learned_reward]
 
 The heatmaps come from the seed-0 models the sweep keeps (``--keep-models``; not committed) of the default reward
@@ -29,7 +29,7 @@ from sb3_gcslnf.experiments.report import finals, load_results
 from sb3_gcslnf.experiments.spec import CURVE_SEED
 from sb3_gcslnf.experiments.tables import ROWS
 from sb3_gcslnf.her import LearnedRewardDQN, LearnedRewardHerReplayBuffer
-from sb3_gcslnf.her.learned_reward import REWARD_FORMS
+from sb3_gcslnf.her.learned_reward import DEFAULT_REWARD_FORM, REWARD_FORMS
 from sb3_gcslnf.instruments.diagnostics import probe_observations
 from sb3_gcslnf.instruments.distance_ranks import rank_correlations
 from sb3_gcslnf.instruments.heatmaps import goal_map, plot_goal_map
@@ -43,7 +43,9 @@ RESULTS, GRID, DOCS = ROOT / "benchmarks/results/sweeps/learned_reward", ROOT / 
 FOUR_ROOM = "sb3_gcslnf/FourRoom-v0"
 REFERENCES = {"four_room": (-0.6, -0.6), "lidar": (100.0, 90.0)}  # the goal marked on each heatmap
 GOAL_KWARGS = {"four_room": {}, "lidar": {"heading_index": 0}}
-FORMS = {"her_dqn_learned": "p - 1", "her_dqn_learned-log_proximity": "log p", "her_dqn_learned-threshold": "threshold"}
+FORM_NAMES = {"log_proximity": "log p", "proximity_minus_one": "p - 1", "threshold": "threshold"}
+# the sweep's label of each form (its variant: the default form's is the algorithm's name) -> the form's name
+FORMS = {"her_dqn_learned" + ("" if form == DEFAULT_REWARD_FORM else f"-{form}"): name for form, name in FORM_NAMES.items()}
 SPREAD_PAIRS = 4096
 NEAR = 5 * 0.05  # p_phi's threshold n = 5 moves of 0.05: the path length within which eq. 9 calls a pair near
 
@@ -104,7 +106,8 @@ def draw_row(
     env, reference, kwargs = gym.make(ROWS[row].env_id).unwrapped, REFERENCES[row], GOAL_KWARGS[row]
     learned = goal_map(lambda g, r: buffer.learned_rewards(g, r, None).numpy(), env, reference, 60, **kwargs)
     l2 = goal_map(l2_reward, env, reference, 60, **kwargs)
-    plot_goal_map(learned, env, reference, axes[0], "p_phi(x, g) - 1", (-1.0, 0.0))
+    label = f"reward {FORM_NAMES[buffer.reward_form]}, p = p_phi(x, g)"
+    plot_goal_map(learned, env, reference, axes[0], label, (float(np.nanmin(learned)), 0.0))
     plot_goal_map(l2, env, reference, axes[1], "-||x - g||", (float(np.nanmin(l2)), 0.0))
     titles = [f"{row}: p_phi reward (HER DQN, seed 0)", f"{row}: L2 reward"]
     numbers = {}

@@ -56,7 +56,7 @@ def test_rewards_are_p_phis_output_on_hand_made_pairs():
     with th.no_grad():
         proximity = buffer.distance.proximity(th.as_tensor(achieved), th.as_tensor(desired))
     rewards = buffer.learned_rewards(achieved, desired, None)
-    np.testing.assert_allclose(rewards.numpy().ravel(), proximity.numpy() - 1.0, rtol=1e-6)
+    np.testing.assert_allclose(rewards.numpy().ravel(), np.log(proximity.numpy()), rtol=1e-5)  # the default, log p
     assert rewards.shape == (3, 1) and float(rewards.max()) <= 0.0
 
 

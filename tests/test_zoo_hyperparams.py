@@ -151,7 +151,8 @@ def test_the_her_entries_hold_the_helpers_settings(name):
         expected = helper(ENVIRONMENTS[env_id].max_episode_steps)
         plain = {key: value for key, value in expected.items() if isinstance(value, (int, float, str))}
         assert {key: entry[key] for key in plain} == plain, env_id
-        assert entry["replay_buffer_kwargs"] == "dict(n_sampled_goal=4, goal_selection_strategy='future')"
+        written = eval(entry["replay_buffer_kwargs"], {"__builtins__": {}, "dict": dict})
+        assert written == expected["replay_buffer_kwargs"], env_id  # the learned reward's form with SB3's own
         assert entry.get("env_kwargs") == (ALGORITHMS[name].env_kwargs or None)
 
 

@@ -70,8 +70,8 @@ VARIANTS: dict[str, dict[str, dict]] = {
         "train_freq4": GCSLNF_RATE,  # the default: one update per env step
     },
     "her_dqn_learned": {  # how p_phi's proximity p becomes HER's reward (LearnedRewardHerReplayBuffer's reward_form)
-        "default": {},  # p - 1
-        "log_proximity": {"replay_buffer_kwargs": {**HER_KWARGS, "reward_form": "log_proximity"}},  # log p
+        "default": {},  # log p
+        "proximity_minus_one": {"replay_buffer_kwargs": {**HER_KWARGS, "reward_form": "proximity_minus_one"}},  # p - 1
         "threshold": {"replay_buffer_kwargs": {**HER_KWARGS, "reward_form": "threshold"}},  # -1 where p < 1/2, else 0
     },
     "wgcsl": {  # appendix A states the exception "except Point Mass Navigation with Initial Bias" for GCSL only

@@ -25,7 +25,7 @@ from stable_baselines3.common.vec_env import VecCheckNan, VecEnv, VecNormalize
 
 from sb3_gcslnf.common.hyperparameters import check_hyperparameters
 from sb3_gcslnf.common.torch_layers import DEFAULT_NET_ARCH
-from sb3_gcslnf.her.learned_reward import LearnedRewardHerReplayBuffer
+from sb3_gcslnf.her.learned_reward import DEFAULT_REWARD_FORM, LearnedRewardHerReplayBuffer
 from sb3_gcslnf.her.learned_reward_models import LearnedRewardDDPG, LearnedRewardDQN
 
 HER_KWARGS = dict(n_sampled_goal=4, goal_selection_strategy="future")
@@ -174,8 +174,9 @@ TQC_ENTRIES = {"FetchPush": ZooEntry(her_tqc_kwargs, False), "FetchReach": ZooEn
 
 def with_learned_reward(settings: dict[str, Any]) -> dict[str, Any]:
     """A HER baseline's ``settings`` with p_phi's reward: SB3's relabelling kept, every reward from p_phi trained
-    online (``LearnedRewardHerReplayBuffer``, its reward form and p_phi at their defaults)."""
-    return {**settings, "replay_buffer_class": LearnedRewardHerReplayBuffer}
+    online (``LearnedRewardHerReplayBuffer``, p_phi at its defaults), in the reward form the settings name."""
+    buffer_kwargs = {**settings["replay_buffer_kwargs"], "reward_form": DEFAULT_REWARD_FORM}
+    return {**settings, "replay_buffer_class": LearnedRewardHerReplayBuffer, "replay_buffer_kwargs": buffer_kwargs}
 
 
 def her_dqn_learned_reward_kwargs(episode_length: int = 50) -> dict[str, Any]:

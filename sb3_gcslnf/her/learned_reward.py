@@ -43,6 +43,7 @@ def proximity_threshold(logits: th.Tensor) -> th.Tensor:
     return -(logits < 0).float()
 
 
+DEFAULT_REWARD_FORM = "log_proximity"  # far pairs stay apart; under p - 1 they all sit near -1 (benchmarks/learned_reward.py)
 REWARD_FORMS: dict[str, Callable[[th.Tensor], th.Tensor]] = {
     "proximity_minus_one": proximity_minus_one,
     "log_proximity": log_proximity,
@@ -56,8 +57,9 @@ class LearnedRewardHerReplayBuffer(HerReplayBuffer):
     Use it as ``replay_buffer_class`` of DQN, DDPG, SAC or TQC; the package's ``LearnedRewardDQN`` (``...DDPG``,
     ``...SAC``, ``...TQC``) save p_phi with the model and log its loss.
 
-    :param reward_form: how the proximity p becomes a reward: ``"proximity_minus_one"`` (p - 1),
-        ``"log_proximity"`` (log p) or ``"threshold"`` (-1 where p < 1/2, else 0); ``REWARD_FORMS``.
+    :param reward_form: how the proximity p becomes a reward: ``"log_proximity"`` (log p, the default: the form
+        that learned best, ``benchmarks/learned_reward.py``), ``"proximity_minus_one"`` (p - 1) or
+        ``"threshold"`` (-1 where p < 1/2, else 0); ``REWARD_FORMS``.
     :param distance_kwargs: keyword arguments of ``LearnedDistance`` (threshold n = 5, ``net_arch``,
         ``pairs_per_step``, ...).
     :param distance_learning_rate: Adam's rate for p_phi (GCSL-NF's 1e-3).
@@ -79,7 +81,7 @@ class LearnedRewardHerReplayBuffer(HerReplayBuffer):
         n_sampled_goal: int = 4,
         goal_selection_strategy: str = "future",
         copy_info_dict: bool = False,
-        reward_form: str = "proximity_minus_one",
+        reward_form: str = DEFAULT_REWARD_FORM,
         distance_kwargs: dict[str, Any] | None = None,
         distance_learning_rate: float = 1e-3,
     ):

@@ -12,7 +12,7 @@ sb3_gcslnf/CarPointMass-v0:
   train_freq: 1
   gradient_steps: 1
   replay_buffer_class: LearnedRewardHerReplayBuffer
-  replay_buffer_kwargs: dict(n_sampled_goal=4, goal_selection_strategy='future')
+  replay_buffer_kwargs: dict(n_sampled_goal=4, goal_selection_strategy='future', reward_form='log_proximity')
   policy_kwargs: dict(net_arch=[256, 256, 256])
   noise_type: normal
   noise_std: 0.1
@@ -28,7 +28,7 @@ sb3_gcslnf/CarFourRoom-v0:
   train_freq: 1
   gradient_steps: 1
   replay_buffer_class: LearnedRewardHerReplayBuffer
-  replay_buffer_kwargs: dict(n_sampled_goal=4, goal_selection_strategy='future')
+  replay_buffer_kwargs: dict(n_sampled_goal=4, goal_selection_strategy='future', reward_form='log_proximity')
   policy_kwargs: dict(net_arch=[256, 256, 256])
   noise_type: normal
   noise_std: 0.1
@@ -44,7 +44,7 @@ sb3_gcslnf/FetchReach-v0:
   train_freq: 1
   gradient_steps: 1
   replay_buffer_class: LearnedRewardHerReplayBuffer
-  replay_buffer_kwargs: dict(n_sampled_goal=4, goal_selection_strategy='future')
+  replay_buffer_kwargs: dict(n_sampled_goal=4, goal_selection_strategy='future', reward_form='log_proximity')
   policy_kwargs: dict(net_arch=[256, 256, 256])
   noise_type: normal
   noise_std: 0.1
@@ -60,7 +60,7 @@ sb3_gcslnf/FetchPush-v0:
   train_freq: 1
   gradient_steps: 1
   replay_buffer_class: LearnedRewardHerReplayBuffer
-  replay_buffer_kwargs: dict(n_sampled_goal=4, goal_selection_strategy='future')
+  replay_buffer_kwargs: dict(n_sampled_goal=4, goal_selection_strategy='future', reward_form='log_proximity')
   policy_kwargs: dict(net_arch=[256, 256, 256])
   noise_type: normal
   noise_std: 0.1

@@ -15,7 +15,7 @@ sb3_gcslnf/PointMass-v0:
   exploration_initial_eps: 0.001
   exploration_final_eps: 0.001
   replay_buffer_class: LearnedRewardHerReplayBuffer
-  replay_buffer_kwargs: dict(n_sampled_goal=4, goal_selection_strategy='future')
+  replay_buffer_kwargs: dict(n_sampled_goal=4, goal_selection_strategy='future', reward_form='log_proximity')
   policy_kwargs: dict(net_arch=[400, 300], activation_fn=nn.SiLU)
   monitor_kwargs: dict(info_keywords=('is_success', 'distance'))
 
@@ -32,7 +32,7 @@ sb3_gcslnf/PointMassObstacle-v0:
   exploration_initial_eps: 0.001
   exploration_final_eps: 0.001
   replay_buffer_class: LearnedRewardHerReplayBuffer
-  replay_buffer_kwargs: dict(n_sampled_goal=4, goal_selection_strategy='future')
+  replay_buffer_kwargs: dict(n_sampled_goal=4, goal_selection_strategy='future', reward_form='log_proximity')
   policy_kwargs: dict(net_arch=[400, 300], activation_fn=nn.SiLU)
   monitor_kwargs: dict(info_keywords=('is_success', 'distance'))
 
@@ -49,7 +49,7 @@ sb3_gcslnf/FourRoom-v0:
   exploration_initial_eps: 0.001
   exploration_final_eps: 0.001
   replay_buffer_class: LearnedRewardHerReplayBuffer
-  replay_buffer_kwargs: dict(n_sampled_goal=4, goal_selection_strategy='future')
+  replay_buffer_kwargs: dict(n_sampled_goal=4, goal_selection_strategy='future', reward_form='log_proximity')
   policy_kwargs: dict(net_arch=[400, 300], activation_fn=nn.SiLU)
   monitor_kwargs: dict(info_keywords=('is_success', 'distance'))
 
@@ -66,7 +66,7 @@ sb3_gcslnf/LidarNav-v0:
   exploration_initial_eps: 0.001
   exploration_final_eps: 0.001
   replay_buffer_class: LearnedRewardHerReplayBuffer
-  replay_buffer_kwargs: dict(n_sampled_goal=4, goal_selection_strategy='future')
+  replay_buffer_kwargs: dict(n_sampled_goal=4, goal_selection_strategy='future', reward_form='log_proximity')
   policy_kwargs: dict(net_arch=[400, 300], activation_fn=nn.SiLU)
   monitor_kwargs: dict(info_keywords=('is_success', 'distance'))
 
@@ -83,6 +83,6 @@ sb3_gcslnf/Pusher-v0:
   exploration_initial_eps: 0.001
   exploration_final_eps: 0.001
   replay_buffer_class: LearnedRewardHerReplayBuffer
-  replay_buffer_kwargs: dict(n_sampled_goal=4, goal_selection_strategy='future')
+  replay_buffer_kwargs: dict(n_sampled_goal=4, goal_selection_strategy='future', reward_form='log_proximity')
   policy_kwargs: dict(net_arch=[400, 300], activation_fn=nn.SiLU)
   monitor_kwargs: dict(info_keywords=('is_success', 'distance'))
