@@ -135,7 +135,8 @@ def kept_model(results: Path, row: str) -> Path:
 def spread_table(spread: dict[str, dict[str, float]]) -> str:
     """``reward_spread``'s figures as a markdown table, a row per reward."""
     lines = ["| reward | std, pairs within n steps | std, pairs beyond | mean, pairs beyond |", "|---|---|---|---|"]
-    lines += [f"| {form} | {s['near']:.3g} | {s['far']:.3g} | {s['far mean']:.3g} |" for form, s in spread.items()]
+    names = {**FORM_NAMES, "L2": "-||x - g|| (L2)"}
+    lines += [f"| {names[form]} | {s['near']:.3g} | {s['far']:.3g} | {s['far mean']:.3g} |" for form, s in spread.items()]
     return "\n".join(lines)
 
 
