@@ -174,7 +174,7 @@ TQC_ENTRIES = {"FetchPush": ZooEntry(her_tqc_kwargs, False), "FetchReach": ZooEn
 
 def with_learned_reward(settings: dict[str, Any]) -> dict[str, Any]:
     """A HER baseline's ``settings`` with p_phi's reward: SB3's relabelling kept, every reward from p_phi trained
-    online (``LearnedRewardHerReplayBuffer``, p_phi at its defaults), in the reward form the settings name."""
+    online (``LearnedRewardHerReplayBuffer``, p_phi at its defaults), the default reward form named in its kwargs."""
     buffer_kwargs = {**settings["replay_buffer_kwargs"], "reward_form": DEFAULT_REWARD_FORM}
     return {**settings, "replay_buffer_class": LearnedRewardHerReplayBuffer, "replay_buffer_kwargs": buffer_kwargs}
 
