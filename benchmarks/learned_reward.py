@@ -4,6 +4,9 @@ shortest path, and how much each reward form varies over four-room's near and fa
 
     python benchmarks/sweep.py --algo her_dqn_learned --rows four_room obstacle --keep-models \\
         --variants default proximity_minus_one threshold --seeds 0 1 2 --results benchmarks/results/sweeps/learned_reward
+    python benchmarks/sweep.py --algo her_dqn_learned --rows lidar pusher --keep-models --variants default \\
+        --seeds 0 1 2 --results benchmarks/results/sweeps/learned_reward
+    python -m sb3_gcslnf.experiments run --rows car_point_mass car_four_room --algos her_ddpg_learned --seeds 0 1 2
     python benchmarks/learned_reward.py [--results benchmarks/results/sweeps/learned_reward]
 
 The heatmaps come from the seed-0 models the sweep keeps (``--keep-models``; not committed) of the default reward
@@ -25,6 +28,7 @@ import torch as th
 from stable_baselines3.common.vec_env import DummyVecEnv
 
 from sb3_gcslnf import configure_torch_for_small_networks
+from sb3_gcslnf.experiments.curves import Results
 from sb3_gcslnf.experiments.report import finals, load_results
 from sb3_gcslnf.experiments.spec import CURVE_SEED
 from sb3_gcslnf.experiments.tables import ROWS
@@ -46,6 +50,7 @@ GOAL_KWARGS = {"four_room": {}, "lidar": {"heading_index": 0}}
 FORM_NAMES = {"log_proximity": "log p", "proximity_minus_one": "p - 1", "threshold": "threshold"}
 # the sweep's label of each form (its variant: the default form's is the algorithm's name) -> the form's name
 FORMS = {"her_dqn_learned" + ("" if form == DEFAULT_REWARD_FORM else f"-{form}"): name for form, name in FORM_NAMES.items()}
+LEARNED_REWARD_ROWS = ("four_room", "obstacle", "lidar", "pusher", "car_point_mass", "car_four_room")  # the grid's
 SPREAD_PAIRS = 4096
 NEAR = 5 * 0.05  # p_phi's threshold n = 5 moves of 0.05: the path length within which eq. 9 calls a pair near
 
@@ -64,18 +69,32 @@ def l2_reward(goals: np.ndarray, references: np.ndarray) -> np.ndarray:
 
 
 def comparison(results: Path, rows: list[str]) -> str:
-    """Final distance (first metric, mean ± std (seeds)) of HER DQN with each reward, beside GCSL-NF, per row."""
+    """The final metrics (mean ± std (seeds)) of HER with each reward, beside GCSL-NF, per row: HER
+    DQN's reward forms from the sweep on the Discrete rows, HER DDPG's default form from the grid on the Box rows."""
     sweep, grid = load_results(results / "her_dqn_learned"), load_results(GRID)
-    columns = {"HER DQN, L2 reward": (grid, "her_dqn"), **{f"HER DQN, p_phi reward ({form})": (sweep, label)
-               for label, form in FORMS.items()}, "GCSL-NF": (grid, "gcslnf")}  # fmt: skip
-    lines = ["| row | " + " | ".join(columns) + " |", "|---|" + "---|" * len(columns)]
+    discrete = {"HER DQN, L2 reward": (grid, "her_dqn"), **{f"HER DQN, p_phi reward ({form})": (sweep, label)
+                for label, form in FORMS.items()}, "GCSL-NF": (grid, "gcslnf")}  # fmt: skip
+    box = {"HER DDPG, L2 reward": (grid, "her_ddpg"),
+           f"HER DDPG, p_phi reward ({FORM_NAMES[DEFAULT_REWARD_FORM]})": (grid, "her_ddpg_learned"),
+           "GCSL-NF": (grid, "gcslnf")}  # fmt: skip
+    tables = []
+    for columns in (discrete, box):
+        chosen = [row for row in rows if ("her_dqn" in ROWS[row].algorithms) == (columns is discrete)]
+        if chosen:
+            tables.append(table(columns, chosen))
+    return "\n\n".join(tables)
+
+
+def table(columns: dict[str, tuple[Results, str]], rows: list[str]) -> str:
+    """A markdown table of each row's final metrics, mean ± std (seeds), per (results, label) column."""
+    lines = ["| row | metric | " + " | ".join(columns) + " |", "|---|---|" + "---|" * len(columns)]
     for row in rows:
-        metric = ROWS[row].metrics[0]
-        cells = []
-        for loaded, label in columns.values():
-            values = finals(loaded, row, label, metric)
-            cells.append(f"{values.mean():.3f} ± {values.std():.3f} ({len(values)})" if len(values) else "missing")
-        lines.append(f"| {row} | " + " | ".join(cells) + " |")
+        for metric in ROWS[row].metrics:
+            cells = []
+            for loaded, label in columns.values():
+                values = finals(loaded, row, label, metric)
+                cells.append(f"{values.mean():.3f} ± {values.std():.3f} ({len(values)})" if len(values) else "missing")
+            lines.append(f"| {row} | {metric} | " + " | ".join(cells) + " |")
     return "\n".join(lines)
 
 
@@ -162,13 +181,14 @@ def heatmaps(results: Path, path: Path, l2_ranks: dict[str, float]) -> dict[str,
 def main() -> None:
     parser = argparse.ArgumentParser(description=__doc__.splitlines()[0])
     parser.add_argument("--results", type=Path, default=RESULTS)
-    parser.add_argument("--rows", nargs="+", default=["four_room", "obstacle"], choices=list(ROWS))
+    parser.add_argument("--rows", nargs="+", default=list(LEARNED_REWARD_ROWS), choices=list(ROWS))
     args = parser.parse_args()
     configure_torch_for_small_networks(1)
     table = comparison(args.results, args.rows)
-    text = (f"# HER DQN rewarded by p_phi ({Path(__file__).name})\n\nFinal distance, mean ± std (seeds), of HER DQN "
-            f"with the paper's L2 reward and GCSL-NF (the grid, `experiments/results`) and of HER DQN rewarded by "
-            f"p_phi in each form (`benchmarks/sweep.py --algo her_dqn_learned`); {versions_line()}.\n\n{table}\n")  # fmt: skip
+    text = (f"# HER rewarded by p_phi ({Path(__file__).name})\n\nFinal distances to the goal, mean ± std (seeds), of HER "
+            f"with the paper's L2 reward, HER DDPG rewarded by p_phi and GCSL-NF (the grid, `experiments/results`) "
+            f"and of HER DQN rewarded by p_phi in each form (`benchmarks/sweep.py --algo her_dqn_learned`); "
+            f"{versions_line()}.\n\n{table}\n")  # fmt: skip
     spread = {}
     if kept_model(args.results, "four_room").exists():
         spread = reward_spread(learned_reward_of(kept_model(args.results, "four_room"), FOUR_ROOM), seed=CURVE_SEED)
