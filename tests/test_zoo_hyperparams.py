@@ -152,7 +152,9 @@ def test_the_her_entries_hold_the_helpers_settings(name):
         plain = {key: value for key, value in expected.items() if isinstance(value, (int, float, str))}
         assert {key: entry[key] for key in plain} == plain, env_id
         written = eval(entry["replay_buffer_kwargs"], {"__builtins__": {}, "dict": dict})
-        assert written == expected["replay_buffer_kwargs"], env_id  # the learned reward's form with SB3's own
+        form = {"reward_form": "log_proximity"} if name.endswith("_learned") else {}  # the learned reward's form
+        sb3_her = {"n_sampled_goal": 4, "goal_selection_strategy": "future"}
+        assert written == expected["replay_buffer_kwargs"] == {**sb3_her, **form}, env_id
         assert entry.get("env_kwargs") == (ALGORITHMS[name].env_kwargs or None)
 
 
