@@ -9,9 +9,10 @@ shortest path, and how much each reward form varies over four-room's near and fa
     python -m sb3_gcslnf.experiments run --rows car_point_mass car_four_room --algos her_ddpg_learned --seeds 0 1 2
     python benchmarks/learned_reward.py [--results benchmarks/results/sweeps/learned_reward]
 
-The heatmaps come from the seed-0 models the sweep keeps (``--keep-models``; not committed) of the default reward
-form; the table to ``<results>/comparison.md``, the numbers to ``<results>/figures.json``, the picture to
-``docs/learned_reward_heatmaps.png``.
+The tables come from the result files, to ``<results>/comparison.md``. The heatmaps, p_phi's ranks of the shortest
+path and the reward spread come from the seed-0 models the sweep keeps (``--keep-models``; not committed) of the
+default reward form, to ``docs/learned_reward_heatmaps.png``, ``<results>/figures.json`` and
+``<results>/reward_spread.md``; where a model is not kept, its figures already written are left as they are.
 """
 
 from __future__ import annotations
@@ -52,7 +53,6 @@ FORM_NAMES = {"log_proximity": "log p", "proximity_minus_one": "p - 1", "thresho
 FORMS = {"her_dqn_learned" + ("" if form == DEFAULT_REWARD_FORM else f"-{form}"): name for form, name in FORM_NAMES.items()}
 LEARNED_REWARD_ROWS = ("four_room", "obstacle", "lidar", "pusher", "car_point_mass", "car_four_room")  # the grid's
 SPREAD_PAIRS = 4096
-NEAR = 5 * 0.05  # p_phi's threshold n = 5 moves of 0.05: the path length within which eq. 9 calls a pair near
 
 
 class L2Proximity:
@@ -78,8 +78,8 @@ def comparison(results: Path, rows: list[str]) -> str:
            f"HER DDPG, p_phi reward ({FORM_NAMES[DEFAULT_REWARD_FORM]})": (grid, "her_ddpg_learned"),
            "GCSL-NF": (grid, "gcslnf")}  # fmt: skip
     tables = []
-    for columns in (discrete, box):
-        chosen = [row for row in rows if ("her_dqn" in ROWS[row].algorithms) == (columns is discrete)]
+    for baseline, columns in (("her_dqn", discrete), ("her_ddpg", box)):  # each table on the rows of its baseline
+        chosen = [row for row in rows if baseline in ROWS[row].algorithms]
         if chosen:
             tables.append(table(columns, chosen))
     return "\n\n".join(tables)
@@ -101,18 +101,20 @@ def table(columns: dict[str, tuple[Results, str]], rows: list[str]) -> str:
 def reward_spread(buffer: LearnedRewardHerReplayBuffer, seed: int, pairs: int = SPREAD_PAIRS) -> dict[str, dict[str, float]]:
     """How much each reward form (on one p_phi), and the L2 reward, tells four-room's pairs apart: the standard
     deviation of the reward over pairs of seeded reset states (x, g) whose shortest path is within p_phi's
-    threshold (``NEAR``) and beyond it. A reward that is nearly constant over far pairs gives HER's Q-learning
-    no more than the sparse reward does about how far a goal is."""
+    threshold of n moves (the path length within which eq. 9 calls a pair near) and beyond it. A reward that is
+    nearly constant over far pairs gives HER's Q-learning no more than the sparse reward does about how far a
+    goal is."""
     env: Any = gym.make(FOUR_ROOM).unwrapped
+    near_length = buffer.distance.threshold * env.step_size
     probes = probe_observations(FOUR_ROOM, pairs, seed=seed)
     x, g, space = probes["achieved_goal"], probes["desired_goal"], env.observation_space["achieved_goal"]
-    offsets = np.random.default_rng(seed).uniform(-NEAR, NEAR, x[: pairs // 2].shape)
+    offsets = np.random.default_rng(seed).uniform(-near_length, near_length, x[: pairs // 2].shape)
     x[: pairs // 2] = np.clip(g[: pairs // 2] + offsets, space.low, space.high)  # half the pairs near each other
     with th.no_grad():
         logits = buffer.distance.logits(th.as_tensor(x, dtype=th.float32), th.as_tensor(g, dtype=th.float32))
     rewards = {form: reward(logits).numpy().ravel() for form, reward in REWARD_FORMS.items()}
     rewards["L2"] = l2_reward(x, g)
-    near = env.shortest_path_lengths(x, g) <= NEAR
+    near = env.shortest_path_lengths(x, g) <= near_length
     return {form: {"near": float(r[near].std()), "far": float(r[~near].std()), "far mean": float(r[~near].mean())}
             for form, r in rewards.items()}  # fmt: skip
 
@@ -160,15 +162,12 @@ def spread_table(spread: dict[str, dict[str, float]]) -> str:
 
 
 def heatmaps(results: Path, path: Path, l2_ranks: dict[str, float]) -> dict[str, dict[str, float]]:
-    """For each row with a kept seed-0 model: its p_phi reward and the L2 reward towards the marked goal."""
+    """Each row's p_phi reward (its kept seed-0 model) and the L2 reward towards the marked goal; nothing where a
+    row's model is not kept."""
     numbers: dict[str, dict[str, float]] = {}
-    panels = []
-    for row in REFERENCES:
-        model_file = kept_model(results, row)
-        if model_file.exists():
-            panels.append((row, learned_reward_of(model_file, ROWS[row].env_id)))
-    if not panels:
+    if not all(kept_model(results, row).exists() for row in REFERENCES):
         return numbers
+    panels = [(row, learned_reward_of(kept_model(results, row), ROWS[row].env_id)) for row in REFERENCES]
     figure, axes = plt.subplots(len(panels), 2, figsize=(8.8, 4 * len(panels)), squeeze=False)
     for (row, buffer), row_axes in zip(panels, axes, strict=True):
         numbers.update(draw_row(row, buffer, row_axes, l2_ranks))
@@ -184,24 +183,32 @@ def main() -> None:
     parser.add_argument("--rows", nargs="+", default=list(LEARNED_REWARD_ROWS), choices=list(ROWS))
     args = parser.parse_args()
     configure_torch_for_small_networks(1)
-    table = comparison(args.results, args.rows)
+    args.results.mkdir(parents=True, exist_ok=True)
+    tables = comparison(args.results, args.rows)
     text = (f"# HER rewarded by p_phi ({Path(__file__).name})\n\nFinal distances to the goal, mean ± std (seeds), of HER "
             f"with the paper's L2 reward, HER DDPG rewarded by p_phi and GCSL-NF (the grid, `experiments/results`) "
             f"and of HER DQN rewarded by p_phi in each form (`benchmarks/sweep.py --algo her_dqn_learned`); "
-            f"{versions_line()}.\n\n{table}\n")  # fmt: skip
-    spread = {}
-    if kept_model(args.results, "four_room").exists():
-        spread = reward_spread(learned_reward_of(kept_model(args.results, "four_room"), FOUR_ROOM), seed=CURVE_SEED)
-        text += (f"\nHow each reward tells four-room's pairs apart: its standard deviation over {SPREAD_PAIRS} pairs "
-                 f"of reset states (in half of them x within 0.25, n = 5 moves, of g per coordinate), each form on "
-                 f"the p_phi of the default form's kept seed-0 model:\n\n{spread_table(spread)}\n")  # fmt: skip
-    args.results.mkdir(parents=True, exist_ok=True)
+            f"{versions_line()}.\n\n{tables}\n")  # fmt: skip
     (args.results / "comparison.md").write_text(text)
     print(text)
-    numbers = {"L2 reward": rank_correlations(L2Proximity(), FOUR_ROOM, seed=CURVE_SEED)}
-    numbers.update(heatmaps(args.results, DOCS / "learned_reward_heatmaps.png", numbers["L2 reward"]))  # p_phi's, once kept
-    figures = {"four_room_spearman": numbers, "four_room_reward_spread": spread}
-    (args.results / "figures.json").write_text(json.dumps(figures, indent=2) + "\n")
+    figures_file = args.results / "figures.json"
+    figures = json.loads(figures_file.read_text()) if figures_file.exists() else {}
+    numbers = figures.setdefault("four_room_spearman", {})
+    numbers["L2 reward"] = rank_correlations(L2Proximity(), FOUR_ROOM, seed=CURVE_SEED)
+    numbers.update(heatmaps(args.results, DOCS / "learned_reward_heatmaps.png", numbers["L2 reward"]))
+    if kept_model(args.results, "four_room").exists():
+        spread = reward_spread(learned_reward_of(kept_model(args.results, "four_room"), FOUR_ROOM), seed=CURVE_SEED)
+        figures["four_room_reward_spread"] = spread
+        text = (f"# How each reward tells four-room's pairs apart ({Path(__file__).name})\n\nThe standard deviation "
+                f"of each reward over {SPREAD_PAIRS} pairs of reset states (in half of them x within n = 5 moves of "
+                f"g per coordinate), each form on the p_phi of the default form's kept seed-0 model; "
+                f"{versions_line()}.\n\n{spread_table(spread)}\n")  # fmt: skip
+        (args.results / "reward_spread.md").write_text(text)
+        print(text)
+    else:
+        print(f"no kept four-room model in {args.results}: the reward spread, p_phi's ranks and the heatmaps "
+              "already written are left as they are")  # fmt: skip
+    figures_file.write_text(json.dumps(figures, indent=2) + "\n")
     print(json.dumps(numbers, indent=2))
 
 
