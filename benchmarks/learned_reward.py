@@ -177,6 +177,13 @@ def heatmaps(results: Path, path: Path, l2_ranks: dict[str, float]) -> dict[str,
     return numbers
 
 
+def write_page(path: Path, title: str, caption: str, tables: str) -> None:
+    """A results page: its title, its caption with the versions, its tables; printed as well."""
+    text = f"# {title} ({Path(__file__).name})\n\n{caption}; {versions_line()}.\n\n{tables}\n"
+    path.write_text(text)
+    print(text)
+
+
 def main() -> None:
     parser = argparse.ArgumentParser(description=__doc__.splitlines()[0])
     parser.add_argument("--results", type=Path, default=RESULTS)
@@ -184,13 +191,10 @@ def main() -> None:
     args = parser.parse_args()
     configure_torch_for_small_networks(1)
     args.results.mkdir(parents=True, exist_ok=True)
-    tables = comparison(args.results, args.rows)
-    text = (f"# HER rewarded by p_phi ({Path(__file__).name})\n\nFinal distances to the goal, mean ± std (seeds), of HER "
-            f"with the paper's L2 reward, HER DDPG rewarded by p_phi and GCSL-NF (the grid, `experiments/results`) "
-            f"and of HER DQN rewarded by p_phi in each form (`benchmarks/sweep.py --algo her_dqn_learned`); "
-            f"{versions_line()}.\n\n{tables}\n")  # fmt: skip
-    (args.results / "comparison.md").write_text(text)
-    print(text)
+    write_page(args.results / "comparison.md", "HER rewarded by p_phi", "Final distances to the goal, mean ± std "
+               "(seeds), of HER with the paper's L2 reward, HER DDPG rewarded by p_phi and GCSL-NF (the grid, "
+               "`experiments/results`) and of HER DQN rewarded by p_phi in each form (`benchmarks/sweep.py --algo "
+               "her_dqn_learned`)", comparison(args.results, args.rows))  # fmt: skip
     figures_file = args.results / "figures.json"
     figures = json.loads(figures_file.read_text()) if figures_file.exists() else {}
     numbers = figures.setdefault("four_room_spearman", {})
@@ -199,12 +203,10 @@ def main() -> None:
     if kept_model(args.results, "four_room").exists():
         spread = reward_spread(learned_reward_of(kept_model(args.results, "four_room"), FOUR_ROOM), seed=CURVE_SEED)
         figures["four_room_reward_spread"] = spread
-        text = (f"# How each reward tells four-room's pairs apart ({Path(__file__).name})\n\nThe standard deviation "
-                f"of each reward over {SPREAD_PAIRS} pairs of reset states (in half of them x within n = 5 moves of "
-                f"g per coordinate), each form on the p_phi of the default form's kept seed-0 model; "
-                f"{versions_line()}.\n\n{spread_table(spread)}\n")  # fmt: skip
-        (args.results / "reward_spread.md").write_text(text)
-        print(text)
+        write_page(args.results / "reward_spread.md", "How each reward tells four-room's pairs apart", "The standard "
+                   f"deviation of each reward over {SPREAD_PAIRS} pairs of reset states (in half of them x within n = 5 "
+                   "moves of g per coordinate), each form on the p_phi of the default form's kept seed-0 model",
+                   spread_table(spread))  # fmt: skip
     else:
         print(f"no kept four-room model in {args.results}: the reward spread, p_phi's ranks and the heatmaps "
               "already written are left as they are")  # fmt: skip
