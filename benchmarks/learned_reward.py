@@ -161,15 +161,13 @@ def spread_table(spread: dict[str, dict[str, float]]) -> str:
     return "\n".join(lines)
 
 
-def heatmaps(results: Path, path: Path, l2_ranks: dict[str, float]) -> dict[str, dict[str, float]]:
-    """Each row's p_phi reward (its kept seed-0 model) and the L2 reward towards the marked goal; nothing where a
-    row's model is not kept."""
+def heatmaps(
+    buffers: dict[str, LearnedRewardHerReplayBuffer], path: Path, l2_ranks: dict[str, float]
+) -> dict[str, dict[str, float]]:
+    """Each row's p_phi reward (``buffers``: its kept seed-0 model's) and the L2 reward towards the marked goal."""
     numbers: dict[str, dict[str, float]] = {}
-    if not all(kept_model(results, row).exists() for row in REFERENCES):
-        return numbers
-    panels = [(row, learned_reward_of(kept_model(results, row), ROWS[row].env_id)) for row in REFERENCES]
-    figure, axes = plt.subplots(len(panels), 2, figsize=(8.8, 4 * len(panels)), squeeze=False)
-    for (row, buffer), row_axes in zip(panels, axes, strict=True):
+    figure, axes = plt.subplots(len(buffers), 2, figsize=(8.8, 4 * len(buffers)), squeeze=False)
+    for (row, buffer), row_axes in zip(buffers.items(), axes, strict=True):
         numbers.update(draw_row(row, buffer, row_axes, l2_ranks))
     figure.tight_layout()
     figure.savefig(path, dpi=110)
@@ -199,17 +197,21 @@ def main() -> None:
     figures = json.loads(figures_file.read_text()) if figures_file.exists() else {}
     numbers = figures.setdefault("four_room_spearman", {})
     numbers["L2 reward"] = rank_correlations(L2Proximity(), FOUR_ROOM, seed=CURVE_SEED)
-    numbers.update(heatmaps(args.results, DOCS / "learned_reward_heatmaps.png", numbers["L2 reward"]))
-    if kept_model(args.results, "four_room").exists():
-        spread = reward_spread(learned_reward_of(kept_model(args.results, "four_room"), FOUR_ROOM), seed=CURVE_SEED)
+    buffers = {row: learned_reward_of(kept_model(args.results, row), ROWS[row].env_id)
+               for row in REFERENCES if kept_model(args.results, row).exists()}  # fmt: skip
+    if len(buffers) == len(REFERENCES):  # a figure with every row's panels, or none
+        numbers.update(heatmaps(buffers, DOCS / "learned_reward_heatmaps.png", numbers["L2 reward"]))
+    if "four_room" in buffers:
+        spread = reward_spread(buffers["four_room"], seed=CURVE_SEED)
         figures["four_room_reward_spread"] = spread
         write_page(args.results / "reward_spread.md", "How each reward tells four-room's pairs apart", "The standard "
                    f"deviation of each reward over {SPREAD_PAIRS} pairs of reset states (in half of them x within n = 5 "
                    "moves of g per coordinate), each form on the p_phi of the default form's kept seed-0 model",
                    spread_table(spread))  # fmt: skip
-    else:
-        print(f"no kept four-room model in {args.results}: the reward spread, p_phi's ranks and the heatmaps "
-              "already written are left as they are")  # fmt: skip
+    missing = [row for row in REFERENCES if row not in buffers]
+    if missing:
+        print(f"no kept seed-0 model of {', '.join(missing)} in {args.results}: the heatmaps and p_phi's ranks (and "
+              "without four-room's, the reward spread) already written are left as they are")  # fmt: skip
     figures_file.write_text(json.dumps(figures, indent=2) + "\n")
     print(json.dumps(numbers, indent=2))
 
