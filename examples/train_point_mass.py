@@ -1,7 +1,7 @@
 """Train GCSL-NF on point mass for a few thousand steps and print the final distance to the goal.
 
 No reward is used. A random policy ends about 1.05 from its goal, a straight-line script
-0.026 (benchmarks/results/envs_bounds.md); the paper reports 0.085 after full training.
+0.026 (reproduction/benchmarks/results/envs_bounds.md); the paper reports 0.085 after full training.
 
     python examples/train_point_mass.py [--steps 5000] [--seed 0]
 """

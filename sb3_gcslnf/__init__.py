@@ -3,6 +3,7 @@
 from pathlib import Path
 
 from sb3_gcslnf.algorithms import ALGORITHMS, AlgorithmEntry
+from sb3_gcslnf.common.checkpoints import load_latest_checkpoint
 from sb3_gcslnf.common.episode_buffer import EpisodeReplayBuffer
 from sb3_gcslnf.common.evaluation import evaluate_final_distance
 from sb3_gcslnf.common.initial_bias import apply_initial_bias
@@ -22,7 +23,6 @@ from sb3_gcslnf.her import (
     make_her_tqc,
 )
 from sb3_gcslnf.her_a2c import HerA2C
-from sb3_gcslnf.instruments.checkpoints import load_latest_checkpoint
 from sb3_gcslnf.wgcsl import WGCSL
 
 register_envs()

@@ -12,7 +12,7 @@ from gymnasium import spaces
 from stable_baselines3.common.base_class import BaseAlgorithm
 from stable_baselines3.common.logger import configure
 
-from sb3_gcslnf import ALGORITHMS
+from sb3_gcslnf import ALGORITHMS, GCSL
 from tests.goal_envs import ContinuousPointEnv
 
 POINT_MASS = "sb3_gcslnf/PointMass-v0"
@@ -90,3 +90,14 @@ def last_logged_row(model: BaseAlgorithm, steps: int, tmp_path) -> dict[str, flo
     with open(tmp_path / "progress.csv") as handle:
         rows = list(csv.DictReader(handle))
     return {key: float(value) for key, value in rows[-1].items() if value != ""}
+
+
+class ToyGCSL(GCSL):
+    """A new algorithm as a user would add one (here: GCSL with another name and default batch size).
+
+    :param batch_size: hindsight tuples per gradient step (64 here).
+    :param kwargs: as ``GCSL``.
+    """
+
+    def __init__(self, policy, env, batch_size: int = 64, **kwargs):
+        super().__init__(policy, env, batch_size=batch_size, **kwargs)

@@ -97,7 +97,7 @@ def test_her_a2c_learns_point_mass():
     distance = evaluate_final_distance(model, gym.make(POINT_MASS), n_episodes=50)["distance"].mean()
     print(f"HER A2C point mass: final distance {distance:.3f} after {time.perf_counter() - start:.0f} s")
     # A random policy ends about 1.05 away; eq. 15 as written (importance_clip=None) collapses to one action and
-    # ends 0.7-0.95 away at 30k steps, the default (ratios truncated at 1) 0.05-0.12 (benchmarks/results/sweeps/).
+    # ends 0.7-0.95 away at 30k steps, the default (ratios truncated at 1) 0.05-0.12 (reproduction/benchmarks/results/sweeps/).
     assert distance < 0.4
 
 

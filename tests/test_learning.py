@@ -1,5 +1,5 @@
 """GCSL-NF learns point mass: the final distance ends far below a random policy's (about 1.05,
-benchmarks/results/envs_bounds.md)."""
+reproduction/benchmarks/results/envs_bounds.md)."""
 
 import gymnasium as gym
 import pytest

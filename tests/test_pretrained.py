@@ -1,4 +1,4 @@
-"""The pretrained agents (``benchmarks/pretrained.py``): one per env GCSL-NF supports, each loads without its env
+"""The pretrained agents (``reproduction/benchmarks/pretrained.py``): one per env GCSL-NF supports, each loads without its env
 and plays greedy episodes, the README lists them, and the zoo's enjoy finds them in rl-zoo3's layout."""
 
 from __future__ import annotations

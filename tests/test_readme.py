@@ -21,8 +21,8 @@ def test_ci_runs_the_readme_test_command_and_the_readme_has_two_set_up_commands(
 def test_the_readme_is_a_front_page_and_its_summary_is_the_reports():
     readme = (ROOT / "README.md").read_text()
     assert len(readme.splitlines()) <= 250
-    shown = readme.split("<!-- summary: experiments/summary.md -->\n", 1)[1].split("\n<!-- end of summary -->", 1)[0]
-    assert shown == (ROOT / "experiments" / "summary.md").read_text().strip()  # written by the report, copied here
+    shown = readme.split("<!-- summary: reproduction/grid/summary.md -->\n", 1)[1].split("\n<!-- end of summary -->", 1)[0]
+    assert shown == (ROOT / "reproduction" / "grid" / "summary.md").read_text().strip()  # written by the report, copied here
     assert "2509.03206" in readme and "Autonomous Learning From Success and Failure" in readme
     for link in re.findall(r"\]\(((?:docs|CHANGELOG|CONTRIBUTING|CITATION|LICENSE)[^)#]*)\)", readme):
         assert (ROOT / link).exists(), link

@@ -1,4 +1,4 @@
-"""The algorithm registry and the paper's table rows agree with each other and with the env registry."""
+"""The algorithm registry: every algorithm registered once, and each builds on the envs it supports."""
 
 from __future__ import annotations
 
@@ -7,8 +7,7 @@ import pytest
 from sb3_contrib import TQC
 from stable_baselines3 import DDPG, DQN
 
-from sb3_gcslnf import ALGORITHMS, ENVIRONMENTS, GCSL, GCSLNF, WGCSL, ContrastiveRL, HerA2C
-from sb3_gcslnf.experiments.tables import EXTRA_3, EXTRA_4, ROWS, TABLE_3, TABLE_4
+from sb3_gcslnf import ALGORITHMS, GCSL, GCSLNF, WGCSL, ContrastiveRL, HerA2C
 from sb3_gcslnf.her import LearnedRewardDDPG, LearnedRewardDQN
 
 
@@ -21,7 +20,6 @@ def test_every_algorithm_of_the_paper_and_the_extra_columns_is_registered_once()
     }  # fmt: skip
     assert all(name == entry.name for name, entry in ALGORITHMS.items())
     assert ALGORITHMS["her_dqn_tuned"].paper_name == "HER DQN (tuned)" and ALGORITHMS["her_tqc"].paper_name == "TQC + HER"
-    assert {*TABLE_3, *TABLE_4, *EXTRA_3, *EXTRA_4} == set(ALGORITHMS)
 
 
 @pytest.mark.parametrize("name", ALGORITHMS)
@@ -33,31 +31,3 @@ def test_make_builds_the_registered_class_on_each_env_it_supports(name):
             continue
         model = entry.make(env, seed=0, policy_kwargs=dict(net_arch=[8]))
         assert type(model) is entry.model_class and model.seed == 0
-
-
-@pytest.mark.parametrize("row", ROWS.values(), ids=lambda row: row.name)
-def test_each_row_reports_its_envs_metrics_for_algorithms_that_support_it(row):
-    env_entry = ENVIRONMENTS[row.env_id]
-    assert row.metrics == env_entry.table_metrics
-    assert row.algorithms in (TABLE_3, TABLE_4)
-    discrete = row.algorithms == TABLE_3
-    assert row.extra_algorithms == (EXTRA_3 if discrete else EXTRA_4)
-    assert row.all_algorithms == row.algorithms + row.extra_algorithms
-    assert all(set(row.extra_algorithms).isdisjoint(cells) for cells in row.paper.values())  # no figure in the paper
-    for algorithm in row.all_algorithms:
-        supported = ALGORITHMS[algorithm].action_spaces
-        assert (gym.spaces.Discrete in supported) if discrete else (gym.spaces.Box in supported), algorithm
-    assert row.steps in (30_000, 50_000)
-    assert row.initial_bias == (row.name == "initial_bias")
-    if row.initial_bias:
-        assert env_entry.initial_bias_action is not None
-
-
-def test_the_papers_figures_are_read_cell_by_cell():
-    assert ROWS["four_room"].paper["distance"]["gcslnf"] == (0.495, 0.089)
-    assert ROWS["lidar"].paper["position_distance"]["wgcsl"] == (0.379, 0.043)
-    assert ROWS["fetch_push"].paper["distance"]["her_ddpg"] == (0.171, 0.003)
-    assert list(ROWS) == [
-        "point_mass", "initial_bias", "obstacle", "four_room", "lidar", "pusher",
-        "car_point_mass", "car_four_room", "fetch_reach", "fetch_push",
-    ]  # fmt: skip

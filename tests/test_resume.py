@@ -16,7 +16,7 @@ import pytest
 from stable_baselines3.common.callbacks import CheckpointCallback
 
 from sb3_gcslnf import GCSLNF, EpisodeReplayBuffer
-from sb3_gcslnf.instruments.checkpoints import checkpoint_steps, load_latest_checkpoint
+from sb3_gcslnf.common.checkpoints import checkpoint_steps, load_latest_checkpoint
 from tests.algorithm_checks import POINT_MASS, small_model
 
 

@@ -18,9 +18,9 @@ from rl_zoo3.exp_manager import ExperimentManager
 from stable_baselines3 import HerReplayBuffer
 from stable_baselines3.common.env_util import make_vec_env
 
+from gcslnf_reproduction.tables import ROWS
 from sb3_gcslnf import ALGORITHMS, ENVIRONMENTS
 from sb3_gcslnf.common.torch_layers import DEFAULT_NET_ARCH
-from sb3_gcslnf.experiments.tables import ROWS
 from sb3_gcslnf.her import (
     LearnedRewardHerReplayBuffer,
     her_ddpg_kwargs,

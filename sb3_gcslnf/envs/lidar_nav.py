@@ -13,7 +13,7 @@ the map reads as [0, 2]^2 like the point mass's [-1, 1]^2). Desired goal: the sc
 pose, its heading uniform in [0, 2 pi). ``info`` adds the physical ``position_distance`` (Euclidean, in units of
 the map's side, ``position_unit`` = 200) and ``orientation_distance`` (absolute heading difference wrapped to
 [0, pi], radians), the two numbers of the paper's table 3. The start, the goal heading and the unit are open in
-the paper; the defaults are the reading its baseline columns chose (``benchmarks/calibration.py``).
+the paper; the defaults are the reading its baseline columns chose (``reproduction/benchmarks/calibration.py``).
 ``is_success`` thresholds the scan distance (default 1.0). Horizon T = 50. The scripted policy
 :func:`lidar_straight_line` drives towards the goal using the true pose.
 """

@@ -43,7 +43,7 @@ def proximity_threshold(logits: th.Tensor) -> th.Tensor:
     return -(logits < 0).float()
 
 
-DEFAULT_REWARD_FORM = "log_proximity"  # far pairs stay apart; under p - 1 they all sit near -1 (benchmarks/learned_reward.py)
+DEFAULT_REWARD_FORM = "log_proximity"  # far pairs stay apart; under p - 1 they all sit near -1 (measured: the docs)
 REWARD_FORMS: dict[str, Callable[[th.Tensor], th.Tensor]] = {
     "proximity_minus_one": proximity_minus_one,
     "log_proximity": log_proximity,
@@ -58,7 +58,7 @@ class LearnedRewardHerReplayBuffer(HerReplayBuffer):
     ``...SAC``, ``...TQC``) save p_phi with the model and log its loss.
 
     :param reward_form: how the proximity p becomes a reward: ``"log_proximity"`` (log p, the default: the form
-        that learned best, ``benchmarks/learned_reward.py``), ``"proximity_minus_one"`` (p - 1) or
+        that learned best, ``reproduction/benchmarks/learned_reward.py``), ``"proximity_minus_one"`` (p - 1) or
         ``"threshold"`` (-1 where p < 1/2, else 0); ``REWARD_FORMS``.
     :param distance_kwargs: keyword arguments of ``LearnedDistance`` (threshold n = 5, ``net_arch``,
         ``pairs_per_step``, ...).

@@ -27,12 +27,12 @@ import gymnasium as gym
 import yaml
 from torch import nn
 
+from gcslnf_reproduction.identity import resolved_arguments
+from gcslnf_reproduction.tables import ROWS, TableRow
 from sb3_gcslnf.algorithms import ALGORITHMS
 from sb3_gcslnf.common.torch_layers import DEFAULT_NET_ARCH
 from sb3_gcslnf.distances import DISTANCES
 from sb3_gcslnf.envs import ENVIRONMENTS
-from sb3_gcslnf.experiments.identity import resolved_arguments
-from sb3_gcslnf.experiments.tables import ROWS, TableRow
 from sb3_gcslnf.her import (
     her_ddpg_kwargs,
     her_ddpg_learned_reward_kwargs,
