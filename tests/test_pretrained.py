@@ -9,12 +9,13 @@ from pathlib import Path
 
 import gymnasium as gym
 import pytest
+import yaml
 
-from sb3_gcslnf import ALGORITHMS, ENVIRONMENTS, GCSLNF, evaluate_final_distance
-from sb3_gcslnf.zoo.hyperparams import action_space_of
+from sb3_gcslnf import ENVIRONMENTS, GCSLNF, evaluate_final_distance
+from sb3_gcslnf.zoo.launcher import HYPERPARAMS
 
 ROOT = Path(__file__).parents[1]
-SUPPORTED = [env_id for env_id in ENVIRONMENTS if ALGORITHMS["gcslnf"].supports(action_space_of(env_id))]
+SUPPORTED = list(yaml.safe_load((HYPERPARAMS / "gcslnf.yml").read_text()))  # every env GCSL-NF supports
 
 
 def model_file(env_id: str) -> Path:

@@ -1,26 +1,28 @@
-"""The rl-zoo3 files: current with the registries, and every entry builds the model it describes through
-rl-zoo3's own ExperimentManager; the Optuna samplers, converters and objective."""
+"""The rl-zoo3 files of ``hyperparams/``: one entry per env an algorithm supports, each building its model through
+rl-zoo3's own ExperimentManager, none restating a default, the HER entries holding their helpers' settings; the
+Optuna samplers, converters and objective."""
 
 from __future__ import annotations
 
 import argparse
-import dataclasses
 import functools
 import inspect
 from pathlib import Path
+from typing import Any
 
+import gymnasium as gym
 import numpy as np
 import optuna
 import pytest
 import rl_zoo3
 import yaml
+from gymnasium.envs.registration import load_env_creator
 from rl_zoo3.exp_manager import ExperimentManager
 from stable_baselines3 import HerReplayBuffer
 from stable_baselines3.common.env_util import make_vec_env
+from torch import nn
 
-from gcslnf_reproduction.tables import ROWS
-from sb3_gcslnf import ALGORITHMS, ENVIRONMENTS
-from sb3_gcslnf.common.torch_layers import DEFAULT_NET_ARCH
+from sb3_gcslnf import ALGORITHMS, ENVIRONMENTS, EpisodeReplayBuffer
 from sb3_gcslnf.her import (
     LearnedRewardHerReplayBuffer,
     her_ddpg_kwargs,
@@ -34,21 +36,17 @@ from sb3_gcslnf.her import (
 from sb3_gcslnf.her.her import TQC_ENTRIES
 from sb3_gcslnf.her.learned_reward_models import SAVING_P_PHI
 from sb3_gcslnf.zoo import register_with_zoo
-from sb3_gcslnf.zoo.hyperparams import (
-    HER_SETTINGS,
-    LISTED,
-    action_space_of,
-    file_text,
-    first_row,
-    her_helper,
-    package_settings,
-)
 from sb3_gcslnf.zoo.launcher import HYPERPARAMS
 from sb3_gcslnf.zoo.objective import FinalDistanceTrialEvalCallback
 from sb3_gcslnf.zoo.samplers import CONVERTERS, SAMPLERS
 from tests.algorithm_checks import POINT_MASS, small_model
 
-ENTRIES = [(name, env_id) for name in ALGORITHMS for env_id in yaml.safe_load((HYPERPARAMS / f"{name}.yml").read_text())]
+FILES = {name: yaml.safe_load((HYPERPARAMS / f"{name}.yml").read_text()) for name in ALGORITHMS}
+ENTRIES = [(name, env_id) for name, entries in FILES.items() for env_id in entries]
+ENTRY_IDS = [f"{name}-{env_id.split('/')[1]}" for name, env_id in ENTRIES]
+# rl-zoo3's own keys: what it reads besides the constructor's arguments (the budget, the noise it builds, VecNormalize)
+ZOO_KEYS = {"n_timesteps", "policy", "monitor_kwargs", "normalize", "noise_type", "noise_std", "env_kwargs"}
+TEXT_KEYS = {"policy_kwargs", "replay_buffer_kwargs"}  # Python text that rl-zoo3 evaluates
 # the HER baselines' helpers: T -> their settings (DDPG's noise for 4 action dimensions)
 HELPERS = {"her_dqn": her_dqn_kwargs, "her_ddpg": functools.partial(her_ddpg_kwargs, 4), "her_dqn_tuned": her_dqn_tuned_kwargs,
            "her_tqc": her_tqc_kwargs, "her_dqn_learned": her_dqn_learned_reward_kwargs,
@@ -63,22 +61,39 @@ def zoo():
     register_with_zoo()
 
 
-@pytest.mark.parametrize("name", ALGORITHMS)
-def test_each_file_is_what_the_registries_generate(name):
-    assert (HYPERPARAMS / f"{name}.yml").read_text() == file_text(name), "run python -m sb3_gcslnf.zoo.hyperparams"
+def python_value(text: str) -> Any:
+    """A setting rl-zoo3 evaluates (``"dict(net_arch=[64, 64])"``), read here with only ``dict`` and ``nn`` in sight."""
+    return eval(text, {"__builtins__": {}, "dict": dict, "nn": nn})
+
+
+def defaults(function: Any) -> dict[str, Any]:
+    """The keyword arguments of ``function`` that have defaults, with them."""
+    return {p.name: p.default for p in inspect.signature(function).parameters.values() if p.default is not p.empty}
+
+
+def action_space(env_id: str) -> gym.spaces.Space:
+    """The action space of a registered env, without building Fetch (whose gymnasium-robotics may be missing)."""
+    if ENVIRONMENTS[env_id].extra == "robotics":
+        return gym.spaces.Box(-1.0, 1.0, shape=(4,))
+    return gym.make(env_id).action_space
+
+
+def buffer_class(name: str, entry: dict[str, Any]) -> type:
+    classes = {"HerReplayBuffer": HerReplayBuffer, "LearnedRewardHerReplayBuffer": LearnedRewardHerReplayBuffer}
+    return classes[entry["replay_buffer_class"]] if "replay_buffer_class" in entry else EpisodeReplayBuffer
 
 
 @pytest.mark.parametrize("name", ALGORITHMS)
 def test_each_file_covers_every_env_of_its_action_type(name):
-    settings = yaml.safe_load((HYPERPARAMS / f"{name}.yml").read_text())
-    expected = [env_id for env_id in ENVIRONMENTS if ALGORITHMS[name].supports(action_space_of(env_id))]
+    expected = [env_id for env_id in ENVIRONMENTS if ALGORITHMS[name].supports(action_space(env_id))]
     assert expected  # every algorithm has an env
-    assert list(settings) == expected
-    for entry in settings.values():
+    assert list(FILES[name]) == expected
+    for entry in FILES[name].values():
+        assert entry["policy"] == "MultiInputPolicy" and entry["n_timesteps"] > 0
         assert entry["monitor_kwargs"] == "dict(info_keywords=('is_success', 'distance'))"
 
 
-@pytest.mark.parametrize("name, env_id", ENTRIES, ids=[f"{n}-{e.split('/')[1]}" for n, e in ENTRIES])
+@pytest.mark.parametrize("name, env_id", ENTRIES, ids=ENTRY_IDS)
 def test_every_entry_builds_its_model_in_rl_zoo3(name, env_id, tmp_path):
     if ENVIRONMENTS[env_id].extra:
         pytest.importorskip("gymnasium_robotics")
@@ -87,75 +102,64 @@ def test_every_entry_builds_its_model_in_rl_zoo3(name, env_id, tmp_path):
     model, _ = manager.setup_experiment()
     registered = ALGORITHMS[name].model_class
     assert type(model) is SAVING_P_PHI.get(registered, registered)  # SB3's classes as those that save p_phi
-    settings = yaml.safe_load((HYPERPARAMS / f"{name}.yml").read_text())[env_id]
-    structured = ("learning_rate", "train_freq", "future_discount", "distance_class", "distance_kwargs")  # resolved or text
-    described = [key for key in LISTED if key not in structured]
-    described += ["target_update_interval", "exploration_fraction", "exploration_final_eps"]  # the HER baselines'
-    for key in (key for key in described if key in settings):
-        assert getattr(model, key) == settings[key], key
-    assert model.lr_schedule(1.0) == settings["learning_rate"]  # rl-zoo3 makes it a ConstantSchedule
-    helper = her_helper(name, env_id)[0] if name in HELPERS else None
-    policy_kwargs = (
-        helper(ENVIRONMENTS[env_id].max_episode_steps)["policy_kwargs"] if helper else {"net_arch": DEFAULT_NET_ARCH}
-    )
-    assert (model.get_vec_normalize_env() is not None) == settings.get("normalize", False)  # rl-zoo3 wraps the env
-    assert {key: model.policy_kwargs[key] for key in policy_kwargs} == policy_kwargs
-    if helper:
-        assert isinstance(model.replay_buffer, HerReplayBuffer) and model.replay_buffer.n_sampled_goal == 4
-        learned = helper(ENVIRONMENTS[env_id].max_episode_steps)["replay_buffer_class"] is LearnedRewardHerReplayBuffer
-        assert isinstance(model.replay_buffer, LearnedRewardHerReplayBuffer) == learned
+    entry = FILES[name][env_id]
+    for key in entry.keys() - ZOO_KEYS - TEXT_KEYS - {"learning_rate", "train_freq", "replay_buffer_class"}:
+        assert getattr(model, key) == entry[key], key
+    assert model.lr_schedule(1.0) == entry.get("learning_rate", defaults(registered.__init__)["learning_rate"])
+    assert type(model.replay_buffer) is buffer_class(name, entry)
+    written = python_value(entry.get("policy_kwargs", "dict()"))
+    assert {key: model.policy_kwargs[key] for key in written} == written
+    assert (model.get_vec_normalize_env() is not None) == entry.get("normalize", False)  # rl-zoo3 wraps the env
     model.env.close()
 
 
-@pytest.mark.parametrize("name", [name for name in ALGORITHMS if name not in HER_SETTINGS])
-def test_the_zoo_entries_of_the_package_algorithms_are_their_constructors_defaults(name):
-    """Nothing restated by hand: every listed argument the constructor has, at its default unless the env's first
-    table row changes it."""
-    parameters = inspect.signature(ALGORITHMS[name].model_class.__init__).parameters
-    for env_id, entry in yaml.safe_load((HYPERPARAMS / f"{name}.yml").read_text()).items():
-        exceptions = first_row(env_id).algorithm_kwargs.get(name, {})
-        listed = {key: entry[key] for key in LISTED if key in entry and key not in ("distance_class", "distance_kwargs")}
-        expected = {key: exceptions.get(key, parameters[key].default) for key in LISTED if key in parameters}
-        assert listed == {key: value for key, value in expected.items() if key in listed}, env_id
-        assert set(LISTED) & set(parameters) <= set(entry), env_id
-        assert entry["policy_kwargs"].startswith(f"dict(net_arch={list(DEFAULT_NET_ARCH)}, activation_fn=nn.SiLU")
-
-
-def test_a_rows_exception_reaches_the_zoo_entry_of_its_env():
-    """The car four-room's GCSL-NF draws geometric offsets (the row's measured choice), the car point mass's the
-    constructor's default."""
-    entries = yaml.safe_load((HYPERPARAMS / "gcslnf.yml").read_text())
-    assert entries["sb3_gcslnf/CarFourRoom-v0"]["future_discount"] == 0.9
-    assert entries["sb3_gcslnf/CarPointMass-v0"]["future_discount"] == "auto"
-
-
-def test_a_rows_exception_the_entry_cannot_hold_is_refused(monkeypatch):
-    row = ROWS["car_four_room"]
-    monkeypatch.setitem(ROWS, "car_four_room", dataclasses.replace(row, algorithm_kwargs={"gcslnf": {"device": "cpu"}}))
-    with pytest.raises(ValueError, match=r"exceptions \['device'\] of gcslnf have no place in its zoo entry"):
-        package_settings("gcslnf", "sb3_gcslnf/CarFourRoom-v0")
-
-
-def test_every_her_baseline_has_its_helpers_settings_and_the_papers_reward():
-    assert set(HER_SETTINGS) == set(HELPERS)
-    env_rewarded = {name for name in HELPERS if HELPERS[name](50)["replay_buffer_class"] is HerReplayBuffer}
-    assert env_rewarded == {name for name, entry in ALGORITHMS.items() if entry.env_kwargs}  # p_phi's never read it
-    assert all(ALGORITHMS[name].env_kwargs == {"reward_type": "l2"} for name in env_rewarded)
+@pytest.mark.parametrize("name, env_id", ENTRIES, ids=ENTRY_IDS)
+def test_no_entry_restates_a_default(name, env_id):
+    """What an entry writes differs from what its class, policy, buffer and env would take anyway."""
+    entry, model_class = FILES[name][env_id], ALGORITHMS[name].model_class
+    for key in entry.keys() - ZOO_KEYS - TEXT_KEYS:
+        assert entry[key] != defaults(model_class.__init__).get(key, object()), key
+    policy = model_class.policy_aliases["MultiInputPolicy"]
+    policy = getattr(policy, "policy_class_for", lambda space: policy)(action_space(env_id))
+    owners = {"policy_kwargs": policy.__init__, "replay_buffer_kwargs": buffer_class(name, entry).__init__}
+    if "env_kwargs" in entry:
+        owners["env_kwargs"] = load_env_creator(gym.spec(env_id).entry_point)
+    for key, owner in owners.items():
+        written = entry.get(key, {})
+        written = python_value(written) if isinstance(written, str) else written
+        assert not {k: v for k, v in written.items() if defaults(owner).get(k, object()) == v}, (key, written)
 
 
 @pytest.mark.parametrize("name", HELPERS)
-def test_the_her_entries_hold_the_helpers_settings(name):
-    for env_id, entry in yaml.safe_load((HYPERPARAMS / f"{name}.yml").read_text()).items():
-        helper, normalize = her_helper(name, env_id)
-        assert entry.get("normalize", False) == normalize, env_id
+def test_the_her_entries_hold_their_helpers_settings(name):
+    """The zoo trains what ``make_her_*`` builds: each of the helper's settings is written, or is the class's default."""
+    model_defaults = defaults(ALGORITHMS[name].model_class.__init__)
+    for env_id, entry in FILES[name].items():
+        helper = HELPERS[name]
+        if name == "her_tqc":  # rl-zoo3's FetchReach-v1 entry normalises, its FetchPush-v1 one does not
+            normalizes = entry.get("normalize", False)
+            helper = next(settings for settings, normalize in TQC_ENTRIES.values() if normalize == normalizes)
         expected = helper(ENVIRONMENTS[env_id].max_episode_steps)
         plain = {key: value for key, value in expected.items() if isinstance(value, (int, float, str))}
-        assert {key: entry[key] for key in plain} == plain, env_id
-        written = eval(entry["replay_buffer_kwargs"], {"__builtins__": {}, "dict": dict})
-        form = {"reward_form": "log_proximity"} if name.endswith("_learned") else {}  # the learned reward's form
-        sb3_her = {"n_sampled_goal": 4, "goal_selection_strategy": "future"}
-        assert written == expected["replay_buffer_kwargs"] == {**sb3_her, **form}, env_id
-        assert entry.get("env_kwargs") == (ALGORITHMS[name].env_kwargs or None)
+        assert {key: entry.get(key, model_defaults[key]) for key in plain} == plain, env_id
+        assert buffer_class(name, entry) is expected["replay_buffer_class"], env_id
+        buffer_defaults = defaults(expected["replay_buffer_class"].__init__)
+        written = {**buffer_defaults, **python_value(entry.get("replay_buffer_kwargs", "dict()"))}
+        assert {key: written[key] for key in expected["replay_buffer_kwargs"]} == expected["replay_buffer_kwargs"], env_id
+        policy = ALGORITHMS[name].model_class.policy_aliases["MultiInputPolicy"]
+        written = {**defaults(policy.__init__), **python_value(entry["policy_kwargs"])}
+        assert {key: written[key] for key in expected["policy_kwargs"]} == expected["policy_kwargs"], env_id
+        noise = expected.get("action_noise")
+        assert entry.get("noise_std") == (None if noise is None else float(noise._sigma[0])), env_id
+        assert entry.get("env_kwargs") == (ALGORITHMS[name].env_kwargs or None), env_id
+
+
+def test_every_her_baseline_has_its_helpers_settings_and_the_papers_reward():
+    assert {name for name, entry in ALGORITHMS.items() if not hasattr(entry.model_class, "supported_action_spaces")} == {
+        *HELPERS}  # fmt: skip
+    env_rewarded = {name for name in HELPERS if HELPERS[name](50)["replay_buffer_class"] is HerReplayBuffer}
+    assert env_rewarded == {name for name, entry in ALGORITHMS.items() if entry.env_kwargs}  # p_phi's never read it
+    assert all(ALGORITHMS[name].env_kwargs == {"reward_type": "l2"} for name in env_rewarded)
 
 
 @pytest.mark.parametrize("helper", RL_ZOO3_SOURCES, ids=lambda helper: helper.__name__)

@@ -24,11 +24,12 @@ from pathlib import Path
 
 import gymnasium as gym
 import torch as th
+import yaml
 
 from gcslnf_reproduction.instruments.versions import versions_line
 from gcslnf_reproduction.spec import FINAL_SEED
-from sb3_gcslnf import ALGORITHMS, ENVIRONMENTS, GCSLNF, evaluate_final_distance
-from sb3_gcslnf.zoo.hyperparams import action_space_of
+from sb3_gcslnf import GCSLNF, evaluate_final_distance
+from sb3_gcslnf.zoo.launcher import HYPERPARAMS
 
 FOLDER = Path(__file__).resolve().parents[2] / "pretrained"
 KEPT = ("args.yml", "config.yml", "command.txt")  # what rl-zoo3's enjoy reads beside the model, and how it was made
@@ -98,7 +99,7 @@ def write_readme(rows: list[str]) -> str:
 
 def main() -> None:
     parser = argparse.ArgumentParser(description=__doc__.splitlines()[0])
-    supported = [env_id for env_id in ENVIRONMENTS if ALGORITHMS["gcslnf"].supports(action_space_of(env_id))]
+    supported = list(yaml.safe_load((HYPERPARAMS / "gcslnf.yml").read_text()))  # every env GCSL-NF supports
     parser.add_argument("--envs", nargs="+", choices=supported, default=supported)
     parser.add_argument("--retrain", action="store_true", help="train afresh an agent that is already there")
     args = parser.parse_args()
