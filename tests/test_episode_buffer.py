@@ -17,6 +17,7 @@ from hypothesis import HealthCheck, given, settings
 from hypothesis import strategies as st
 
 from sb3_gcslnf.common.episode_buffer import EpisodeReplayBuffer
+from sb3_gcslnf.distances import SuccessorDistance
 
 TAG_BOX = spaces.Box(-1e6, 1e6, shape=(2,), dtype=np.float32)
 OBSERVATION_SPACE = spaces.Dict({"observation": TAG_BOX, "achieved_goal": TAG_BOX, "desired_goal": TAG_BOX})
@@ -73,7 +74,7 @@ class TaggedFill:
 
 def as_numpy(samples):
     """A sampler's typed batch of tensors as the same NamedTuple of numpy arrays."""
-    return type(samples)(*(field.numpy() for field in samples))
+    return type(samples)(*(None if field is None else field.numpy() for field in samples))
 
 
 def _ids_and_steps(values) -> tuple[np.ndarray, np.ndarray]:
@@ -94,9 +95,9 @@ buffer_cases = st.integers(1, 3).flatmap(
 property_settings = settings(max_examples=60, deadline=None, suppress_health_check=[HealthCheck.too_slow])
 
 
-def _filled(case) -> tuple[TaggedFill, int, dict[int, int]]:
+def _filled(case, buffer_class: type[EpisodeReplayBuffer] = EpisodeReplayBuffer) -> tuple[TaggedFill, int, dict[int, int]]:
     n_envs, per_env, lengths, adds, threshold, seed = case
-    buffer = EpisodeReplayBuffer(per_env * n_envs, OBSERVATION_SPACE, ACTION_SPACE, device="cpu", n_envs=n_envs)
+    buffer = buffer_class(per_env * n_envs, OBSERVATION_SPACE, ACTION_SPACE, device="cpu", n_envs=n_envs)
     fill = TaggedFill(buffer, lengths)
     fill.add(adds)
     np.random.seed(seed)
@@ -271,7 +272,7 @@ def test_other_episodes_are_drawn_uniformly_by_episode():
 def test_rare_finished_transitions_are_still_sampled_uniformly():
     fill = TaggedFill(EpisodeReplayBuffer(400, OBSERVATION_SPACE, ACTION_SPACE, device="cpu"), [[2, 300]])
     fill.add(200)  # one finished episode of 2 transitions, 198 of a running one
-    assert fill.buffer.n_finished_transitions == 2
+    assert np.count_nonzero(fill.buffer.episode_length) == 2
     np.random.seed(0)
     episode, step = _ids_and_steps(as_numpy(fill.buffer.sample_hindsight(2000)).observations)
     assert set(episode) == {0} and np.mean(step == 0) == pytest.approx(0.5, abs=0.05)
@@ -284,11 +285,20 @@ def test_samplers_return_typed_tensor_batches_on_the_buffer_device():
     assert type(hindsight).__name__ == "HindsightSamples" and type(original).__name__ == "OriginalGoalSamples"
     assert hindsight.goals.shape == (4, 2) and original.steps_to_end.shape == (3,)
     assert all(isinstance(field, th.Tensor) and field.device.type == "cpu" for field in (*hindsight, *original))
-    transitions = fill.buffer.sample_state_transitions(5)
-    _, step = _ids_and_steps(transitions.states)
-    _, next_step = _ids_and_steps(transitions.next_states)
+    pairs = fill.buffer.sample_distance_pairs(5, threshold=2)
+    assert type(pairs).__name__ == "DistancePairs" and pairs.anchors.shape == (5, 2) and pairs.has_far_partner.dtype == th.bool
+
+
+def test_the_successor_distance_samples_consecutive_states_of_one_episode():
+    fill = TaggedFill(EpisodeReplayBuffer(100, OBSERVATION_SPACE, ACTION_SPACE, device="cpu"), [[6]])
+    fill.add(30)
+    batch = SuccessorDistance(2, lambda _: 1e-3).sample(fill.buffer, 15)
+    episode, step = _ids_and_steps(batch.states)
+    next_episode, next_step = _ids_and_steps(batch.next_states)
+    np.testing.assert_array_equal(next_episode, episode)
     np.testing.assert_array_equal(next_step, step + 1)
-    assert fill.buffer.sample_states(7).shape == (7, 2)
+    same_episode, _ = _ids_and_steps(batch.queries[5:10])
+    np.testing.assert_array_equal(same_episode, episode[5:10])  # the second third: a state of the row's own episode
 
 
 def test_nan_observation_is_refused_with_the_key_named():

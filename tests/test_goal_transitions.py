@@ -1,4 +1,4 @@
-"""Property tests of ``sample_goal_transitions`` on tagged episodes (see tests/test_episode_buffer.py)."""
+"""Property tests of ``GoalTransitionBuffer.sample_goal_transitions`` on tagged episodes (see tests/test_episode_buffer.py)."""
 
 from __future__ import annotations
 
@@ -7,7 +7,7 @@ import pytest
 from hypothesis import given
 from hypothesis import strategies as st
 
-from sb3_gcslnf.common.episode_buffer import EpisodeReplayBuffer
+from sb3_gcslnf.common.goal_transitions import GoalTransitionBuffer
 from tests.test_episode_buffer import (
     ACTION_SPACE,
     OBSERVATION_SPACE,
@@ -27,7 +27,7 @@ def negative_l1(achieved: np.ndarray, goals: np.ndarray) -> np.ndarray:
 @property_settings
 @given(buffer_cases, st.sampled_from([0.0, 0.3, 1.0]))
 def test_goal_transitions_follow_their_episode_and_relabel_only_with_future_goals(case, relabel_fraction):
-    fill, _, sampleable = _filled(case)
+    fill, _, sampleable = _filled(case, GoalTransitionBuffer)
     if not sampleable:
         with pytest.raises(RuntimeError, match="no finished episode"):
             fill.buffer.sample_goal_transitions(8, relabel_fraction, negative_l1)
@@ -55,7 +55,7 @@ def test_goal_transitions_follow_their_episode_and_relabel_only_with_future_goal
 
 
 def test_relabel_fraction_and_future_goals_are_uniform():
-    fill = TaggedFill(EpisodeReplayBuffer(400, OBSERVATION_SPACE, ACTION_SPACE, device="cpu"), [[10]])
+    fill = TaggedFill(GoalTransitionBuffer(400, OBSERVATION_SPACE, ACTION_SPACE, device="cpu"), [[10]])
     fill.add(400)
     np.random.seed(0)
     batch = as_numpy(fill.buffer.sample_goal_transitions(20_000, 0.3, negative_l1))
@@ -67,7 +67,7 @@ def test_relabel_fraction_and_future_goals_are_uniform():
 
 
 def test_time_limit_is_not_a_termination():
-    buffer = EpisodeReplayBuffer(20, OBSERVATION_SPACE, ACTION_SPACE, device="cpu")
+    buffer = GoalTransitionBuffer(20, OBSERVATION_SPACE, ACTION_SPACE, device="cpu")
     obs = {key: np.zeros((1, 2), np.float32) for key in OBSERVATION_SPACE.spaces}
     for t in range(4):
         done = np.array([t == 3])

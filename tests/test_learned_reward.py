@@ -93,7 +93,7 @@ def test_p_phi_trains_only_from_finished_episodes():
     add_episode(buffer, 2, 6)
     add_episode(buffer, 1, 8, finished=False)
     for _ in range(20):
-        for goals in buffer.sample_distance_pairs(64)[:4]:
+        for goals in buffer.sample_distance_pairs(64, buffer.distance.threshold)[:4]:
             assert set(goals[:, 0].numpy()) <= {0.0, 2.0}
     before = [p.detach().clone() for p in buffer.distance.parameters()]
     buffer.train_distance(30)
@@ -105,7 +105,7 @@ def test_the_pairs_follow_eq_6_to_8():
     lengths = {0: 10, 1: 4, 2: 12}
     for episode, length in lengths.items():
         add_episode(buffer, episode, length)
-    pairs = buffer.sample_distance_pairs(2000)
+    pairs = buffer.sample_distance_pairs(2000, buffer.distance.threshold)
     anchors, near, far, other = (g.numpy() for g in pairs[:4])
     has_far = pairs.has_far_partner.numpy()
     assert (near[:, 0] == anchors[:, 0]).all() and (np.abs(near[:, 1] - anchors[:, 1]) <= 2).all()  # D+: |i - j| <= n

@@ -23,7 +23,9 @@ def record_batches(model: GoalConditionedAlgorithm) -> list:
     """Wrap the buffer's samplers so that each batch they hand to training is kept."""
     batches = []
     for name in SAMPLERS:
-        sampler = getattr(model.replay_buffer, name)
+        sampler = getattr(model.replay_buffer, name, None)
+        if sampler is None:  # W-GCSL and HER A2C sample TD transitions, the others the episode buffer's tuples
+            continue
 
         def recording(*args, _sampler=sampler, **kwargs):
             batch = _sampler(*args, **kwargs)
@@ -45,7 +47,7 @@ def test_training_batches_are_on_the_scale_predict_sees(name):
     assert batches, "no sampler was called"
     for batch in batches:
         for field, values in batch._asdict().items():
-            if values.dtype.kind == "f" and values.ndim == 2:  # observations and goals; not flags, actions, rewards
+            if values is not None and values.dtype.kind == "f" and values.ndim == 2:  # observations, goals; not flags
                 assert np.abs(values).max() < 5, (type(batch).__name__, field)
 
 

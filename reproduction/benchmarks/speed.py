@@ -193,7 +193,7 @@ def sb3_sampler_call(buffer: EpisodeReplayBuffer) -> Callable[[], None]:
 
 def bytes_per_transition(buffer: EpisodeReplayBuffer) -> float:
     arrays = [*buffer.observations.values(), *buffer.next_observations.values(), buffer.actions, buffer.rewards,
-              buffer.dones, buffer.timeouts, buffer.episode_bounds, buffer.behaviour_log_probs]  # fmt: skip
+              buffer.dones, buffer.timeouts, buffer.episode_bounds]  # fmt: skip
     return sum(array.nbytes for array in arrays) / (buffer.buffer_size * buffer.n_envs)
 
 

@@ -19,7 +19,7 @@ from stable_baselines3.common.utils import safe_mean
 
 from sb3_gcslnf.common.episode_buffer import EpisodeReplayBuffer
 from sb3_gcslnf.common.goal_env_checks import check_action_noise, check_goal_env
-from sb3_gcslnf.common.hyperparameters import check_hyperparameters
+from sb3_gcslnf.common.hyperparameters import RULES, check_hyperparameters
 from sb3_gcslnf.common.policies import ActionSpaceSelector, GoalConditionedPolicy
 
 SelfGoalAlgorithm = TypeVar("SelfGoalAlgorithm", bound="GoalConditionedAlgorithm")
@@ -56,6 +56,8 @@ class GoalConditionedAlgorithm(OffPolicyAlgorithm):
     policy_aliases: ClassVar[dict[str, type[BasePolicy]]] = {}
     #: finished episodes the buffer must hold before the first gradient step
     min_episodes_to_train: ClassVar[int] = 1
+    #: the replay buffer by default, and the class every buffer given must derive from (it has the samplers used)
+    buffer_class: ClassVar[type[EpisodeReplayBuffer]] = EpisodeReplayBuffer
 
     policy: GoalConditionedPolicy
     replay_buffer: EpisodeReplayBuffer
@@ -83,10 +85,11 @@ class GoalConditionedAlgorithm(OffPolicyAlgorithm):
         action_noise: Any = None,
         tau: float = 1.0,
     ):
-        check_hyperparameters(type(self).__name__, locals())
-        replay_buffer_class = replay_buffer_class or EpisodeReplayBuffer
-        if not (isinstance(replay_buffer_class, type) and issubclass(replay_buffer_class, EpisodeReplayBuffer)):
-            raise ValueError(f"replay_buffer_class must be an EpisodeReplayBuffer (sub)class, got {replay_buffer_class!r}")
+        replay_buffer_class = replay_buffer_class or self.buffer_class
+        if not (isinstance(replay_buffer_class, type) and issubclass(replay_buffer_class, self.buffer_class)):
+            raise ValueError(
+                f"replay_buffer_class must be a {self.buffer_class.__name__} (sub)class, got {replay_buffer_class!r}"
+            )
         check_buffer_kwargs(replay_buffer_class, replay_buffer_kwargs or {})
         super().__init__(
             policy,
@@ -161,15 +164,24 @@ class GoalConditionedAlgorithm(OffPolicyAlgorithm):
             self.ep_distance_buffers: dict[str, deque[float]] = {}  # info key -> the latest episodes' final values
         return super()._setup_learn(total_timesteps, callback, reset_num_timesteps, tb_log_name, progress_bar)
 
+    @classmethod
+    def load(cls, path, env=None, device="auto", custom_objects=None, print_system_info=False, force_reset=True, **kwargs):
+        """SB3's ``load``; the restored arguments are checked by the rules the constructor checks them by."""
+        model = super().load(path, env, device, custom_objects, print_system_info, force_reset, **kwargs)
+        restored = {name: getattr(model, name) for name in RULES if hasattr(model, name)}
+        check_hyperparameters(f"{cls.__name__} loaded from {path}", restored)
+        return model
+
     def load_replay_buffer(self, path: str | pathlib.Path | io.BufferedIOBase, truncate_last_traj: bool = True) -> None:
         """SB3's ``load_replay_buffer``. The episodes that were running when the buffer was saved are dropped
         (with a warning): their ends were never stored, and the env has moved on. The episode the env runs now
-        is stored from its next step on, as an episode of its own."""
+        is stored from its next step on, as an episode of its own. A file of another buffer is refused, and the
+        model keeps the buffer it had."""
+        previous = self.replay_buffer
         super().load_replay_buffer(path, truncate_last_traj)
-        if not isinstance(self.replay_buffer, EpisodeReplayBuffer):
-            raise ValueError(
-                f"{type(self).__name__} needs an EpisodeReplayBuffer, the file holds a {type(self.replay_buffer)}"
-            )
+        if not isinstance(self.replay_buffer, self.buffer_class):
+            loaded, self.replay_buffer = self.replay_buffer, previous
+            raise ValueError(f"{type(self).__name__} needs a {self.buffer_class.__name__}, the file holds a {type(loaded)}")
         self._discard_unfinished_episodes("the loaded buffer's running episodes never finished")
 
     def _discard_unfinished_episodes(self, reason: str) -> None:

@@ -1,8 +1,9 @@
 """Checks of constructor arguments, one rule per argument name, with errors that name the argument and its range.
 
-Every algorithm of the package checks its arguments with ``check_hyperparameters`` before building anything; the
-HER factories check SB3's arguments the same way, and the rl-zoo3 launcher checks a yml file's values with it
-before training. A name has one meaning throughout the package, so one rule serves every algorithm.
+Every algorithm of the package checks its arguments with ``check_hyperparameters`` before building anything, and a
+loaded model its restored ones; the HER factories check SB3's arguments the same way, and the rl-zoo3 launcher a
+yml file's values before training. A name has one meaning throughout the package, so one rule serves every
+algorithm, with one wording.
 """
 
 from __future__ import annotations
@@ -56,9 +57,16 @@ def _train_freq(value: Any) -> str | None:
     if _integer(value) and value >= 1:
         return None
     pair = isinstance(value, (list, tuple)) and len(value) == 2
-    if pair and _integer(value[0]) and value[0] >= 1 and value[1] in ("step", "episode"):
+    unit = getattr(pair and value[1], "value", pair and value[1])  # SB3's TrainFreq, as a loaded model holds it
+    if pair and _integer(value[0]) and value[0] >= 1 and unit in ("step", "episode"):
         return None
     return 'must be an integer >= 1 or a pair (n >= 1, "step" or "episode")'
+
+
+def _future_discount(value: Any) -> str | None:
+    if isinstance(value, str) and value == "auto":
+        return None
+    return optional(real(0.0, 1.0, low_open=True, high_open=True))(value)
 
 
 def _gradient_steps(value: Any) -> str | None:
@@ -95,6 +103,7 @@ RULES: dict[str, Rule] = {
     "max_percentile": real(0.0, 100.0),
     "low_weight": real(0.0, 1.0),
     "relabel_fraction": real(0.0, 1.0),
+    "future_discount": _future_discount,  # "auto": GCSL-NF's choice by action space
     "ent_coef": real(0.0),
     "importance_clip": optional(real(0.0, low_open=True)),
     "logsumexp_coef": real(0.0),

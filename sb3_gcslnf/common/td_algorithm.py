@@ -6,8 +6,8 @@ import numpy as np
 import torch as th
 from stable_baselines3.common.utils import polyak_update
 
-from sb3_gcslnf.common.episode_buffer import GoalTransitions
 from sb3_gcslnf.common.goal_algorithm import GoalConditionedAlgorithm
+from sb3_gcslnf.common.goal_transitions import GoalTransitionBuffer, GoalTransitions
 from sb3_gcslnf.common.torch_layers import minimise
 from sb3_gcslnf.common.value_policies import ActorValuePolicy
 
@@ -30,7 +30,9 @@ class GoalTDAlgorithm(GoalConditionedAlgorithm):
     Subclasses set ``relabel_fraction`` and ``tau`` and implement ``_actor_loss``.
     """
 
+    buffer_class = GoalTransitionBuffer
     policy: ActorValuePolicy
+    replay_buffer: GoalTransitionBuffer
     relabel_fraction: float
     tau: float
 

@@ -9,8 +9,6 @@ def random_warmup_steps(env: VecEnv | None, random_episodes: int, episode_length
     """SB3's ``learning_starts`` for ``random_episodes`` trajectories of random actions (over all env columns):
     ``random_episodes * T``, with T = ``episode_length`` or the env's ``spec.max_episode_steps``.
     Without env and T (as in ``load``, which then restores the saved ``learning_starts``) it returns 0."""
-    if random_episodes < 0:
-        raise ValueError(f"random_episodes must be >= 0, got {random_episodes}")
     if random_episodes == 0 or (env is None and episode_length is None):
         return 0
     if episode_length is None:

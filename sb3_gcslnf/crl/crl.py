@@ -9,7 +9,7 @@ from stable_baselines3.common.noise import ActionNoise
 from stable_baselines3.common.policies import BasePolicy
 from stable_baselines3.common.type_aliases import GymEnv, Schedule
 
-from sb3_gcslnf.common.episode_buffer import EpisodeReplayBuffer, check_future_discount
+from sb3_gcslnf.common.episode_buffer import EpisodeReplayBuffer
 from sb3_gcslnf.common.goal_algorithm import GoalConditionedAlgorithm
 from sb3_gcslnf.common.hyperparameters import check_hyperparameters
 from sb3_gcslnf.common.torch_layers import minimise
@@ -87,7 +87,6 @@ class ContrastiveRL(GoalConditionedAlgorithm):
         _init_setup_model: bool = True,
     ):
         check_hyperparameters(type(self).__name__, locals())
-        check_future_discount(future_discount)
         if batch_size < 2:
             raise ValueError(f"binary NCE needs other rows as negatives: batch_size must be at least 2, got {batch_size}")
         super().__init__(

@@ -5,6 +5,7 @@ from __future__ import annotations
 import copy
 from typing import Any, NamedTuple
 
+import numpy as np
 import torch as th
 import torch.nn.functional as F
 from stable_baselines3.common.type_aliases import Schedule
@@ -12,7 +13,7 @@ from stable_baselines3.common.utils import polyak_update
 from stable_baselines3.common.vec_env import VecNormalize
 from torch import nn
 
-from sb3_gcslnf.common.episode_buffer import EpisodeReplayBuffer
+from sb3_gcslnf.common.episode_buffer import EpisodeReplayBuffer, normalised, uniform_states
 from sb3_gcslnf.common.torch_layers import concat_state_goal, mlp
 from sb3_gcslnf.distances.base import GoalDistance
 
@@ -92,14 +93,18 @@ class SuccessorDistance(GoalDistance):
     def sample(self, buffer: EpisodeReplayBuffer, batch_size: int, env: VecNormalize | None = None) -> SuccessorBatch:
         """``batch_size // 3`` transitions, each queried three times: at x_t itself, at a uniform state of its
         episode and at a state drawn from the whole buffer."""
-        transitions = buffer.sample_state_transitions(max(batch_size // 3, 1), env)
-        anywhere = buffer.sample_states(len(transitions.states), env)
-        return SuccessorBatch(
-            th.cat([transitions.states] * 3),
-            th.cat([transitions.next_states] * 3),
-            th.cat([transitions.states, transitions.same_episode_states, anywhere]),
-            (~transitions.terminated).float().repeat(3),
-        )
+        index = buffer.sample_transitions(max(batch_size // 3, 1))
+        same_episode = buffer.achieved_goals(index, uniform_states(index.length))
+        elsewhere = buffer.sample_transitions(len(index.position))  # a transition's episode, then a state of it
+        anywhere = buffer.achieved_goals(elsewhere, uniform_states(elsewhere.length))
+        states, next_states = (buffer.achieved_goals(index, step) for step in (index.step, index.step + 1))
+
+        def goals(*arrays: np.ndarray) -> th.Tensor:
+            return th.cat([buffer.to_torch(normalised(array, "desired_goal", env), copy=False) for array in arrays])
+
+        bootstrap = buffer.to_torch(~buffer.terminated(index), copy=False).float().repeat(3)
+        return SuccessorBatch(goals(states, states, states), goals(next_states, next_states, next_states),
+                              goals(states, same_episode, anywhere), bootstrap)  # fmt: skip
 
     def loss(self, batch: SuccessorBatch) -> th.Tensor:
         states, queries = batch.states, batch.queries

@@ -8,7 +8,7 @@ import torch as th
 from stable_baselines3.common.policies import BasePolicy
 from stable_baselines3.common.type_aliases import GymEnv, Schedule
 
-from sb3_gcslnf.common.episode_buffer import EpisodeReplayBuffer, check_future_discount
+from sb3_gcslnf.common.episode_buffer import EpisodeReplayBuffer
 from sb3_gcslnf.common.goal_algorithm import GoalConditionedAlgorithm
 from sb3_gcslnf.common.hyperparameters import check_hyperparameters
 from sb3_gcslnf.common.torch_layers import minimise
@@ -95,7 +95,6 @@ class GCSL(GoalConditionedAlgorithm):
             device=device,
             seed=seed,
         )
-        check_future_discount(future_discount)
         self.random_episodes = random_episodes
         self.episode_length = episode_length
         self.future_discount = future_discount

@@ -13,7 +13,7 @@ from stable_baselines3.common.policies import BasePolicy
 from stable_baselines3.common.type_aliases import GymEnv, Schedule
 from torch import nn
 
-from sb3_gcslnf.common.episode_buffer import EpisodeReplayBuffer, check_future_discount
+from sb3_gcslnf.common.episode_buffer import EpisodeReplayBuffer
 from sb3_gcslnf.common.goal_algorithm import GoalConditionedAlgorithm
 from sb3_gcslnf.common.hyperparameters import check_hyperparameters
 from sb3_gcslnf.common.normalization import unbounded
@@ -170,7 +170,7 @@ class GCSLNF(GoalConditionedAlgorithm):
     def _setup_model(self) -> None:
         if self.future_discount == "auto":
             self.future_discount = None if isinstance(self.action_space, spaces.Box) else 0.9
-        self._check_options()
+        self._check_box_only_options()
         super()._setup_model()
         goal_dim = spaces.flatdim(self.observation_space["desired_goal"])
         self.distance = self.distance_class(goal_dim, self.lr_schedule, **self.distance_kwargs).to(self.device)
@@ -179,16 +179,8 @@ class GCSLNF(GoalConditionedAlgorithm):
                 if isinstance(network, nn.Sequential):
                     network.compile(mode=self.compile_mode)  # in place: the state dict keeps its keys
 
-    def _check_options(self) -> None:
-        if not (isinstance(self.distance_interval, int) and self.distance_interval >= 1):
-            raise ValueError(f"distance_interval must be an int >= 1, got {self.distance_interval!r}")
-        if not (isinstance(self.policy_delay, int) and self.policy_delay >= 1):
-            raise ValueError(f"policy_delay must be an int >= 1, got {self.policy_delay!r}")
-        if not 0.0 < self.original_batch_fraction < 1.0:
-            raise ValueError(f"original_batch_fraction must be in (0, 1), got {self.original_batch_fraction!r}")
-        check_future_discount(self.future_discount)
-        if not 0.0 < self.tau <= 1.0:
-            raise ValueError(f"tau must be in (0, 1], got {self.tau!r}")
+    def _check_box_only_options(self) -> None:
+        """The actor's options (eq. 10-11) are refused with Discrete actions, which have no actor."""
         box_only = {
             "action_noise": self.action_noise is not None,
             "policy_delay": self.policy_delay != 1,

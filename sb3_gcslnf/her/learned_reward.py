@@ -21,8 +21,7 @@ from stable_baselines3.common.type_aliases import DictReplayBufferSamples
 from stable_baselines3.common.utils import ConstantSchedule
 from stable_baselines3.common.vec_env import VecEnv, VecNormalize
 
-from sb3_gcslnf.common.episode_storage import normalised
-from sb3_gcslnf.common.samplers.distance_pairs import far_states
+from sb3_gcslnf.common.episode_buffer import distance_pairs, normalised
 from sb3_gcslnf.common.samples import DistancePairs
 from sb3_gcslnf.common.torch_layers import minimise
 from sb3_gcslnf.distances.learned import LearnedDistance
@@ -147,7 +146,7 @@ class LearnedRewardHerReplayBuffer(HerReplayBuffer):
         firsts = self._episode_firsts()
         if len(firsts) < 2:
             return
-        loss = self.distance.loss(self._distance_pairs(max(n_pairs // 3, 1), firsts, env))
+        loss = self.distance.loss(self._distance_pairs(max(n_pairs // 3, 1), self.distance.threshold, firsts, env))
         minimise(loss, [self.distance.optimizer])
         self.distance_loss = loss.item()
 
@@ -161,41 +160,13 @@ class LearnedRewardHerReplayBuffer(HerReplayBuffer):
         positions = np.arange(filled)[:, None]
         return np.flatnonzero((self.ep_length[:filled] > 0) & (self.ep_start[:filled] % self.buffer_size == positions))
 
-    def _achieved_goals(self, start: np.ndarray, env_column: np.ndarray, state: np.ndarray) -> np.ndarray:
-        """Achieved goal of state ``state`` (0 <= state <= T) of each episode (its start and env column), raw."""
-        transition = np.maximum(state - 1, 0)  # state i >= 1 is the next observation of transition i - 1
-        goals = self.next_observations["achieved_goal"][(start + transition) % self.buffer_size, env_column]
-        first = state == 0
-        goals[first] = self.observations["achieved_goal"][start[first] % self.buffer_size, env_column[first]]
-        return goals
+    def sample_distance_pairs(self, batch_size: int, threshold: int, env: VecNormalize | None = None) -> DistancePairs:
+        """GCSL-NF's pairs for eq. 6-8 (the episode buffer's sampler) from finished episodes only: anchors uniform
+        over the states of the episodes of uniformly drawn finished transitions."""
+        return self._distance_pairs(batch_size, threshold, self._episode_firsts(), env)
 
-    def sample_distance_pairs(self, batch_size: int, env: VecNormalize | None = None) -> DistancePairs:
-        """GCSL-NF's pairs for eq. 6-8 from finished episodes only: anchors uniform over their states (an episode
-        drawn as a uniform finished transition's), D+ and D-1 partners in the anchor's episode, D-2 in another."""
-        return self._distance_pairs(batch_size, self._episode_firsts(), env)
-
-    def _distance_pairs(self, batch_size: int, firsts: np.ndarray, env: VecNormalize | None) -> DistancePairs:
-        """``sample_distance_pairs`` given ``_episode_firsts()`` (at least two)."""
-        threshold = self.distance.threshold
+    def _distance_pairs(self, batch_size: int, threshold: int, firsts: np.ndarray, env: VecNormalize | None) -> DistancePairs:
         finished = np.flatnonzero(self.ep_length[: self._filled()] > 0)
         position, column = np.divmod(finished[np.random.randint(len(finished), size=batch_size)], self.n_envs)
         start, length = self.ep_start[position, column], self.ep_length[position, column]
-        anchor = (np.random.rand(batch_size) * (length + 1)).astype(np.int64)
-        near = np.clip(np.rint(np.random.triangular(-threshold, 0.0, threshold, batch_size) + anchor), 0, length)
-        far, has_far = far_states(anchor, length + 1, threshold)
-        own = np.searchsorted(firsts, (start % self.buffer_size) * self.n_envs + column)
-        pick = np.random.randint(len(firsts) - 1, size=batch_size)
-        other_position, other_column = np.divmod(firsts[pick + (pick >= own)], self.n_envs)
-        other_length = self.ep_length[other_position, other_column]
-        other_state = (np.random.rand(batch_size) * (other_length + 1)).astype(np.int64)
-
-        def goals(*where: np.ndarray) -> th.Tensor:
-            return self.to_torch(normalised(self._achieved_goals(*where), "desired_goal", env)).flatten(1)
-
-        return DistancePairs(
-            goals(start, column, anchor),
-            goals(start, column, near.astype(np.int64)),
-            goals(start, column, far),
-            goals(other_position, other_column, other_state),
-            self.to_torch(has_far),
-        )
+        return distance_pairs(self, start, length, column, firsts, self.ep_length, threshold, env)

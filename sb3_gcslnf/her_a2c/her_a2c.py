@@ -10,10 +10,11 @@ from gymnasium import spaces
 from stable_baselines3.common.policies import BasePolicy
 from stable_baselines3.common.type_aliases import GymEnv, Schedule
 
-from sb3_gcslnf.common.episode_buffer import BEHAVIOUR_LOG_PROB, EpisodeReplayBuffer, GoalTransitions
+from sb3_gcslnf.common.goal_transitions import GoalTransitions
 from sb3_gcslnf.common.hyperparameters import check_hyperparameters
 from sb3_gcslnf.common.td_algorithm import GoalTDAlgorithm
 from sb3_gcslnf.common.value_policies import taken_log_probabilities
+from sb3_gcslnf.her_a2c.buffer import BEHAVIOUR_LOG_PROB, HerA2CReplayBuffer
 from sb3_gcslnf.her_a2c.losses import a2c_actor_loss, normalized, policy_entropy, truncated_importance_ratios
 from sb3_gcslnf.her_a2c.policies import HerA2CPolicy, MultiInputPolicy
 
@@ -50,7 +51,8 @@ class HerA2C(GoalTDAlgorithm):
     :param normalize_advantage: standardise the advantages over each batch before eq. 15 (False).
     :param train_freq: collect this many steps (or ``(n, "episode")``) between updates.
     :param gradient_steps: gradient steps per update; -1: one per env step collected.
-    :param replay_buffer_class: an ``EpisodeReplayBuffer`` (sub)class (the default).
+    :param replay_buffer_class: a ``HerA2CReplayBuffer`` (sub)class (the default: the behaviour log-probabilities
+        of eq. 15's importance ratios are stored with the transitions).
     :param replay_buffer_kwargs: its keyword arguments.
     :param policy_kwargs: the policy's keyword arguments (``net_arch`` [400, 300], ``activation_fn`` SiLU, ...).
     :param stats_window_size: episodes in the rollout/ means of the logger.
@@ -62,6 +64,7 @@ class HerA2C(GoalTDAlgorithm):
     """
 
     policy_aliases: ClassVar = {"MultiInputPolicy": cast(type[BasePolicy], MultiInputPolicy)}  # __new__ builds a concrete one
+    buffer_class = HerA2CReplayBuffer
     policy: HerA2CPolicy
     action_space: spaces.Discrete  # its only policy's
 
@@ -82,7 +85,7 @@ class HerA2C(GoalTDAlgorithm):
         normalize_advantage: bool = False,
         train_freq: int | tuple[int, str] = 1,
         gradient_steps: int = -1,
-        replay_buffer_class: type[EpisodeReplayBuffer] | None = None,
+        replay_buffer_class: type[HerA2CReplayBuffer] | None = None,
         replay_buffer_kwargs: dict[str, Any] | None = None,
         policy_kwargs: dict[str, Any] | None = None,
         stats_window_size: int = 100,
@@ -136,6 +139,7 @@ class HerA2C(GoalTDAlgorithm):
         advantages = normalized(advantages) if self.normalize_advantage else advantages
         weights = None
         if self.importance_clip is not None:
+            assert batch.behaviour_log_probs is not None  # HerA2CReplayBuffer records them
             weights = truncated_importance_ratios(log_probs, batch.behaviour_log_probs, self.importance_clip)
         entropy = policy_entropy(log_pi)
         loss = a2c_actor_loss(log_probs, advantages, weights) - self.ent_coef * entropy

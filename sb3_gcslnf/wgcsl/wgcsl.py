@@ -8,7 +8,7 @@ import torch as th
 from stable_baselines3.common.policies import BasePolicy
 from stable_baselines3.common.type_aliases import GymEnv, Schedule
 
-from sb3_gcslnf.common.episode_buffer import EpisodeReplayBuffer, GoalTransitions
+from sb3_gcslnf.common.goal_transitions import GoalTransitionBuffer, GoalTransitions
 from sb3_gcslnf.common.hyperparameters import check_hyperparameters
 from sb3_gcslnf.common.td_algorithm import GoalTDAlgorithm
 from sb3_gcslnf.common.value_policies import taken_log_probabilities
@@ -44,7 +44,7 @@ class WGCSL(GoalTDAlgorithm):
         target uses the current V, as eq. 19 is written).
     :param train_freq: collect this many steps (or ``(n, "episode")``) between updates.
     :param gradient_steps: gradient steps per update; -1: one per env step collected.
-    :param replay_buffer_class: an ``EpisodeReplayBuffer`` (sub)class (the default).
+    :param replay_buffer_class: a ``GoalTransitionBuffer`` (sub)class (the default).
     :param replay_buffer_kwargs: its keyword arguments.
     :param policy_kwargs: the policy's keyword arguments (``net_arch`` [400, 300], ``activation_fn`` SiLU, ...).
     :param stats_window_size: episodes in the rollout/ means of the logger.
@@ -75,7 +75,7 @@ class WGCSL(GoalTDAlgorithm):
         tau: float = 0.05,
         train_freq: int | tuple[int, str] = 1,
         gradient_steps: int = -1,
-        replay_buffer_class: type[EpisodeReplayBuffer] | None = None,
+        replay_buffer_class: type[GoalTransitionBuffer] | None = None,
         replay_buffer_kwargs: dict[str, Any] | None = None,
         policy_kwargs: dict[str, Any] | None = None,
         stats_window_size: int = 100,
