@@ -58,7 +58,6 @@ class GoalDistance(nn.Module):
         raise NotImplementedError
 
     def loss_and_proximity(self, batch: Any, x: th.Tensor, x_prime: th.Tensor) -> tuple[th.Tensor, th.Tensor]:
-        """The training loss and, without gradient, p(x, x') before this update; subclasses may reorder the two."""
-        with th.no_grad():
-            proximity = self.proximity(x, x_prime)
-        return self.loss(batch), proximity
+        """The training loss and, without gradient, p(x, x'), in the order the distance defines them (before its
+        update, as p_phi's; after it, as the successor distance's, normalised by the batch's quantile)."""
+        raise NotImplementedError

@@ -12,7 +12,7 @@ from torch import nn
 
 from sb3_gcslnf.common.episode_buffer import DistancePairs, EpisodeReplayBuffer
 from sb3_gcslnf.common.normalization import RunningNormalizer
-from sb3_gcslnf.common.torch_layers import concat_state_goal, mlp
+from sb3_gcslnf.common.torch_layers import mlp
 from sb3_gcslnf.distances.base import GoalDistance
 
 
@@ -77,7 +77,8 @@ class LearnedDistance(GoalDistance):
 
     def logits(self, x: th.Tensor, x_prime: th.Tensor) -> th.Tensor:
         """Logit of p(x, x'), shape (batch,)."""
-        return self.net(concat_state_goal(self.input_normalizer(x), self.input_normalizer(x_prime))).squeeze(1)
+        pair = th.cat([self.input_normalizer(x).flatten(1).float(), self.input_normalizer(x_prime).flatten(1).float()], 1)
+        return self.net(pair).squeeze(1)
 
     def proximity(self, x: th.Tensor, x_prime: th.Tensor) -> th.Tensor:
         return th.sigmoid(self.logits(x, x_prime))
@@ -92,3 +93,9 @@ class LearnedDistance(GoalDistance):
             cast(RunningNormalizer, self.input_normalizer).update(th.cat([batch.anchors, partners]))
         near, far, other = self.logits(th.cat([batch.anchors] * 3), partners).split(len(batch.anchors))
         return contrastive_distance_loss(near, far, other, batch.has_far_partner.float(), self.term_weights)
+
+    def loss_and_proximity(self, batch: DistancePairs, x: th.Tensor, x_prime: th.Tensor) -> tuple[th.Tensor, th.Tensor]:
+        """Eq. 9's loss and, without gradient, p(x, x') before this update: the L_o targets of eq. 4."""
+        with th.no_grad():
+            proximity = self.proximity(x, x_prime)
+        return self.loss(batch), proximity

@@ -13,6 +13,7 @@ from torch import nn
 from sb3_gcslnf.common.episode_buffer import DistancePairs, EpisodeReplayBuffer
 from sb3_gcslnf.common.torch_layers import mlp
 from sb3_gcslnf.distances.base import GoalDistance
+from sb3_gcslnf.distances.learned import LearnedDistance
 
 
 def nt_xent_loss(anchors: th.Tensor, positives: th.Tensor, temperature: float) -> th.Tensor:
@@ -79,3 +80,5 @@ class SimCLRTTDistance(GoalDistance):
 
     def loss(self, batch: DistancePairs) -> th.Tensor:
         return nt_xent_loss(self.embed(batch.anchors), self.embed(batch.near), self.temperature)
+
+    loss_and_proximity = LearnedDistance.loss_and_proximity  # the targets from p before its update, as p_phi's

@@ -17,7 +17,6 @@ from sb3_gcslnf.common.episode_buffer import EpisodeReplayBuffer
 from sb3_gcslnf.common.goal_algorithm import GoalConditionedAlgorithm
 from sb3_gcslnf.common.hyperparameters import check_hyperparameters
 from sb3_gcslnf.common.normalization import unbounded
-from sb3_gcslnf.common.torch_layers import minimise
 from sb3_gcslnf.distances import GoalDistance, LearnedDistance, distance_class_of
 from sb3_gcslnf.gcslnf.losses import feedback_loss, loss_original, loss_plus
 from sb3_gcslnf.gcslnf.policies import GCSLNFPolicy, MultiInputPolicy
@@ -219,10 +218,12 @@ class GCSLNF(GoalConditionedAlgorithm):
                 targets = self.distance.proximity(original.final_achieved_goals, original.desired_goals)
         original_loss = loss_original(logits.original_taken, targets, original.steps_to_end, self.gamma)
         total = feedback_loss(plus, original_loss, self.beta_plus, self.beta_original)
-        if distance_loss is None:
-            minimise(total, [self.policy.q_optimizer])
-        else:
-            minimise(total + distance_loss, [self.policy.q_optimizer, self.distance.optimizer])
+        optimizers = [self.policy.q_optimizer] + ([] if distance_loss is None else [self.distance.optimizer])
+        for optimizer in optimizers:  # Q and p have disjoint parameters: one backward pass serves both
+            optimizer.zero_grad(set_to_none=True)
+        (total if distance_loss is None else total + distance_loss).backward()
+        for optimizer in optimizers:
+            optimizer.step()
         logs = self._logs(plus, original_loss, distance_loss)
         if self._n_updates % self.policy_delay == 0:  # eq. 11 once every policy_delay steps of Q
             logs.update(self.policy.actor_step(hindsight, original, self.tau))

@@ -14,7 +14,6 @@ from torch import nn
 from sb3_gcslnf.common.episode_buffer import HindsightSamples, OriginalGoalSamples
 from sb3_gcslnf.common.normalization import RunningNormalizer
 from sb3_gcslnf.common.policies import ActionSpaceSelector, GoalConditionedPolicy
-from sb3_gcslnf.common.torch_layers import minimise
 from sb3_gcslnf.gcslnf.losses import action_penalty, actor_loss, pre_activation_penalty
 
 SATURATED = 0.99  # an action component beyond this magnitude counts as at the actor's bound
@@ -72,7 +71,7 @@ class GCSLNFPolicy(GoalConditionedPolicy):
         """concat(s, g), each normalised when ``normalize_inputs``."""
         if self.normalize_inputs:
             observation, goal = self.observation_normalizer(observation), self.goal_normalizer(goal)
-        return super().state_goal(observation, goal)
+        return th.cat([observation.flatten(1).float(), goal.flatten(1).float()], dim=1)
 
     def update_normalizers(self, hindsight: HindsightSamples, original: OriginalGoalSamples) -> None:
         """Add a training batch's observations and goals to the running statistics (with ``normalize_inputs``)."""
@@ -208,7 +207,9 @@ class ContinuousGCSLNFPolicy(GCSLNFPolicy):
         loss = actor_loss(self.q_logits(state_goal, actions)) + action_penalty(actions, self.action_l2)
         if self.pre_tanh_l2:
             loss = loss + pre_activation_penalty(pre_activation, self.pre_tanh_l2)
-        minimise(loss, [self.actor_optimizer])
+        self.actor_optimizer.zero_grad(set_to_none=True)
+        loss.backward()
+        self.actor_optimizer.step()
         polyak_update(self.actor.parameters(), self.actor_target.parameters(), tau)
         saturated = (actions.detach().abs() > SATURATED).float().mean()
         return {"actor_loss": loss.item(), "actor_saturation": saturated.item(),
