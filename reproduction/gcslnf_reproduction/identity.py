@@ -61,6 +61,15 @@ NEUTRAL_SETTINGS: dict[str, dict[str, Any]] = {
     },
 }
 
+#: classes whose code moved into another without a change of behaviour (the same parameters, bit for bit, after a
+#: fixed-seed run before and after the move): model class -> the class's name now -> its name before. Where a
+#: configuration names its replay buffer's class, the hash reads the name as the one before, so that the runs of
+#: before stay current.
+MOVED_CLASSES: dict[str, dict[str, str]] = {
+    "WGCSL": {"GoalTransitionBuffer": "EpisodeReplayBuffer"},  # TD transitions in a buffer of their own
+    "HerA2C": {"HerA2CReplayBuffer": "EpisodeReplayBuffer"},  # the behaviour log-probabilities in HER A2C's own buffer
+}
+CLASS_PATHS = ("hyperparameters.replay_buffer_class", "replay_buffer.class")
 
 #: the settings of a VecNormalize that change results
 NORMALIZATION_SETTINGS = ("norm_obs", "norm_reward", "norm_obs_keys", "clip_obs", "clip_reward", "gamma", "epsilon")
@@ -188,22 +197,24 @@ def current_configuration(recorded: dict[str, Any]) -> dict[str, Any] | None:
         return None
 
 
-def hashed_part(value: Any, neutral: dict[str, Any] | None = None, path: str = "") -> Any:
+def hashed_part(value: Any, neutral: dict[str, Any] | None = None, path: str = "", moved: dict[str, str] | None = None) -> Any:
     """``value`` without the keys of ``NOT_HASHED`` (at any depth) and the settings at their neutral values
-    (``NEUTRAL_SETTINGS`` of every model class and of the configuration's own)."""
+    (``NEUTRAL_SETTINGS`` of every model class and of the configuration's own), its buffer class by the name it had
+    (``MOVED_CLASSES``)."""
     if neutral is None:
         model_class = value.get("model_class", "") if isinstance(value, dict) else ""
         neutral = {**NEUTRAL_SETTINGS.get("*", {}), **NEUTRAL_SETTINGS.get(model_class, {})}
+        moved = MOVED_CLASSES.get(model_class, {})
     if isinstance(value, dict):
         kept = {}
         for key, item in value.items():
             inner = f"{path}{key}"
             if key not in NOT_HASHED and not (inner in neutral and neutral[inner] == item):
-                kept[key] = hashed_part(item, neutral, inner + ".")
+                kept[key] = hashed_part(item, neutral, inner + ".", moved)
         return kept
     if isinstance(value, list):
-        return [hashed_part(item, neutral, path) for item in value]
-    return value
+        return [hashed_part(item, neutral, path, moved) for item in value]
+    return (moved or {}).get(value, value) if path.rstrip(".") in CLASS_PATHS else value
 
 
 def configuration_hash(configuration: dict[str, Any]) -> str:
