@@ -11,9 +11,11 @@ import pytest
 import torch as th
 
 from sb3_gcslnf import GCSLNF
+from sb3_gcslnf.common.episode_buffer import EpisodeReplayBuffer
 from sb3_gcslnf.distances import DISTANCES as REGISTERED_DISTANCES
 from sb3_gcslnf.distances.simclr_tt import SimCLRTTDistance, nt_xent_loss
 from sb3_gcslnf.distances.successor import SuccessorBatch, SuccessorDistance, successor_td_target
+from tests.test_episode_buffer import ACTION_SPACE, OBSERVATION_SPACE, TaggedFill, _ids_and_steps
 
 POINT_MASS = "sb3_gcslnf/PointMass-v0"
 DISTANCES = [SimCLRTTDistance, SuccessorDistance]
@@ -168,3 +170,15 @@ def test_bad_arguments_are_refused():
         SimCLRTTDistance(2, lambda _: 1e-3, temperature=0.0)
     with pytest.raises(ValueError, match="gamma"):
         SuccessorDistance(2, lambda _: 1e-3, gamma=1.0)
+
+
+def test_the_successor_distance_samples_consecutive_states_of_one_episode():
+    fill = TaggedFill(EpisodeReplayBuffer(100, OBSERVATION_SPACE, ACTION_SPACE, device="cpu"), [[6]])
+    fill.add(30)
+    batch = SuccessorDistance(2, lambda _: 1e-3).sample(fill.buffer, 15)
+    episode, step = _ids_and_steps(batch.states)
+    next_episode, next_step = _ids_and_steps(batch.next_states)
+    np.testing.assert_array_equal(next_episode, episode)
+    np.testing.assert_array_equal(next_step, step + 1)
+    same_episode, _ = _ids_and_steps(batch.queries[5:10])
+    np.testing.assert_array_equal(same_episode, episode[5:10])  # the second third: a state of the row's own episode

@@ -17,7 +17,6 @@ from hypothesis import HealthCheck, given, settings
 from hypothesis import strategies as st
 
 from sb3_gcslnf.common.episode_buffer import EpisodeReplayBuffer
-from sb3_gcslnf.distances import SuccessorDistance
 
 TAG_BOX = spaces.Box(-1e6, 1e6, shape=(2,), dtype=np.float32)
 OBSERVATION_SPACE = spaces.Dict({"observation": TAG_BOX, "achieved_goal": TAG_BOX, "desired_goal": TAG_BOX})
@@ -287,18 +286,6 @@ def test_samplers_return_typed_tensor_batches_on_the_buffer_device():
     assert all(isinstance(field, th.Tensor) and field.device.type == "cpu" for field in (*hindsight, *original))
     pairs = fill.buffer.sample_distance_pairs(5, threshold=2)
     assert type(pairs).__name__ == "DistancePairs" and pairs.anchors.shape == (5, 2) and pairs.has_far_partner.dtype == th.bool
-
-
-def test_the_successor_distance_samples_consecutive_states_of_one_episode():
-    fill = TaggedFill(EpisodeReplayBuffer(100, OBSERVATION_SPACE, ACTION_SPACE, device="cpu"), [[6]])
-    fill.add(30)
-    batch = SuccessorDistance(2, lambda _: 1e-3).sample(fill.buffer, 15)
-    episode, step = _ids_and_steps(batch.states)
-    next_episode, next_step = _ids_and_steps(batch.next_states)
-    np.testing.assert_array_equal(next_episode, episode)
-    np.testing.assert_array_equal(next_step, step + 1)
-    same_episode, _ = _ids_and_steps(batch.queries[5:10])
-    np.testing.assert_array_equal(same_episode, episode[5:10])  # the second third: a state of the row's own episode
 
 
 def test_nan_observation_is_refused_with_the_key_named():

@@ -13,7 +13,7 @@ from stable_baselines3.common.vec_env import VecNormalize
 from gcslnf_reproduction.identity import configuration
 from gcslnf_reproduction.runs import run
 from gcslnf_reproduction.spec import RunSpec
-from reproduction.tests.interrupted_runs import killed_after_the_first_checkpoint
+from reproduction.tests.grid_runs import killed_after_the_first_checkpoint
 from sb3_gcslnf.common.checkpoints import latest_checkpoint
 from sb3_gcslnf.common.evaluation import as_trained
 

@@ -1,4 +1,4 @@
-"""A grid run that "dies" part-way, for the tests of resuming."""
+"""Small grid runs for the tests: a tiny one, and one that "dies" part-way, for the tests of resuming."""
 
 from __future__ import annotations
 
@@ -25,3 +25,11 @@ def killed_after_the_first_checkpoint(spec: RunSpec, results: Path, monkeypatch:
         patched.setattr(runs, "evaluate", killed_at_the_second_point)
         with pytest.raises(KeyboardInterrupt):
             run(spec, results)
+
+
+TINY = dict(eval_freq=150, eval_episodes=2, final_episodes=3)
+
+
+def tiny(seed: int = 0, steps: int = 300, **spec) -> RunSpec:
+    """A grid run of GCSL-NF on point mass small enough for a test."""
+    return RunSpec("gcslnf", "point_mass", seed, steps, **{**TINY, **spec})

@@ -1,0 +1,103 @@
+"""Bad input to the library, refused with a message naming it: out-of-range or mistyped arguments of every
+algorithm and of an rl-zoo3 file, NaN observations, predict's shapes, non-numeric actions; and the final distance
+repeats for a seed."""
+
+from __future__ import annotations
+
+import inspect
+
+import gymnasium as gym
+import numpy as np
+import pytest
+
+from sb3_gcslnf import ALGORITHMS, GCSLNF, evaluate_final_distance
+from tests.algorithm_checks import POINT_MASS
+
+
+@pytest.mark.parametrize("name", list(ALGORITHMS))
+def test_every_algorithm_refuses_out_of_range_or_mistyped_arguments_naming_them(name):
+    entry = ALGORITHMS[name]
+    env_id = POINT_MASS if entry.supports(gym.make(POINT_MASS).action_space) else "sb3_gcslnf/CarPointMass-v0"
+    accepted = inspect.signature(entry.model_class.__init__).parameters
+    for argument, value in [("batch_size", 0), ("batch_size", -1), ("gamma", 1.5), ("gamma", "0.9"), ("learning_rate", 0)]:
+        if argument not in accepted:  # ContrastiveRL has no gamma
+            continue
+        with pytest.raises(ValueError, match=rf"{argument} must be"):
+            entry.make(gym.make(env_id, **entry.env_kwargs), **{argument: value})
+
+
+def test_the_package_algorithms_check_their_own_arguments():
+    for name, argument, value in [("gcslnf", "alpha", -1), ("her_a2c", "importance_clip", -1),
+                                  ("wgcsl", "max_percentile", 101), ("gcsl", "random_episodes", -1),
+                                  ("crl", "logsumexp_coef", -0.5)]:  # fmt: skip
+        with pytest.raises(ValueError, match=rf"{argument} must be"):
+            ALGORITHMS[name].make(gym.make(POINT_MASS), **{argument: value})
+
+
+class NaNAfter(gym.Wrapper):
+    """Observations turn NaN after ``steps`` steps."""
+
+    def __init__(self, env: gym.Env, steps: int):
+        super().__init__(env)
+        self.steps, self.count = steps, 0
+
+    def step(self, action):
+        observation, *rest = self.env.step(action)
+        self.count += 1
+        if self.count > self.steps:
+            observation = {**observation, "observation": np.full_like(observation["observation"], np.nan)}
+        return observation, *rest
+
+    def compute_reward(self, *args):
+        return self.env.unwrapped.compute_reward(*args)
+
+
+@pytest.mark.parametrize("name", ["her_dqn", "her_dqn_tuned"])
+def test_the_her_baselines_refuse_nan_observations(name):
+    model = ALGORITHMS[name].make(NaNAfter(gym.make(POINT_MASS, reward_type="l2"), 30))
+    with pytest.raises(ValueError, match="found nan in observations"):
+        model.learn(200)
+
+
+def test_predict_checks_the_shape_of_every_key_and_the_batch_sizes():
+    model = GCSLNF("MultiInputPolicy", POINT_MASS)
+    observation = {key: np.zeros(2, np.float32) for key in ("observation", "achieved_goal", "desired_goal")}
+    with pytest.raises(ValueError, match=r"observation key 'desired_goal' has shape \(3,\); expected \(2,\)"):
+        model.predict({**observation, "desired_goal": np.zeros(3)})
+    batch = {key: np.zeros((4, 2), np.float32) for key in observation}
+    with pytest.raises(ValueError, match="different batch sizes: achieved_goal 4, desired_goal 3, observation 4"):
+        model.predict({**batch, "desired_goal": np.zeros((3, 2))})
+    assert model.predict(batch)[0].shape == (4,)
+
+
+@pytest.mark.parametrize("env_id", ["sb3_gcslnf/CarPointMass-v0", "sb3_gcslnf/CarFourRoom-v0", "sb3_gcslnf/FetchReach-v0"])
+def test_box_envs_refuse_non_numeric_actions_naming_env_and_action(env_id):
+    env = gym.make(env_id)
+    env.reset(seed=0)
+    with pytest.raises(ValueError, match=r"Env: action must be numbers of shape \(4,\), got 'abc'"):
+        env.step("abc")
+
+
+def test_the_final_distance_repeats_for_a_seed():
+    model = GCSLNF("MultiInputPolicy", POINT_MASS, seed=0)
+    env = gym.make(POINT_MASS)
+    first, second = (evaluate_final_distance(model, env, n_episodes=4, seed=7)["distance"] for _ in range(2))
+    np.testing.assert_array_equal(first, second)
+    with pytest.raises(ValueError, match="n_episodes must be an integer >= 1, got 0"):
+        evaluate_final_distance(model, env, n_episodes=0)
+
+
+def test_the_zoo_checks_a_yml_files_values_and_refuses_an_empty_one(tmp_path):
+    from sb3_gcslnf.zoo.launcher import zoo_arguments
+
+    bad = tmp_path / "bad.yml"
+    bad.write_text("sb3_gcslnf/PointMass-v0:\n  gamma: 3\n  batch_size: -5\n")
+    for algo in ("gcslnf", "her_dqn"):  # the package's and SB3's classes alike
+        with pytest.raises(SystemExit, match=r"bad\.yml \[sb3_gcslnf/PointMass-v0\]: gamma must be in \[0, 1\], got 3"):
+            zoo_arguments("train", ["--algo", algo, "--env", "sb3_gcslnf/PointMass-v0", "-conf", str(bad)])
+    empty = tmp_path / "empty.yml"
+    empty.write_text("")
+    with pytest.raises(SystemExit, match="holds no settings"):
+        zoo_arguments("train", ["--algo", "gcslnf", "--env", "sb3_gcslnf/PointMass-v0", "-conf", str(empty)])
+    with pytest.raises(SystemExit, match="has no entry for --env sb3_gcslnf/FourRoom-v0"):
+        zoo_arguments("train", ["--algo", "gcslnf", "--env", "sb3_gcslnf/FourRoom-v0", "-conf", str(bad)])
