@@ -138,3 +138,62 @@ class ShiftedPointEnv(ContinuousPointEnv):
 
     def step(self, action):
         return super().step(MatrixGoalEnv.MOVES[self._checked_action(action)] * 10)
+
+
+class NoInfoGoalEnv(gym.Env):
+    """A point in [-1, 1]^2 moved by 0.1 * action toward a goal, as a user's own goal env may be: the three goal keys
+    and a vectorised sparse ``compute_reward`` (0 within ``distance_threshold`` of the goal, else -1), and an empty
+    ``info`` at every step (no distance, no success); truncated after ``horizon`` steps.
+
+    :param horizon: steps per episode.
+    :param reward_type: ``"sparse"``, or ``"dense"`` (r = -||ag - g||, no success threshold).
+    """
+
+    distance_threshold = 0.3
+
+    def __init__(self, horizon: int = 20, reward_type: str = "sparse"):
+        box = spaces.Box(-1, 1, shape=(2,), dtype=np.float32)
+        self.observation_space = spaces.Dict({"observation": box, "achieved_goal": box, "desired_goal": box})
+        self.action_space = spaces.Box(-1, 1, shape=(2,), dtype=np.float32)
+        self.horizon, self.reward_type = horizon, reward_type
+
+    def compute_reward(self, achieved_goal, desired_goal, info):
+        distance = np.linalg.norm(np.asarray(achieved_goal) - np.asarray(desired_goal), axis=-1)
+        if self.reward_type == "sparse":
+            return -(distance > self.distance_threshold).astype(np.float32)
+        return -distance.astype(np.float32)
+
+    def _observation(self):
+        p = self.position.astype(np.float32)
+        return {"observation": p, "achieved_goal": p.copy(), "desired_goal": self.goal.astype(np.float32)}
+
+    def reset(self, *, seed=None, options=None):
+        super().reset(seed=seed)
+        self.position, self.goal = self.np_random.uniform(-1, 1, size=(2, 2))
+        self.steps = 0
+        return self._observation(), {}
+
+    def step(self, action):
+        self.position = np.clip(self.position + 0.1 * np.clip(action, -1, 1), -1, 1)
+        self.steps += 1
+        obs = self._observation()
+        reward = float(self.compute_reward(obs["achieved_goal"], obs["desired_goal"], {}))
+        return obs, reward, False, self.steps >= self.horizon, {}
+
+
+class NoGoalEnv(gym.Env):
+    """A Dict observation without ``achieved_goal``/``desired_goal``, an empty ``info`` and no ``compute_reward``:
+    nothing to read a final distance or a success from; episodes of 5 steps."""
+
+    def __init__(self):
+        self.observation_space = spaces.Dict({"observation": spaces.Box(-1, 1, shape=(2,), dtype=np.float32)})
+        self.action_space = spaces.Box(-1, 1, shape=(2,), dtype=np.float32)
+
+    def reset(self, *, seed=None, options=None):
+        super().reset(seed=seed)
+        self.steps = 0
+        return self.observation_space.sample(), {}
+
+    def step(self, action):
+        self.steps += 1
+        return self.observation_space.sample(), 0.0, False, self.steps >= 5, {}

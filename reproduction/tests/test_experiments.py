@@ -113,7 +113,7 @@ def test_the_table_shows_mean_std_and_seeds_bolds_the_best_and_marks_missing_cel
     fabricate(tmp_path, "point_mass", "gcsl", [0.4, 0.5])
     ours, paper = row_lines(ROWS["point_mass"], load_results(tmp_path))
     cells = ours.split(" | ")
-    assert cells[3:] == ["**0.200 ± 0.082** (3)", "0.450 ± 0.050 (2)", *["missing"] * 5, "missing |"]  # 6 + 2 extra
+    assert cells[4:] == ["**0.200 ± 0.082** (3)", "0.450 ± 0.050 (2)", *["missing"] * 5, "missing |"]  # 6 + 2 extra
     assert "**0.065 ± 0.014**" in paper and paper.count("**") == 2  # the paper's best of the row: CGCRL
 
 
@@ -121,7 +121,7 @@ def test_the_extra_columns_come_after_the_papers_with_no_figure_of_the_paper(tmp
     fabricate(tmp_path, "point_mass", "gcslnf", [0.1, 0.2, 0.3])
     fabricate(tmp_path, "point_mass", "her_dqn_tuned", [0.05, 0.07])
     ours, paper = row_lines(ROWS["point_mass"], load_results(tmp_path))
-    assert ours.split(" | ")[3:] == [
+    assert ours.split(" | ")[4:] == [
         "0.200 ± 0.082 (3)",
         *["missing"] * 5,
         "**0.060 ± 0.010** (2)",
@@ -132,11 +132,17 @@ def test_the_extra_columns_come_after_the_papers_with_no_figure_of_the_paper(tmp
     bounds_file.write_text(json.dumps({"bounds": {}}))
     text = report(tmp_path, tmp_path / "out", bounds_file)
     header = (
-        "| row | metric | | GCSL-NF | GCSL | HER DQN | HER A2C | W-GCSL | CGCRL | HER DQN (tuned) | HER DQN (p_phi reward) |"
+        "| row | metric | stay / random | | GCSL-NF | GCSL | HER DQN | HER A2C | W-GCSL | CGCRL | HER DQN (tuned) "
+        "| HER DQN (p_phi reward) |"
     )
-    assert f"{header}\n|---|---|---|{'---|' * 8}" in text
-    assert "| row | metric | | GCSL-NF | GCSL | HER DDPG | CGCRL | TQC + HER | HER DDPG (p_phi reward) |" in text
-    assert "| car_point_mass (50000 steps, no runs) | position | ours | " + " | ".join(["missing"] * 6) + " |" in text
+    assert f"{header}\n|---|---|---|---|{'---|' * 8}" in text
+    assert (
+        "| row | metric | stay / random | | GCSL-NF | GCSL | HER DDPG | CGCRL | TQC + HER | HER DDPG (p_phi reward) |" in text
+    )
+    levels = "1.102 / 1.190"  # the row's stay and random levels (levels.json)
+    assert (
+        f"| car_point_mass (50000 steps, no runs) | position | {levels} | ours | " + " | ".join(["missing"] * 6) + " |" in text
+    )
     assert "No run was resumed from a checkpoint." in text
     resumed_file = tmp_path / "point_mass" / "point_mass__gcslnf__seed1.json"
     resumed_file.write_text(json.dumps({**json.loads(resumed_file.read_text()), "resumed_at_steps": [2500, 10000]}))

@@ -19,6 +19,7 @@ from stable_baselines3.common.utils import safe_mean
 
 from sb3_gcslnf.common.episode_buffer import EpisodeReplayBuffer
 from sb3_gcslnf.common.goal_env_checks import check_action_noise, check_goal_env
+from sb3_gcslnf.common.goal_metrics import GoalMetrics
 from sb3_gcslnf.common.hyperparameters import RULES, check_hyperparameters
 from sb3_gcslnf.common.policies import ActionSpaceSelector, GoalConditionedPolicy
 
@@ -166,22 +167,35 @@ class GoalConditionedAlgorithm(OffPolicyAlgorithm):
 
     @classmethod
     def load(cls, path, env=None, device="auto", custom_objects=None, print_system_info=False, force_reset=True, **kwargs):
-        """SB3's ``load``; the restored arguments are checked by the rules the constructor checks them by."""
+        """SB3's ``load``; the restored arguments are checked by the rules the constructor checks them by (but those
+        the caller replaces: rl-zoo3 loads with ``custom_objects={"learning_rate": 0.0, ...}`` to act only)."""
         model = super().load(path, env, device, custom_objects, print_system_info, force_reset, **kwargs)
-        restored = {name: getattr(model, name) for name in RULES if hasattr(model, name)}
+        replaced = {*(custom_objects or {}), *kwargs}
+        restored = {name: getattr(model, name) for name in RULES if hasattr(model, name) and name not in replaced}
         check_hyperparameters(f"{cls.__name__} loaded from {path}", restored)
         return model
 
     def load_replay_buffer(self, path: str | pathlib.Path | io.BufferedIOBase, truncate_last_traj: bool = True) -> None:
         """SB3's ``load_replay_buffer``. The episodes that were running when the buffer was saved are dropped
         (with a warning): their ends were never stored, and the env has moved on. The episode the env runs now
-        is stored from its next step on, as an episode of its own. A file of another buffer is refused, and the
-        model keeps the buffer it had."""
+        is stored from its next step on, as an episode of its own. A file of another buffer, or of a buffer of other
+        observation or action shapes (another env's), is refused, and the model keeps the buffer it had."""
+
+        def shapes(observation_space: spaces.Space, action_space: spaces.Space) -> str:
+            keys = observation_space.spaces.items() if isinstance(observation_space, spaces.Dict) else [("", observation_space)]
+            actions = f"Discrete({action_space.n})" if isinstance(action_space, spaces.Discrete) else action_space.shape
+            return f"observations {dict((key, space.shape) for key, space in keys)} and actions {actions}"
+
         previous = self.replay_buffer
         super().load_replay_buffer(path, truncate_last_traj)
         if not isinstance(self.replay_buffer, self.buffer_class):
             loaded, self.replay_buffer = self.replay_buffer, previous
             raise ValueError(f"{type(self).__name__} needs a {self.buffer_class.__name__}, the file holds a {type(loaded)}")
+        held, expected = (shapes(self.replay_buffer.observation_space, self.replay_buffer.action_space),
+                          shapes(self.observation_space, self.action_space))  # fmt: skip
+        if held != expected:
+            self.replay_buffer = previous
+            raise ValueError(f"the replay buffer in {path} holds {held}; this {type(self).__name__} takes {expected}")
         self._discard_unfinished_episodes("the loaded buffer's running episodes never finished")
 
     def _discard_unfinished_episodes(self, reason: str) -> None:
@@ -208,25 +222,38 @@ class GoalConditionedAlgorithm(OffPolicyAlgorithm):
         return super().learn(total_timesteps, callback, log_interval, tb_log_name, reset_num_timesteps, progress_bar)
 
     def _update_info_buffer(self, infos: list[dict[str, Any]], dones: np.ndarray | None = None) -> None:
-        """SB3's episode statistics, and the paper's metric: each finished episode's final ``*distance`` info."""
+        """SB3's episode statistics, and the paper's metric: each finished episode's final distance(s) and success
+        from ``GoalMetrics`` (the env's ``*distance`` infos, else ``||achieved_goal - desired_goal||``; its
+        ``is_success``, else ``success`` or a sparse ``compute_reward``, into SB3's ``rollout/success_rate``)."""
         super()._update_info_buffer(infos, dones)
         if dones is None:
             return
-        for info, done in zip(infos, dones, strict=True):
-            for key, value in info.items():
-                if done and key.endswith("distance"):
+        for column in np.flatnonzero(dones):
+            for key, value in self._goal_metrics().final(infos[column], int(column)).items():
+                if key != "is_success":
                     buffer = self.ep_distance_buffers.setdefault(key, deque(maxlen=self._stats_window_size))
-                    buffer.append(float(value))
+                    buffer.append(value)
+                elif infos[column].get("is_success") is None:  # SB3 keeps the env's own is_success itself
+                    assert self.ep_success_buffer is not None
+                    self.ep_success_buffer.append(value)
+
+    def _goal_metrics(self) -> GoalMetrics:
+        """The metric source of the current env (undoing its ``VecNormalize`` on the final observations)."""
+        metrics = getattr(self, "_metrics_source", None)
+        if metrics is None or metrics.env is not self.env:
+            assert self.env is not None
+            metrics = self._metrics_source = GoalMetrics(self.env, normalized_by=self.get_vec_normalize_env())
+        return metrics
 
     def dump_logs(self) -> None:
-        """SB3's logs, with ``rollout/final_<key>``: the mean final ``distance`` (and every ``*_distance``) of the
-        latest ``stats_window_size`` episodes, the paper's metric."""
+        """SB3's logs (with ``rollout/success_rate``), and ``rollout/final_<key>``: the mean final ``distance`` (and
+        every ``*_distance``) of the latest ``stats_window_size`` episodes, the paper's metric."""
         for key, values in getattr(self, "ep_distance_buffers", {}).items():
             self.logger.record(f"rollout/final_{key}", safe_mean(values))
         super().dump_logs()
 
     def _excluded_save_params(self) -> list[str]:
-        return [*super()._excluded_save_params(), "ep_distance_buffers"]
+        return [*super()._excluded_save_params(), "ep_distance_buffers", "_metrics_source"]
 
     def _optimizers(self) -> list[th.optim.Optimizer]:
         """Every optimizer of the model (their learning rates follow the schedule)."""

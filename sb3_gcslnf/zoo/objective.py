@@ -1,5 +1,6 @@
 """rl-zoo3's evaluations for goal envs by the paper's metric, the greedy final distance to the goal: the
-training runs' evaluation callback (best model and ``evaluations.npz``) and the hyperparameter search's."""
+training runs' evaluation callback (best model and ``evaluations.npz``) and the hyperparameter search's. Both read
+the distance and success from ``GoalMetrics`` (through ``evaluate_final_distance``), for any goal env."""
 
 from __future__ import annotations
 
@@ -13,6 +14,29 @@ from stable_baselines3.common.vec_env import sync_envs_normalization
 from sb3_gcslnf.common.evaluation import evaluate_final_distance
 
 
+def evaluate_and_log(callback: EvalCallback) -> tuple[np.ndarray, np.ndarray]:
+    """The final distances and successes (empty where the env has no success signal) of ``callback``'s greedy
+    evaluation episodes, with the eval env's normalisation synchronised to the training env's first;
+    ``eval/final_distance`` and ``eval/success_rate`` are recorded.
+
+    :param callback: an evaluation callback, SB3's or rl-zoo3's trial one (its ``eval_env``, ``n_eval_episodes``,
+        ``deterministic``).
+    """
+    if callback.model.get_vec_normalize_env() is not None:
+        sync_envs_normalization(callback.training_env, callback.eval_env)
+    finals = evaluate_final_distance(callback.model, callback.eval_env, callback.n_eval_episodes, callback.deterministic)
+    if "distance" not in finals:
+        raise ValueError(
+            f"rl-zoo3's evaluation here ranks runs by the final distance to the goal, and the eval env reports none "
+            f"(it has {', '.join(finals)}): give its observations 'achieved_goal' and 'desired_goal', or info['distance']"
+        )
+    distances, success = finals["distance"], finals.get("is_success", np.zeros(0))
+    callback.logger.record("eval/final_distance", float(distances.mean()))
+    if len(success):
+        callback.logger.record("eval/success_rate", float(success.mean()))
+    return distances, success
+
+
 class FinalDistanceEvalCallback(EvalCallback):
     """SB3's ``EvalCallback`` by the mean final distance to the goal over ``n_eval_episodes`` greedy episodes
     instead of the return: the best model is the closest one; ``eval/final_distance`` and ``eval/success_rate``
@@ -22,10 +46,7 @@ class FinalDistanceEvalCallback(EvalCallback):
     def _on_step(self) -> bool:
         if self.eval_freq <= 0 or self.n_calls % self.eval_freq != 0:
             return True
-        if self.model.get_vec_normalize_env() is not None:
-            sync_envs_normalization(self.training_env, self.eval_env)
-        finals = evaluate_final_distance(self.model, self.eval_env, self.n_eval_episodes, self.deterministic)
-        distances, success = finals["distance"], finals.get("is_success", np.zeros(0))
+        distances, success = evaluate_and_log(self)
         if self.log_path is not None:
             self.evaluations_timesteps.append(self.num_timesteps)
             self.evaluations_results.append(list(-distances))
@@ -35,9 +56,6 @@ class FinalDistanceEvalCallback(EvalCallback):
                      successes=self.evaluations_successes)  # fmt: skip
         distance = float(distances.mean())
         self.last_mean_reward = -distance
-        self.logger.record("eval/final_distance", distance)
-        if len(success):
-            self.logger.record("eval/success_rate", float(success.mean()))
         self.logger.record("time/total_timesteps", self.num_timesteps, exclude="tensorboard")
         self.logger.dump(self.num_timesteps)
         continue_training = True
@@ -55,17 +73,14 @@ class FinalDistanceEvalCallback(EvalCallback):
 class FinalDistanceTrialEvalCallback(TrialEvalCallback):
     """rl-zoo3's trial callback, evaluating by the mean final distance to the goal over ``n_eval_episodes``
     episodes instead of the return (which these algorithms do not use). rl-zoo3 maximises
-    ``last_mean_reward``, so it holds minus that distance; ``eval/final_distance`` is logged."""
+    ``last_mean_reward``, so it holds minus that distance; ``eval/final_distance`` and ``eval/success_rate`` are
+    logged."""
 
     def _on_step(self) -> bool:
         if self.eval_freq <= 0 or self.n_calls % self.eval_freq != 0:
             return True
-        if self.model.get_vec_normalize_env() is not None:
-            sync_envs_normalization(self.training_env, self.eval_env)
-        finals = evaluate_final_distance(self.model, self.eval_env, self.n_eval_episodes, self.deterministic)
-        distance = float(finals["distance"].mean())
-        self.logger.record("eval/final_distance", distance)
-        self.last_mean_reward = -distance
+        distances, _ = evaluate_and_log(self)
+        self.last_mean_reward = -float(distances.mean())
         self.eval_idx += 1
         self.trial.report(self.last_mean_reward, self.eval_idx)
         if self.trial.should_prune():

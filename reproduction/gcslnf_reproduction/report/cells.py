@@ -5,11 +5,17 @@ from __future__ import annotations
 from collections import defaultdict
 
 from gcslnf_reproduction.curves import Results
+from gcslnf_reproduction.levels import not_learned
 from gcslnf_reproduction.tables import TableRow
+
+Levels = dict[str, dict[str, dict[str, float]]]  # row -> "stay" / "random" -> metric -> level (``levels.json``)
 
 METRIC_NAMES = {"distance": "final distance", "orientation_distance": "orientation", "position_distance": "position",
                 "puck_distance": "puck", "ee_distance": "end-effector", "velocity_distance": "velocity"}  # fmt: skip
 NOT_IN_PAPER = "—"  # the paper's cell of an extra column
+NOT_LEARNED_MARK = " ∅"
+NOT_LEARNED_LEGEND = ("∅: within 5% of the row's stay level or farther, so not learned (not marked where the stay level "
+                      "is 0, as for the cars' velocity, which an agent at rest meets)")  # fmt: skip
 
 
 def cell(mean: float, std: float, bold: bool, seeds: int | None = None) -> str:
@@ -45,3 +51,16 @@ def settings_text(results: Results) -> str:
     """The evaluation settings of the runs, each with every value that occurs."""
     return (f"{setting(results, 'final_episodes')} greedy final episodes, a curve point every "
             f"{setting(results, 'eval_freq')} env steps from {setting(results, 'eval_episodes')} episodes")  # fmt: skip
+
+
+def learned_mark(value: float, row: str, metric: str, levels: Levels) -> str:
+    """``NOT_LEARNED_MARK`` where ``value`` learned nothing against the row's stay level (none where it is 0)."""
+    stay = levels.get(row, {}).get("stay", {}).get(metric)
+    return NOT_LEARNED_MARK if stay and not_learned(value, stay) else ""
+
+
+def levels_cell(row: str, metric: str, levels: Levels) -> str:
+    """The row's stay and random levels of ``metric``, "stay / random", or "not measured"."""
+    if row not in levels:
+        return "not measured"
+    return f"{levels[row]['stay'][metric]:.3f} / {levels[row]['random'][metric]:.3f}"

@@ -5,19 +5,22 @@ from __future__ import annotations
 import numpy as np
 
 from gcslnf_reproduction.curves import Results
-from gcslnf_reproduction.report.cells import METRIC_NAMES, NOT_IN_PAPER, budget, cell
+from gcslnf_reproduction.levels import load_levels
+from gcslnf_reproduction.report.cells import METRIC_NAMES, NOT_IN_PAPER, Levels, budget, cell, learned_mark, levels_cell
 from gcslnf_reproduction.report.loading import finals, stale_mark
 from gcslnf_reproduction.tables import EXTRAS, ROWS, TableRow
 from sb3_gcslnf.algorithms import ALGORITHMS
 from sb3_gcslnf.envs import ENVIRONMENTS
 
 
-def row_lines(row: TableRow, results: Results, stale: set[str] | None = None) -> list[str]:
+def row_lines(row: TableRow, results: Results, stale: set[str] | None = None, levels: Levels | None = None) -> list[str]:
     """Two lines per metric of ``row``, one cell per column (the paper's, then the extra ones): ours (mean ± std
     over seeds, the number of seeds) and the paper's, whose extra cells are "—" (not in the paper); the lowest
     mean of each line in bold (ours: over the columns of the current code's configurations, every column where
     none is), a cell without runs marked missing, a cell whose configuration hash is in ``stale`` (not the current
-    code's) marked †."""
+    code's) marked †, a cell that learned nothing against the row's stay level (``levels``, default ``levels.json``)
+    marked ∅; the row's stay and random levels beside its name."""
+    levels = load_levels() if levels is None else levels
     lines = []
     for metric in row.metrics:
         ours = {algo: finals(results, row.name, algo, metric) for algo in row.all_algorithms}
@@ -25,13 +28,15 @@ def row_lines(row: TableRow, results: Results, stale: set[str] | None = None) ->
         mark = {algo: stale_mark(results, row.name, algo, stale) for algo in ours}
         best_ours = min(({algo: mean for algo, mean in present.items() if not mark[algo]} or present).values(), default=None)
         best_paper = min(figure.mean for figure in row.paper[metric].values())
-        cells = [(cell(v.mean(), v.std(), v.mean() == best_ours, len(v)) if len(v) else "missing") + mark[algo]
-                 for algo, v in ours.items()]  # fmt: skip
-        paper = [cell(f.mean, f.std, f.mean == best_paper) for f in row.paper[metric].values()]
+        cells = [(cell(v.mean(), v.std(), v.mean() == best_ours, len(v)) + learned_mark(v.mean(), row.name, metric, levels)
+                  if len(v) else "missing") + mark[algo] for algo, v in ours.items()]  # fmt: skip
+        paper = [cell(f.mean, f.std, f.mean == best_paper) + learned_mark(f.mean, row.name, metric, levels)
+                 for f in row.paper[metric].values()]  # fmt: skip
         paper += [NOT_IN_PAPER] * len(row.extra_algorithms)
         label = f"{row.name} ({budget(row, results)})"
-        lines.append(f"| {label} | {METRIC_NAMES[metric]} | ours | " + " | ".join(cells) + " |")
-        lines.append("| | | paper | " + " | ".join(paper) + " |")
+        lines.append(f"| {label} | {METRIC_NAMES[metric]} | {levels_cell(row.name, metric, levels)} | ours | "
+                     + " | ".join(cells) + " |")  # fmt: skip
+        lines.append("| | | | paper | " + " | ".join(paper) + " |")
     return lines
 
 
@@ -40,12 +45,15 @@ def rows_of(columns: tuple[str, ...]) -> list[TableRow]:
     return [row for row in ROWS.values() if row.algorithms == columns]
 
 
-def table(columns: tuple[str, ...], results: Results, title: str, stale: set[str] | None = None) -> str:
+def table(
+    columns: tuple[str, ...], results: Results, title: str, stale: set[str] | None = None, levels: Levels | None = None
+) -> str:
     """The table of the rows whose paper columns are ``columns``, with the extra columns (``EXTRAS``) after them."""
     names = [ALGORITHMS[algo].paper_name for algo in (*columns, *EXTRAS[columns])]
-    lines = [f"### {title}", "", "| row | metric | | " + " | ".join(names) + " |", "|---|---|---|" + "---|" * len(names)]
+    lines = [f"### {title}", "", "| row | metric | stay / random | | " + " | ".join(names) + " |",
+             "|---|---|---|---|" + "---|" * len(names)]  # fmt: skip
     for row in rows_of(columns):
-        lines += row_lines(row, results, stale)
+        lines += row_lines(row, results, stale, levels)
     return "\n".join(lines)
 
 
