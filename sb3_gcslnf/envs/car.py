@@ -29,15 +29,17 @@ from typing import Any
 import numpy as np
 from gymnasium import spaces
 
+from sb3_gcslnf.envs.arguments import FLOAT32_MAX, choice, number, observation_bound, positive
 from sb3_gcslnf.envs.canvas import BLUE, GREEN, RED, Canvas
 from sb3_gcslnf.envs.goal_env import GoalEnv
 from sb3_gcslnf.envs.registry import EnvEntry
 
 
 class CarPointMassEnv(GoalEnv):
-    """:param dt: integration time step.
+    """:param bound: the map is ``[-bound, bound]^2``.
+    :param dt: integration time step.
     :param max_accel: acceleration at full gas with no brake (and vice versa).
-    :param max_speed: bound on each velocity component.
+    :param max_speed: bound on each velocity component (these four: finite, > 0).
     :param brake: ``"reverse"``: the brake accelerates towards -x / -y; ``"stop"``: it slows the car towards rest.
     """
 
@@ -55,8 +57,12 @@ class CarPointMassEnv(GoalEnv):
         brake: str = "reverse",
     ):
         super().__init__(reward_type=reward_type, distance_threshold=distance_threshold, render_mode=render_mode)
-        if brake not in self.BRAKES:
-            raise ValueError(f"brake must be one of {self.BRAKES}, got {brake!r}")
+        choice("brake", brake, self.BRAKES)
+        observation_bound("bound", bound)
+        positive("max_accel", max_accel)
+        positive("dt", dt)
+        number("dt", dt, 0.0, FLOAT32_MAX / max_accel, low_open=True, reason="so that max_accel * dt stays finite")
+        observation_bound("max_speed", max_speed)
         self.bound, self.dt, self.max_accel, self.max_speed, self.brake = bound, dt, max_accel, max_speed, brake
         high = np.array([bound, bound, max_speed, max_speed], dtype=np.float32)
         box = spaces.Box(-high, high, dtype=np.float32)

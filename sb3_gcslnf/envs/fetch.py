@@ -35,6 +35,7 @@ import gymnasium as gym
 import numpy as np
 
 from sb3_gcslnf.envs.actions import checked_action
+from sb3_gcslnf.envs.arguments import choice, instance, integer, render_mode_choice
 from sb3_gcslnf.envs.registry import EnvEntry
 
 
@@ -57,7 +58,27 @@ def _configure_opengl(env_id: str, render_mode: str | None) -> None:
         )
 
 
+# reward_type: the tasks' own "sparse" and "dense", and the package's name "l2" for "dense".
+REWARD_TYPES = ("sparse", "dense", "l2")
+RENDER_MODES = ("human", "rgb_array")  # the tasks' metadata["render_modes"]
+
+
+def check_fetch_arguments(kwargs: dict[str, Any]) -> None:
+    """A ValueError naming the first keyword argument of a Fetch task that the task would misread: an unknown
+    ``reward_type`` (Fetch reads every value but "sparse" as dense) or ``render_mode``, a frame size that is not a
+    positive integer, a camera configuration that is not a dict. Unknown names are the task's TypeError."""
+    if "reward_type" in kwargs:
+        choice("reward_type", kwargs["reward_type"], REWARD_TYPES)
+    render_mode_choice(kwargs.get("render_mode"), RENDER_MODES)
+    for name in ("width", "height"):
+        if name in kwargs:
+            integer(name, kwargs[name], 1)
+    if "default_camera_config" in kwargs:
+        instance("default_camera_config", kwargs["default_camera_config"], dict)
+
+
 def _make_robotics_env(env_id: str, **kwargs) -> gym.Env:
+    check_fetch_arguments(kwargs)
     _configure_opengl(env_id, kwargs.get("render_mode"))
     try:
         import gymnasium_robotics

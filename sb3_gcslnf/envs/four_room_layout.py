@@ -14,15 +14,27 @@ from dataclasses import dataclass
 
 import numpy as np
 
+from sb3_gcslnf.envs.arguments import instance, non_negative, number, observation_bound, refuse
 from sb3_gcslnf.envs.canvas import GREY, Canvas
 
 
 @dataclass(frozen=True)
 class FourRoomLayout:
+    """The map ``[-bound, bound]^2``; each doorway centred at ``door_center`` from the centre on its half-wall,
+    ``door_width`` wide and wholly on that half-wall, so that every room opens into its two neighbours."""
+
     bound: float = 1.2
     door_center: float = 0.6
     door_width: float = 0.4
     wall_width: float = 0.03  # drawing only; the walls have no thickness in the dynamics
+
+    def __post_init__(self):
+        observation_bound("bound", self.bound)
+        on_its_wall = "so that each doorway lies on its half-wall"
+        number("door_center", self.door_center, 0.0, self.bound, low_open=True, high_open=True, reason=on_its_wall)
+        widest = 2 * min(self.door_center, self.bound - self.door_center)
+        number("door_width", self.door_width, 0.0, widest, low_open=True, reason=on_its_wall)
+        non_negative("wall_width", self.wall_width)
 
     def in_doorway(self, offset_along_wall: float) -> bool:
         """Whether a point of a wall line, at signed ``offset_along_wall`` from the centre, is open."""
@@ -102,6 +114,9 @@ class FourRoomWalls:
     """
 
     def __init__(self, layout: FourRoomLayout = DEFAULT_LAYOUT, **kwargs):
+        instance("layout", layout, FourRoomLayout)
+        if "bound" in kwargs:
+            raise refuse("bound", "left out: the layout's bound sets the map (FourRoomLayout(bound=...))", kwargs["bound"])
         super().__init__(bound=layout.bound, **kwargs)  # type: ignore[call-arg]  # the env class after the mixin takes it
         self.layout = layout
 

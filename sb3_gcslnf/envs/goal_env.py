@@ -18,6 +18,7 @@ import gymnasium as gym
 import numpy as np
 
 from sb3_gcslnf.envs.actions import checked_action
+from sb3_gcslnf.envs.arguments import choice, positive, render_mode_choice
 from sb3_gcslnf.envs.canvas import Canvas
 from sb3_gcslnf.envs.window import Window
 
@@ -30,7 +31,7 @@ class GoalEnv(gym.Env):
     :param reward_type: ``"sparse"`` (0 on success, -1 otherwise), ``"l2"``
         (-||ag - g||, the paper's HER DQN) or ``"inverse_l2"``
         (1 / (1 + ||ag - g||), the paper's HER A2C).
-    :param distance_threshold: goal-space distance under which an episode counts as a success.
+    :param distance_threshold: goal-space distance under which an episode counts as a success (finite, > 0).
     :param render_mode: None, ``"rgb_array"`` or ``"human"`` (a pygame window; ``reset`` and ``step``
         show their new state, as the Gymnasium API asks).
     """
@@ -38,10 +39,9 @@ class GoalEnv(gym.Env):
     metadata = {"render_modes": ["human", "rgb_array"], "render_fps": 10}
 
     def __init__(self, reward_type: str = "sparse", distance_threshold: float = 0.05, render_mode: str | None = None):
-        if reward_type not in REWARD_TYPES:
-            raise ValueError(f"reward_type must be one of {REWARD_TYPES}, got {reward_type!r}")
-        if render_mode is not None and render_mode not in self.metadata["render_modes"]:
-            raise ValueError(f"render_mode must be one of {self.metadata['render_modes']} or None, got {render_mode!r}")
+        choice("reward_type", reward_type, REWARD_TYPES)
+        positive("distance_threshold", distance_threshold)
+        render_mode_choice(render_mode, self.metadata["render_modes"])
         self.reward_type = reward_type
         self.distance_threshold = distance_threshold
         self.render_mode = render_mode

@@ -25,9 +25,20 @@ from typing import Any
 import numpy as np
 from gymnasium import spaces
 
+from sb3_gcslnf.envs.arguments import (
+    FLOAT32_MAX,
+    choice,
+    integer,
+    number,
+    observation_bound,
+    positive,
+    rectangles,
+    refuse,
+    rejection_sample,
+)
 from sb3_gcslnf.envs.canvas import BLUE, GREEN, GREY, RED, Canvas
 from sb3_gcslnf.envs.goal_env import GoalEnv
-from sb3_gcslnf.envs.lidar_scan import cast_rays
+from sb3_gcslnf.envs.lidar_scan import cast_rays, uncovered_area
 from sb3_gcslnf.envs.registry import EnvEntry
 
 FORWARD, BACKWARD, TURN_RIGHT, TURN_LEFT, STAY = range(5)
@@ -53,7 +64,9 @@ def wrapped_angle_difference(a: float, b: float) -> float:
 
 
 class LidarNavEnv(GoalEnv):
-    """:param obstacles: rectangles ``(x_min, y_min, x_max, y_max)`` inside ``[0, map_size]^2``.
+    """:param map_size: the map is ``[0, map_size]^2``; ``move_step`` (one move, map units) lies in ``(0, map_size)``.
+    :param obstacles: rectangles ``(x_min, y_min, x_max, y_max)`` inside ``[0, map_size]^2`` that leave part of it
+        free (and its centre, with ``start="center"``).
     :param length_scale: map units per unit of scan (and of ``position_distance`` where ``position_unit`` is None).
     :param distance_threshold: success threshold on the scan L2 distance (scaled units); 1.0 is
         about the median scan distance between two poses 5 map units apart (half a move).
@@ -87,29 +100,56 @@ class LidarNavEnv(GoalEnv):
         position_unit: float | None = 200.0,
     ):
         super().__init__(reward_type=reward_type, distance_threshold=distance_threshold, render_mode=render_mode)
-        if start not in self.STARTS:
-            raise ValueError(f"start must be one of {self.STARTS}, got {start!r}")
-        if goal_heading not in self.GOAL_HEADINGS:
-            raise ValueError(f"goal_heading must be one of {self.GOAL_HEADINGS}, got {goal_heading!r}")
-        if max_range is not None and not max_range > 0:
-            raise ValueError(f"max_range must be positive or None, got {max_range!r}")
-        if position_unit is not None and not position_unit > 0:
-            raise ValueError(f"position_unit must be positive or None, got {position_unit!r}")
+        self._check_arguments(
+            map_size, obstacles, n_beams, move_step, length_scale, start, goal_heading, max_range, position_unit
+        )
         self.start, self.goal_heading_reading, self.max_range = start, goal_heading, max_range
         self.map_size = map_size
         self.bounds = np.array([0.0, 0.0, map_size, map_size])
         self.obstacles = np.asarray(obstacles, dtype=float).reshape(-1, 4)
+        self._check_free_space(obstacles)
         self.beam_offsets = 2 * np.pi * np.arange(n_beams) / n_beams
         self.move_step = move_step
         self.length_scale = length_scale
         self.position_unit = length_scale if position_unit is None else position_unit
-        longest = map_size * np.sqrt(2) if max_range is None else min(max_range, map_size * np.sqrt(2))
+        longest = self.longest_beam(map_size, max_range)
         scan_box = spaces.Box(0.0, longest / length_scale, shape=(n_beams,), dtype=np.float32)
         self.observation_space = spaces.Dict({"observation": scan_box, "achieved_goal": scan_box, "desired_goal": scan_box})
         self.action_space = spaces.Discrete(5)
         self.position, self.heading_index = np.full(2, map_size / 2), 0
         self.goal_position, self.goal_heading = np.full(2, map_size / 2), 0.0
         self.goal_scan = np.zeros(n_beams, dtype=np.float32)
+
+    @staticmethod
+    def longest_beam(map_size: float, max_range: float | None) -> float:
+        """The longest beam in map units: the map's diagonal, or ``max_range`` where shorter."""
+        return map_size * np.sqrt(2) if max_range is None else min(max_range, map_size * np.sqrt(2))
+
+    def _check_arguments(
+        self, map_size, obstacles, n_beams, move_step, length_scale, start, goal_heading, max_range, position_unit
+    ) -> None:
+        choice("start", start, self.STARTS)
+        choice("goal_heading", goal_heading, self.GOAL_HEADINGS)
+        observation_bound("map_size", map_size)
+        rectangles("obstacles", obstacles, 0.0, map_size, reason="so that they lie on the map")
+        integer("n_beams", n_beams, 1)
+        number("move_step", move_step, 0.0, map_size, low_open=True, high_open=True, reason="so that a move fits in the map")
+        positive("max_range", max_range, optional=True)
+        positive("position_unit", position_unit, optional=True)
+        positive("length_scale", length_scale)
+        smallest = self.longest_beam(map_size, max_range) / FLOAT32_MAX
+        number("length_scale", length_scale, smallest, reason="so that float32 scans (beam / length_scale) stay finite")
+
+    def _check_free_space(self, obstacles) -> None:
+        """Refuse obstacles that cover the whole map, and a central start inside an obstacle."""
+        if uncovered_area(self.obstacles, self.bounds) <= 0:
+            raise refuse("obstacles", f"rectangles that leave part of the map [0, {self.map_size:g}]^2 free", obstacles)
+        if self.start == "center" and not self.is_free(np.full(2, self.map_size / 2)):
+            raise refuse(
+                "start",
+                f"'uniform' where obstacles cover the map's centre ({self.map_size / 2:g}, {self.map_size / 2:g})",
+                self.start,
+            )
 
     @staticmethod
     def heading_of(heading_index: int) -> float:
@@ -152,10 +192,12 @@ class LidarNavEnv(GoalEnv):
         return inside_map and not in_obstacle
 
     def _sample_free_pose(self) -> tuple[np.ndarray, int]:
-        while True:
-            position = self.np_random.uniform(0.0, self.map_size, size=2)
-            if self.is_free(position):
-                return position, int(self.np_random.integers(4))
+        def draw() -> np.ndarray:
+            return self.np_random.uniform(0.0, self.map_size, size=2)
+
+        arguments = f"map_size={self.map_size!r}, obstacles={self.obstacles.tolist()!r}"
+        position = rejection_sample(draw, self.is_free, "free pose of LidarNavEnv", arguments)
+        return position, int(self.np_random.integers(4))
 
     def _observation(self) -> dict[str, np.ndarray]:
         scan = self.scan(self.position, self.heading)

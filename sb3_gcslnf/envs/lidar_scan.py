@@ -40,3 +40,17 @@ def cast_rays(origin, angles, obstacles: np.ndarray, bounds: np.ndarray) -> np.n
         hit = (entry <= exit_) & (entry >= 0.0)
         distance = np.minimum(distance, np.where(hit, entry, np.inf).min(axis=1))
     return distance
+
+
+def uncovered_area(obstacles: np.ndarray, bounds: np.ndarray) -> float:
+    """Area of the map rectangle ``bounds`` that no obstacle covers, exactly: the map cut at every obstacle edge
+    into cells that each lie wholly inside or wholly outside every obstacle."""
+    obstacles = np.asarray(obstacles, dtype=float).reshape(-1, 4)
+    x0, y0, x1, y1 = np.asarray(bounds, dtype=float)
+    xs = np.unique(np.clip(np.concatenate([[x0, x1], obstacles[:, 0], obstacles[:, 2]]), x0, x1))
+    ys = np.unique(np.clip(np.concatenate([[y0, y1], obstacles[:, 1], obstacles[:, 3]]), y0, y1))
+    cx, cy = (xs[:-1] + xs[1:]) / 2, (ys[:-1] + ys[1:]) / 2  # cell centres
+    covered = np.zeros((len(cx), len(cy)), dtype=bool)
+    for low_x, low_y, high_x, high_y in obstacles:
+        covered |= ((cx >= low_x) & (cx <= high_x))[:, None] & ((cy >= low_y) & (cy <= high_y))[None, :]
+    return float(np.sum(np.outer(np.diff(xs), np.diff(ys))[~covered]))

@@ -13,6 +13,7 @@ from typing import Any
 import numpy as np
 from gymnasium import spaces
 
+from sb3_gcslnf.envs.arguments import non_negative, observation_bound, positive, rejection_sample
 from sb3_gcslnf.envs.canvas import GREEN, RED, Canvas
 from sb3_gcslnf.envs.goal_env import GoalEnv
 from sb3_gcslnf.envs.registry import EnvEntry
@@ -25,9 +26,9 @@ MOVES = np.array([[0.0, 1.0], [0.0, -1.0], [-1.0, 0.0], [1.0, 0.0], [0.0, 0.0]])
 class PointMassEnv(GoalEnv):
     """The agent moves a point on a square map towards a goal point.
 
-    :param step_size: length of one move (0.05 in the paper).
-    :param noise_std: standard deviation of the Gaussian noise added per coordinate and step (0.01).
-    :param bound: the map is ``[-bound, bound]^2``.
+    :param step_size: length of one move (0.05 in the paper; finite, > 0).
+    :param noise_std: standard deviation of the Gaussian noise added per coordinate and step (0.01; finite, >= 0).
+    :param bound: the map is ``[-bound, bound]^2`` (finite, > 0).
     """
 
     ACTION_RIGHT = RIGHT
@@ -42,6 +43,9 @@ class PointMassEnv(GoalEnv):
         render_mode: str | None = None,
     ):
         super().__init__(reward_type=reward_type, distance_threshold=distance_threshold, render_mode=render_mode)
+        positive("step_size", step_size)
+        non_negative("noise_std", noise_std)
+        observation_bound("bound", bound)
         self.step_size = step_size
         self.noise_std = noise_std
         self.bound = bound
@@ -73,11 +77,15 @@ class PointMassEnv(GoalEnv):
         the straight line on the open map; obstacles and walls override this."""
         return np.linalg.norm(np.asarray(goals) - np.asarray(other_goals), axis=-1)
 
+    def free_space_arguments(self) -> str:
+        """The arguments that shape the free space, as the error of a sampler that finds none names them."""
+        return f"bound={self.bound!r}"
+
     def _sample_free_position(self) -> np.ndarray:
-        while True:
-            position = self.np_random.uniform(-self.bound, self.bound, size=2)
-            if self.is_free(position):
-                return position
+        def draw() -> np.ndarray:
+            return self.np_random.uniform(-self.bound, self.bound, size=2)
+
+        return rejection_sample(draw, self.is_free, f"free position of {type(self).__name__}", self.free_space_arguments())
 
     def _observation(self) -> dict[str, np.ndarray]:
         position = self.position.astype(np.float32)

@@ -19,6 +19,7 @@ from typing import Any
 
 import numpy as np
 
+from sb3_gcslnf.envs.arguments import number, point_inside
 from sb3_gcslnf.envs.canvas import GREY, Canvas
 from sb3_gcslnf.envs.point_mass import PointMassEnv, straight_line
 from sb3_gcslnf.envs.registry import EnvEntry
@@ -36,10 +37,19 @@ ROUTES = ("free", "axis", "detour")  # the values of ``info["route"]``, from the
 
 
 class PointMassObstacleEnv(PointMassEnv):
-    """:param obstacle_radius: radius of the disc obstacle centred at ``obstacle_center``."""
+    """:param obstacle_radius: radius of the disc obstacle centred at ``obstacle_center``; the disc must keep clear
+        of the map's border (radius in ``[0, bound - max |centre coordinate|)``), so that the free space around it
+        is one connected ring.
+    :param obstacle_center: the disc's centre, two numbers in ``(-bound, bound)``.
+    """
 
     def __init__(self, obstacle_radius: float = 0.4, obstacle_center=(0.0, 0.0), **kwargs):
         super().__init__(**kwargs)
+        center = point_inside(
+            "obstacle_center", obstacle_center, self.bound, reason="so that the disc's centre lies on the map"
+        )
+        room = self.bound - float(np.max(np.abs(center)))
+        number("obstacle_radius", obstacle_radius, 0.0, room, high_open=True, reason="so that free space remains")
         self.obstacle_radius = obstacle_radius
         self.obstacle_center = np.asarray(obstacle_center, dtype=float)
         self.route = "free"
@@ -64,6 +74,10 @@ class PointMassObstacleEnv(PointMassEnv):
 
     def _info(self) -> dict[str, Any]:
         return {**super()._info(), "route": self.route}
+
+    def free_space_arguments(self) -> str:
+        disc = f"obstacle_radius={self.obstacle_radius!r}, obstacle_center={self.obstacle_center.tolist()!r}"
+        return f"{super().free_space_arguments()}, {disc}"
 
     def is_free(self, position: np.ndarray) -> bool:
         return float(np.linalg.norm(position - self.obstacle_center)) > self.obstacle_radius

@@ -26,6 +26,7 @@ from typing import Any
 import numpy as np
 from gymnasium import spaces
 
+from sb3_gcslnf.envs.arguments import choice, non_negative, number, observation_bound, positive, rejection_sample
 from sb3_gcslnf.envs.canvas import BLUE, GREEN, RED, Canvas
 from sb3_gcslnf.envs.goal_env import GoalEnv
 from sb3_gcslnf.envs.point_mass import MOVES, STAY, move_towards
@@ -35,7 +36,7 @@ PALE_GREEN = (170, 225, 180)
 
 
 class PusherEnv(GoalEnv):
-    """:param puck_size: side of the square puck.
+    """:param puck_size: side of the square puck, in ``(0, 2 bound)``.
     :param bound: the map is ``[-bound, bound]^2``.
     :param puck_region: where the puck's centre may lie (its starts, goals and pushes), which the paper leaves
         open: ``"inside"`` (the whole puck on the map, centre in ``[-(bound - puck_size/2), bound - puck_size/2]^2``)
@@ -44,8 +45,8 @@ class PusherEnv(GoalEnv):
     :param goal_region: where the puck's goal centre may lie: ``"map"`` (anywhere on the map, the observation's
         range, while starts and pushes keep to ``puck_region``: goals "uniformly selected from the state space",
         starts of a whole puck) or None (as ``puck_region``).
-    :param ee_size: side of the end effector's square body (0: a point); it pushes when its body at a move's end
-        point overlaps the puck.
+    :param ee_size: side of the end effector's square body (0: a point), in ``[0, 2 bound - puck_size)``; it pushes
+        when its body at a move's end point overlaps the puck.
     """
 
     PUCK_REGIONS = ("inside", "map")
@@ -65,12 +66,16 @@ class PusherEnv(GoalEnv):
         goal_region: str | None = "map",
     ):
         super().__init__(reward_type=reward_type, distance_threshold=distance_threshold, render_mode=render_mode)
-        if puck_region not in self.PUCK_REGIONS:
-            raise ValueError(f"puck_region must be one of {self.PUCK_REGIONS}, got {puck_region!r}")
-        if goal_region not in self.GOAL_REGIONS:
-            raise ValueError(f"goal_region must be one of {self.GOAL_REGIONS}, got {goal_region!r}")
-        if not 0 <= ee_size < 2 * bound:
-            raise ValueError(f"ee_size must be in [0, {2 * bound}), got {ee_size!r}")
+        choice("puck_region", puck_region, self.PUCK_REGIONS)
+        choice("goal_region", goal_region, self.GOAL_REGIONS)
+        positive("step_size", step_size)
+        non_negative("noise_std", noise_std)
+        observation_bound("bound", bound)
+        number(
+            "puck_size", puck_size, 0.0, 2 * bound, low_open=True, high_open=True, reason="so that the puck fits on the map"
+        )
+        room = 2 * bound - puck_size
+        number("ee_size", ee_size, 0.0, room, high_open=True, reason="so that the end effector fits beside the puck")
         self.step_size, self.noise_std = step_size, noise_std
         self.bound, self.puck_size, self.puck_region, self.ee_size = bound, puck_size, puck_region, ee_size
         self.puck_limit = bound - puck_size / 2 if puck_region == "inside" else bound
@@ -90,11 +95,14 @@ class PusherEnv(GoalEnv):
 
     def _sample_state(self, puck_limit: float) -> np.ndarray:
         """The end effector uniform on the map, the puck's centre uniform in ``[-puck_limit, puck_limit]^2``, apart."""
-        while True:
+
+        def draw() -> tuple[np.ndarray, np.ndarray]:
             ee = self.np_random.uniform(-self.bound, self.bound, size=2)
-            puck = self.np_random.uniform(-puck_limit, puck_limit, size=2)
-            if not self.touches_puck(ee, puck):
-                return np.concatenate([ee, puck])
+            return ee, self.np_random.uniform(-puck_limit, puck_limit, size=2)
+
+        arguments = f"bound={self.bound!r}, puck_size={self.puck_size!r}, ee_size={self.ee_size!r}"
+        ee, puck = rejection_sample(draw, lambda state: not self.touches_puck(*state), "state of PusherEnv", arguments)
+        return np.concatenate([ee, puck])
 
     def _observation(self) -> dict[str, np.ndarray]:
         state = np.concatenate([self.ee, self.puck]).astype(np.float32)
