@@ -11,8 +11,9 @@ import gymnasium as gym
 from gcslnf_reproduction.identity import NEUTRAL_SETTINGS
 
 # LiDAR: what the agent meets (start, goal, sensor, map). The registered reading starts at the centre, draws goal
-# headings in [0, 2 pi) and reports the position error in units of the map's side (chosen by the calibration); the
-# others spell the registration before it (a uniform start, quarter goal headings, the error in half-sides)
+# headings in [0, 2 pi) and reports the position error in half-sides of the map (the unit under which the paper's
+# columns that learned nothing sit at an agent's that never moves); the others spell the registration before the
+# calibration (a uniform start, quarter goal headings)
 LIDAR_FORMER: dict[str, Any] = {"start": "uniform", "goal_heading": "quarter", "position_unit": None}
 LIDAR: dict[str, dict[str, Any]] = {
     "uniform_start_quarter_heading": dict(LIDAR_FORMER),
@@ -27,7 +28,8 @@ LIDAR: dict[str, dict[str, Any]] = {
     },
 }
 # ... and each of them with the position error in units of the map's side (200) instead of half of it: the paper
-# states no unit (the same runs, other numbers); that of the central start with uniform goal headings is "default"
+# states no unit (the same runs, other numbers). Added after the first scores of the calibration were known; that of
+# the central start with uniform goal headings was the registered reading until the default went back to half-sides
 SIDE_UNIT = {"position_unit": 200.0}
 # the pusher's puck goals where its starts are, as registered until the calibration chose goals over the whole map
 GOALS_AS_STARTS: dict[str, Any] = {"goal_region": None}
@@ -36,11 +38,7 @@ READINGS: dict[str, dict[str, dict[str, Any]]] = {
     "lidar": {
         "default": {},
         **LIDAR,
-        **{
-            f"{name}_side_unit": {**kwargs, **SIDE_UNIT}
-            for name, kwargs in LIDAR.items()
-            if name != "center_start_uniform_heading"
-        },
+        **{f"{name}_side_unit": {**kwargs, **SIDE_UNIT} for name, kwargs in LIDAR.items()},
         # the registered reading with the scan in map units, as the sensor measures it (the paper states no scaling;
         # ours divides by half the side), the success test on the same distance in map units
         "raw_scan": {"length_scale": 1.0, "distance_threshold": 100.0},

@@ -11,9 +11,10 @@ Observation and achieved goal: a 64-beam 360-degree range scan, beam k at angle 
 analytically against the border and the obstacles and divided by ``length_scale`` = 100 (half the map side, so
 the map reads as [0, 2]^2 like the point mass's [-1, 1]^2). Desired goal: the scan at a uniformly sampled free
 pose, its heading uniform in [0, 2 pi). ``info`` adds the physical ``position_distance`` (Euclidean, in units of
-the map's side, ``position_unit`` = 200) and ``orientation_distance`` (absolute heading difference wrapped to
+half the map's side, ``position_unit`` = 100) and ``orientation_distance`` (absolute heading difference wrapped to
 [0, pi], radians), the two numbers of the paper's table 3. The start, the goal heading and the unit are open in
-the paper; the defaults are the reading its baseline columns chose (``reproduction/benchmarks/calibration.py``).
+the paper; the defaults are the reading under which its columns that learned nothing sit at an agent's that does
+not move (the docs' calibration page).
 ``is_success`` thresholds the scan distance (default 1.0). Horizon T = 50. The scripted policy
 :func:`lidar_straight_line` drives towards the goal using the true pose.
 """
@@ -77,8 +78,9 @@ class LidarNavEnv(GoalEnv):
         headings the agent can face).
     :param max_range: the sensor's range in map units (beams longer than it read it); None: unlimited.
     :param position_unit: map units per unit of the reported ``position_distance``, which the paper does not
-        state: 200 (the default map's side) or None (``length_scale``, half of it). Only what ``info`` reports
-        changes, never the scans.
+        state: 100 (half the default map's side: the paper's HER columns, which learned nothing, then sit at the
+        levels of an agent that stays or acts at random), 200 (the side) or None (``length_scale``). Only what
+        ``info`` reports changes, never the scans.
     """
 
     STARTS = ("uniform", "center")
@@ -97,7 +99,7 @@ class LidarNavEnv(GoalEnv):
         start: str = "center",
         goal_heading: str = "uniform",
         max_range: float | None = None,
-        position_unit: float | None = 200.0,
+        position_unit: float | None = 100.0,
     ):
         super().__init__(reward_type=reward_type, distance_threshold=distance_threshold, render_mode=render_mode)
         self._check_arguments(
