@@ -93,7 +93,7 @@ def test_moves_through_a_thin_obstacle_or_off_the_map_are_refused():
 
 def test_the_registered_reading_starts_at_the_centre_facing_heading_0_with_goals_of_any_heading():
     env = gym.make(ENV).unwrapped
-    assert (env.start, env.goal_heading_reading, env.position_unit) == ("center", "uniform", 200.0)
+    assert (env.start, env.goal_heading_reading, env.position_unit) == ("center", "uniform", 100.0)
     for seed in range(3):
         env.reset(seed=seed)
         assert env.position.tolist() == [100.0, 100.0] and env.heading_index == 0
@@ -116,7 +116,7 @@ def test_info_reports_physical_distances(env):
     set_pose(env, 100.0, 95.0, heading_index=0)
     env.goal_position, env.goal_heading_index = np.array([130.0, 135.0]), 3
     info = env._info()
-    assert info["position_distance"] == pytest.approx(0.25)  # 50 map units / the side, 200
+    assert info["position_distance"] == pytest.approx(0.5)  # 50 map units / half the side, 100
     assert info["orientation_distance"] == pytest.approx(np.pi / 2)
     assert wrapped_angle_difference(0.1, 2 * np.pi - 0.1) == pytest.approx(0.2)
 
@@ -154,8 +154,8 @@ def test_the_range_limit_caps_every_beam():
 
 
 def test_the_position_unit_changes_what_info_reports_and_nothing_else():
-    """The map's side as the unit (the default): the same episode, the same scans, half the error in half-sides."""
-    half, side = gym.make(ENV, position_unit=None), gym.make(ENV)
+    """The map's side as the unit: the same episode, the same scans, half the error in half-sides (the default)."""
+    half, side = gym.make(ENV), gym.make(ENV, position_unit=200.0)
     (obs_half, _), (obs_side, _) = half.reset(seed=3), side.reset(seed=3)
     for action in [0, 0, 3, 0, 1, 2, 0]:
         obs_half, _, _, _, info_half = half.step(action)
