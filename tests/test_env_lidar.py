@@ -167,3 +167,19 @@ def test_the_position_unit_changes_what_info_reports_and_nothing_else():
         assert info_side["is_success"] == info_half["is_success"]
     with pytest.raises(ValueError, match="position_unit must be positive"):
         gym.make(ENV, position_unit=-1.0)
+
+
+def test_the_pose_reading_observes_the_true_pose_and_moves_as_the_scan_reading():
+    pose, scan = gym.make(ENV, observation="pose").unwrapped, gym.make(ENV).unwrapped
+    (obs, _), _ = pose.reset(seed=4), scan.reset(seed=4)
+    for action in [FORWARD, TURN_LEFT, FORWARD, FORWARD, TURN_RIGHT, BACKWARD]:
+        obs, _, _, _, info = pose.step(action)
+        _, _, _, _, scan_info = scan.step(action)
+        x, y = pose.position / pose.length_scale
+        np.testing.assert_allclose(obs["observation"], [x, y, np.cos(pose.heading), np.sin(pose.heading)], atol=1e-6)
+        np.testing.assert_array_equal(obs["observation"], obs["achieved_goal"])
+        assert pose.observation_space.contains(obs) and info["position_distance"] == scan_info["position_distance"]
+    goal = [*(pose.goal_position / pose.length_scale), np.cos(pose.goal_heading), np.sin(pose.goal_heading)]
+    np.testing.assert_allclose(obs["desired_goal"], goal, atol=1e-6)
+    with pytest.raises(ValueError, match="observation must be one of 'scan', 'pose', got 'image'"):
+        gym.make(ENV, observation="image")

@@ -48,6 +48,7 @@ NEUTRAL_SETTINGS: dict[str, dict[str, Any]] = {
         "env.puck_region": "inside",
         "env.ee_size": 0.0,
         "env.goal_region": None,
+        "env.observation": "scan",  # LiDAR's scan, its only observation before the pose reading
     },
     "GCSL": {"hyperparameters.future_discount": None},  # uniform hindsight offsets, GCSL's only reading before
     "GCSLNF": {  # the continuous variant's options: inputs unscaled, tanh actor without penalty

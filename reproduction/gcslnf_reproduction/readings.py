@@ -42,6 +42,9 @@ READINGS: dict[str, dict[str, dict[str, Any]]] = {
         # the registered reading with the scan in map units, as the sensor measures it (the paper states no scaling;
         # ours divides by half the side), the success test on the same distance in map units
         "raw_scan": {"length_scale": 1.0, "distance_threshold": 100.0},
+        # perception or control: the true pose (x, y, heading) as observation and goals, the scan left out; success
+        # within about one move of the goal pose
+        "pose": {"observation": "pose", "distance_threshold": 0.1},
     },
     "pusher": {
         # starts of a whole puck, goals over the observation's range (goal_region="map", the registered reading,

@@ -39,7 +39,7 @@ from sb3_gcslnf.envs.arguments import (
 )
 from sb3_gcslnf.envs.canvas import BLUE, GREEN, GREY, RED, Canvas
 from sb3_gcslnf.envs.goal_env import GoalEnv
-from sb3_gcslnf.envs.lidar_scan import cast_rays, uncovered_area
+from sb3_gcslnf.envs.lidar_scan import DEFAULT_OBSTACLES, cast_rays, uncovered_area, wrapped_angle_difference
 from sb3_gcslnf.envs.registry import EnvEntry
 
 FORWARD, BACKWARD, TURN_RIGHT, TURN_LEFT, STAY = range(5)
@@ -48,20 +48,6 @@ QUARTER_TURN = np.pi / 2
 HEADING_VECTORS = np.array([[1.0, 0.0], [0.0, 1.0], [-1.0, 0.0], [0.0, -1.0]])
 # Quarter turns to the left still needed to face a heading -> the action that makes progress.
 TURN_ACTIONS = {0: STAY, 1: TURN_LEFT, 2: TURN_LEFT, 3: TURN_RIGHT}
-
-# (x_min, y_min, x_max, y_max) in map units.
-DEFAULT_OBSTACLES = (
-    (30.0, 30.0, 70.0, 60.0),
-    (110.0, 20.0, 140.0, 80.0),
-    (20.0, 110.0, 60.0, 170.0),
-    (90.0, 110.0, 170.0, 135.0),
-    (145.0, 165.0, 175.0, 200.0),
-)
-
-
-def wrapped_angle_difference(a: float, b: float) -> float:
-    """|a - b| wrapped to [0, pi]."""
-    return float(np.abs((a - b + np.pi) % (2 * np.pi) - np.pi))
 
 
 class LidarNavEnv(GoalEnv):
@@ -81,10 +67,14 @@ class LidarNavEnv(GoalEnv):
         state: 100 (half the default map's side: the paper's HER columns, which learned nothing, then sit at the
         levels of an agent that stays or acts at random), 200 (the side) or None (``length_scale``). Only what
         ``info`` reports changes, never the scans.
+    :param observation: ``"scan"`` (the paper's) or ``"pose"``: the true pose (x, y, cos, sin of the heading, the
+        position divided by ``length_scale``) as observation and goals instead of the scan, to tell the mapping from
+        scans apart from navigation.
     """
 
     STARTS = ("uniform", "center")
     GOAL_HEADINGS = ("quarter", "uniform")
+    OBSERVATIONS = ("scan", "pose")
 
     def __init__(
         self,
@@ -100,12 +90,14 @@ class LidarNavEnv(GoalEnv):
         goal_heading: str = "uniform",
         max_range: float | None = None,
         position_unit: float | None = 100.0,
+        observation: str = "scan",
     ):
         super().__init__(reward_type=reward_type, distance_threshold=distance_threshold, render_mode=render_mode)
         self._check_arguments(
             map_size, obstacles, n_beams, move_step, length_scale, start, goal_heading, max_range, position_unit
         )
-        self.start, self.goal_heading_reading, self.max_range = start, goal_heading, max_range
+        choice("observation", observation, self.OBSERVATIONS)
+        self.start, self.goal_heading_reading, self.max_range, self.observation = start, goal_heading, max_range, observation
         self.map_size = map_size
         self.bounds = np.array([0.0, 0.0, map_size, map_size])
         self.obstacles = np.asarray(obstacles, dtype=float).reshape(-1, 4)
@@ -115,8 +107,11 @@ class LidarNavEnv(GoalEnv):
         self.length_scale = length_scale
         self.position_unit = length_scale if position_unit is None else position_unit
         longest = self.longest_beam(map_size, max_range)
-        scan_box = spaces.Box(0.0, longest / length_scale, shape=(n_beams,), dtype=np.float32)
-        self.observation_space = spaces.Dict({"observation": scan_box, "achieved_goal": scan_box, "desired_goal": scan_box})
+        box = spaces.Box(0.0, longest / length_scale, shape=(n_beams,), dtype=np.float32)
+        if observation == "pose":
+            high = np.array([map_size / length_scale] * 2 + [1, 1], dtype=np.float32)
+            box = spaces.Box(np.array([0, 0, -1, -1], dtype=np.float32), high, dtype=np.float32)
+        self.observation_space = spaces.Dict({"observation": box, "achieved_goal": box, "desired_goal": box})
         self.action_space = spaces.Discrete(5)
         self.position, self.heading_index = np.full(2, map_size / 2), 0
         self.goal_position, self.goal_heading = np.full(2, map_size / 2), 0.0
@@ -178,14 +173,20 @@ class LidarNavEnv(GoalEnv):
     def scan(self, position: np.ndarray, heading: float) -> np.ndarray:
         return (self.ranges(position, heading) / self.length_scale).astype(np.float32)
 
+    def reading(self, position: np.ndarray, heading: float) -> np.ndarray:
+        """What the agent observes at a pose: the scan, or with ``observation="pose"`` the pose itself."""
+        if self.observation == "scan":
+            return self.scan(position, heading)
+        return np.array([*(position / self.length_scale), np.cos(heading), np.sin(heading)], dtype=np.float32)
+
     @property
     def map_extent(self) -> tuple[float, float]:
         """(low, high) of both map coordinates."""
         return 0.0, self.map_size
 
     def goal_at(self, position: np.ndarray, heading_index: int = 0) -> np.ndarray:
-        """The goal of standing at ``position`` with heading ``heading_index`` * pi/2: the scan seen there."""
-        return self.scan(np.asarray(position, dtype=float), self.heading_of(heading_index))
+        """The goal of standing at ``position`` with heading ``heading_index`` * pi/2: what is observed there."""
+        return self.reading(np.asarray(position, dtype=float), self.heading_of(heading_index))
 
     def is_free(self, position: np.ndarray) -> bool:
         inside_map = bool(np.all((position > 0) & (position < self.map_size)))
@@ -202,8 +203,8 @@ class LidarNavEnv(GoalEnv):
         return position, int(self.np_random.integers(4))
 
     def _observation(self) -> dict[str, np.ndarray]:
-        scan = self.scan(self.position, self.heading)
-        return {"observation": scan, "achieved_goal": scan.copy(), "desired_goal": self.goal_scan.copy()}
+        seen = self.reading(self.position, self.heading)
+        return {"observation": seen, "achieved_goal": seen.copy(), "desired_goal": self.goal_scan.copy()}
 
     def _extra_distances(self) -> dict[str, float]:
         return {
@@ -220,7 +221,7 @@ class LidarNavEnv(GoalEnv):
         self.goal_heading = self.heading_of(goal_heading_index)
         if self.goal_heading_reading == "uniform":
             self.goal_heading = float(self.np_random.uniform(0.0, 2 * np.pi))
-        self.goal_scan = self.scan(self.goal_position, self.goal_heading)
+        self.goal_scan = self.reading(self.goal_position, self.goal_heading)  # the goal's scan (or pose)
         return self._reset_result()
 
     def clearance(self, heading_index: int) -> float:

@@ -54,3 +54,18 @@ def uncovered_area(obstacles: np.ndarray, bounds: np.ndarray) -> float:
     for low_x, low_y, high_x, high_y in obstacles:
         covered |= ((cx >= low_x) & (cx <= high_x))[:, None] & ((cy >= low_y) & (cy <= high_y))[None, :]
     return float(np.sum(np.outer(np.diff(xs), np.diff(ys))[~covered]))
+
+
+# (x_min, y_min, x_max, y_max) in map units.
+DEFAULT_OBSTACLES = (
+    (30.0, 30.0, 70.0, 60.0),
+    (110.0, 20.0, 140.0, 80.0),
+    (20.0, 110.0, 60.0, 170.0),
+    (90.0, 110.0, 170.0, 135.0),
+    (145.0, 165.0, 175.0, 200.0),
+)
+
+
+def wrapped_angle_difference(a: float, b: float) -> float:
+    """|a - b| wrapped to [0, pi]."""
+    return float(np.abs((a - b + np.pi) % (2 * np.pi) - np.pi))
