@@ -101,3 +101,54 @@ def test_the_zoo_checks_a_yml_files_values_and_refuses_an_empty_one(tmp_path):
         zoo_arguments("train", ["--algo", "gcslnf", "--env", "sb3_gcslnf/PointMass-v0", "-conf", str(empty)])
     with pytest.raises(SystemExit, match="has no entry for --env sb3_gcslnf/FourRoom-v0"):
         zoo_arguments("train", ["--algo", "gcslnf", "--env", "sb3_gcslnf/FourRoom-v0", "-conf", str(bad)])
+
+
+@pytest.mark.parametrize("name", list(ALGORITHMS))
+def test_every_algorithm_refuses_a_mistyped_seed_and_negative_layer_sizes_naming_them(name):
+    entry = ALGORITHMS[name]
+    env_id = POINT_MASS if entry.supports(gym.make(POINT_MASS).action_space) else "sb3_gcslnf/CarPointMass-v0"
+    for seed in ("x", -1, 2**32, 1.5):
+        with pytest.raises(ValueError, match=r": seed must be an integer in \[0, 2\*\*32 - 1\] \(numpy's seeds\) or None"):
+            entry.make(gym.make(env_id, **entry.env_kwargs), seed=seed)
+    for net_arch in ([-1], [64, 0], "64", [2.5]):
+        with pytest.raises(ValueError, match=r"policy_kwargs: net_arch must be a list of hidden layer sizes \(integers"):
+            entry.make(gym.make(env_id, **entry.env_kwargs), policy_kwargs=dict(net_arch=net_arch))
+
+
+def test_predict_refuses_an_extra_key_or_a_flat_array_naming_them():
+    model = GCSLNF("MultiInputPolicy", POINT_MASS, policy_kwargs=dict(net_arch=[8]))
+    observation = {key: np.zeros(2, np.float32) for key in ("observation", "achieved_goal", "desired_goal")}
+    with pytest.raises(ValueError, match=r"the observation has the key\(s\) 'goal' the observation space lacks: 'ach"):
+        model.predict({**observation, "goal": np.zeros(2, np.float32)})
+    with pytest.raises(ValueError, match=r"the observation must be a dict with the keys .*, got a ndarray of shape \(6,\)"):
+        model.predict(np.zeros(6, np.float32))
+    assert model.predict(observation)[0].shape == ()
+
+
+def test_a_replay_buffer_of_other_shapes_is_refused_at_load_naming_them(tmp_path):
+    small = dict(policy_kwargs=dict(net_arch=[8]), distance_kwargs=dict(net_arch=[8]), batch_size=16, buffer_size=1000)
+    GCSLNF("MultiInputPolicy", "sb3_gcslnf/Pusher-v0", **small).save_replay_buffer(tmp_path / "pusher")  # 4-d, 5 actions
+    named = {POINT_MASS: r"'achieved_goal': \(4,\).*takes \{'achieved_goal': \(2,\)",  # other observations
+             "sb3_gcslnf/CarPointMass-v0": r"'actions': Discrete\(5\)\}; this GCSLNF takes .*'actions': \(4,"}  # fmt: skip
+    for env_id, shapes in named.items():
+        model = GCSLNF("MultiInputPolicy", env_id, **small)
+        kept = model.replay_buffer
+        with pytest.raises(ValueError, match=rf"the replay buffer in .*pusher.* holds \{{.*{shapes}"):
+            model.load_replay_buffer(tmp_path / "pusher")
+        assert model.replay_buffer is kept
+    model.learn(60)  # on the buffer it kept
+
+
+def test_a_yml_files_distance_threshold_and_a_string_distance_kwargs_are_refused_naming_them(tmp_path):
+    from sb3_gcslnf.zoo.launcher import zoo_arguments
+
+    bad = tmp_path / "bad.yml"
+    for threshold in ("-1", "'x'", "0"):
+        bad.write_text(f"sb3_gcslnf/FetchReach-v0:\n  n_timesteps: 100\n  env_kwargs:\n    distance_threshold: {threshold}\n")
+        with pytest.raises(SystemExit, match=r"FetchReach-v0\] env_kwargs: distance_threshold must be .*in \(0, inf\)"):
+            zoo_arguments("train", ["--algo", "gcslnf", "--env", "sb3_gcslnf/FetchReach-v0", "-conf", str(bad)])
+    bad.write_text("sb3_gcslnf/PointMass-v0:\n  n_timesteps: 100\n  distance_kwargs: 'dict(threshold=5)'\n")
+    with pytest.raises(SystemExit, match=r"\[sb3_gcslnf/PointMass-v0\]: distance_kwargs must be a mapping of keyword"):
+        zoo_arguments("train", ["--algo", "gcslnf", "--env", "sb3_gcslnf/PointMass-v0", "-conf", str(bad)])
+    with pytest.raises(ValueError, match=r"GCSLNF: distance_kwargs must be a mapping .* got 'dict\(threshold=5\)'"):
+        GCSLNF("MultiInputPolicy", POINT_MASS, distance_kwargs="dict(threshold=5)")

@@ -30,4 +30,6 @@ def test_make_builds_the_registered_class_on_each_env_it_supports(name):
         if not entry.supports(env.action_space):
             continue
         model = entry.make(env, seed=0, policy_kwargs=dict(net_arch=[8]))
-        assert type(model) is entry.model_class and model.seed == 0
+        # the HER factories build SB3's classes with input checks (``her/checked_models.py``), of the same name
+        assert isinstance(model, entry.model_class) and type(model).__name__ == entry.model_class.__name__
+        assert model.seed == 0

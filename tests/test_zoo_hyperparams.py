@@ -79,8 +79,11 @@ def action_space(env_id: str) -> gym.spaces.Space:
 
 
 def buffer_class(name: str, entry: dict[str, Any]) -> type:
+    """The entry's replay buffer class, else the algorithm's own (the package's algorithms' ``buffer_class``)."""
     classes = {"HerReplayBuffer": HerReplayBuffer, "LearnedRewardHerReplayBuffer": LearnedRewardHerReplayBuffer}
-    return classes[entry["replay_buffer_class"]] if "replay_buffer_class" in entry else EpisodeReplayBuffer
+    if "replay_buffer_class" in entry:
+        return classes[entry["replay_buffer_class"]]
+    return getattr(ALGORITHMS[name].model_class, "buffer_class", EpisodeReplayBuffer)
 
 
 @pytest.mark.parametrize("name", ALGORITHMS)

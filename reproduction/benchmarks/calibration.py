@@ -27,6 +27,11 @@ whose bound is above a scored reading's score cannot be the best, and its other 
 "out"). A reading that differs from another only in the unit of a reported metric (``REPORTING_ONLY``: the same
 runs, other numbers) has that reading's runs, their figures rescaled.
 
+Beside each score, the same score of two agents that learn nothing: the reading's stay and random levels in place of
+every scored column's figures (how close an agent that never moves, or moves at random, comes to the paper's baseline
+figures under that reading). Where a reading scores as its stay agent does, the score tells where the reading puts the
+no-learning level, not what the columns learned. The table marks the readings added after the first scores (``ADDED``).
+
     python reproduction/benchmarks/calibration.py --rows lidar pusher car_four_room [--episodes 300 --steps 3000] [--runs DIR]
 
 The levels and gates need no RL run and do not change as runs finish: each is kept from the row's json where it
@@ -41,7 +46,7 @@ from __future__ import annotations
 
 import argparse
 import json
-from collections.abc import Callable
+from collections.abc import Callable, Collection
 from pathlib import Path
 from typing import Any, NamedTuple
 
@@ -51,7 +56,7 @@ from gcslnf_reproduction.identity import env_configuration, plain
 from gcslnf_reproduction.instruments.cloning import goal_conditioned_policy, predicted_actions, train_classifier
 from gcslnf_reproduction.instruments.rollout import play_episodes, run_episodes
 from gcslnf_reproduction.instruments.versions import versions_line
-from gcslnf_reproduction.readings import FORMER_UNITS, READINGS, reporting_factors
+from gcslnf_reproduction.readings import FORMER_UNITS, LIDAR, READINGS, reporting_factors
 from gcslnf_reproduction.report import load_results
 from gcslnf_reproduction.spec import CURVE_SEED
 from gcslnf_reproduction.tables import ROWS
@@ -64,6 +69,14 @@ RESULTS = Path(__file__).parent / "results" / "calibration"
 SWEEPS = Path(__file__).parent / "results" / "sweeps"
 SEEDS = 3  # runs per scored cell before a reading is scored
 NAMES = {"gcsl": "GCSL", "wgcsl": "W-GCSL", "her_dqn": "HER DQN", "her_ddpg": "HER DDPG"}
+# the readings added after their row's first scores were known (readings.py's history: LiDAR was first scored on
+# its first five readings in half-sides, the pusher on the registration then, now goal_inside; the car's two together)
+LATER, CHOSEN = "after the row's first scores were known", "after its default was chosen"
+MARKS = {LATER: "†", CHOSEN: "‡"}
+ADDED = {
+    "lidar": {"three_blocks": LATER, **{f"{name}_side_unit": LATER for name in LIDAR}, "raw_scan": CHOSEN, "pose": CHOSEN},
+    "pusher": {"default": LATER},  # goal_region="map", added as goal_map
+}
 
 
 class Calibrated(NamedTuple):
@@ -147,11 +160,23 @@ def score(row: str, reading: str, runs: Path) -> tuple[float | None, float, dict
             if found:
                 mean = float(np.mean([run["final"][metric] for run in found]))
                 cells[f"{algo}/{metric}"] = factors.get(metric, 1.0) * mean
-    with np.errstate(divide="ignore"):  # a cell at 0, where the paper's is not, is infinitely far: never the best
-        gaps = [abs(np.log(cells[f"{algo}/{metric}"] / ROWS[row].paper[metric][algo].mean)) if seeds[algo] >= SEEDS else 0.0
-                for algo in CALIBRATED[row].scored for metric in ROWS[row].metrics]  # fmt: skip
-    bound = float(np.mean(gaps))
+    bound = score_of(row, cells, [algo for algo, found in seeds.items() if found >= SEEDS])
     return (bound if min(seeds.values()) >= SEEDS else None), bound, cells, seeds
+
+
+def score_of(row: str, cells: dict[str, float], counted: Collection[str]) -> float:
+    """The score of ``cells`` ("<column>/<metric>" -> our figure): the mean over the row's metrics m and scored
+    columns c of |log(cells[c/m] / paper(m, c))|, the terms of a column not in ``counted`` taken as 0."""
+    with np.errstate(divide="ignore"):  # a cell at 0, where the paper's is not, is infinitely far: never the best
+        gaps = [abs(np.log(cells[f"{algo}/{metric}"] / ROWS[row].paper[metric][algo].mean)) if algo in counted else 0.0
+                for algo in CALIBRATED[row].scored for metric in ROWS[row].metrics]  # fmt: skip
+    return float(np.mean(gaps))
+
+
+def level_score(row: str, level: dict[str, float]) -> float:
+    """The score of an agent whose final distances are ``level`` (metric -> distance) in every scored column."""
+    scored = CALIBRATED[row].scored
+    return score_of(row, {f"{algo}/{metric}": level[metric] for algo in scored for metric in ROWS[row].metrics}, scored)
 
 
 def score_cell(measured: dict[str, Any], best: float) -> str:
@@ -184,7 +209,7 @@ def table(row: str, measured: dict[str, dict[str, Any]], best: float) -> str:
     gate_name = {"lidar": "clone accuracy, clone drives to", "pusher": "random moves the puck, mean displacement"}
     columns = " / ".join(NAMES[algo] for algo in scored)
     lines = [f"| reading | env kwargs | random ({names}) | stay | scripted | {gate_name.get(row, 'gate')} | {columns} "
-             "| runs | score |", "|---|---|---|---|---|---|---|---|---|"]  # fmt: skip
+             "| runs | score | stay's score | random's score |", "|---|---|---|---|---|---|---|---|---|---|---|"]  # fmt: skip
     for reading, m in measured.items():
         level = {name: " / ".join(f"{m['levels'][name][metric]:.3f}" for metric in metrics) for name in m["levels"]}
         cells = m["cells"]
@@ -194,11 +219,14 @@ def table(row: str, measured: dict[str, dict[str, Any]], best: float) -> str:
             f" ({m['runs_of']}'s)" if m["runs_of"] != reading else ""
         )
         gates = gate_cell(row, m["gate"], metrics)
-        lines.append(f"| {reading} | `{m['kwargs'] or 'registered'}` | {level['random']} | {level['stay']} | "
-                     f"{level['scripted']} | {gates} | {ours} | {runs} | {score_cell(m, best)} |")  # fmt: skip
+        name = f"{reading} {MARKS[m['added']]}" if m["added"] else reading
+        lines.append(f"| {name} | `{m['kwargs'] or 'registered'}` | {level['random']} | {level['stay']} | "
+                     f"{level['scripted']} | {gates} | {ours} | {runs} | {score_cell(m, best)} | "
+                     f"{m['stay_score']:.3f} | {m['random_score']:.3f} |")  # fmt: skip
     paper = "; ".join(" / ".join(f"{ROWS[row].paper[metric][algo].mean:.3f}" for algo in scored) for metric in metrics)
-    lines.append(f"| paper | | | | | | {paper} | 5 | 0 |")
-    return "\n".join(lines)
+    lines.append(f"| paper | | | | | | {paper} | 5 | 0 | | |")
+    marked = [f"{mark} added {when}" for when, mark in MARKS.items() if any(m["added"] == when for m in measured.values())]
+    return "\n".join(lines + (["", "; ".join(marked) + "."] if marked else []))
 
 
 def resolved_env(row: str, kwargs: dict[str, Any]) -> dict[str, Any]:
@@ -247,16 +275,18 @@ def main() -> None:
                 continue
             value, bound, cells, seeds = scores[reading]
             no_rl = kept.get(reading) or {"levels": levels(row, kwargs), "gate": gate(row, kwargs, args)}
+            do_nothing = {f"{name}_score": level_score(row, no_rl["levels"][name]) for name in ("stay", "random")}
             measured[reading] = {"kwargs": kwargs, "env": resolved_env(row, kwargs), **no_rl, "cells": cells,
-                                 "seeds": seeds, "score": value, "bound": bound,
-                                 "runs_of": source_of(row, reading)}  # fmt: skip
+                                 "seeds": seeds, "score": value, "bound": bound, **do_nothing,
+                                 "added": ADDED.get(row, {}).get(reading), "runs_of": source_of(row, reading)}  # fmt: skip
             print(f"{row} {reading}: {measured[reading]}", flush=True)
         text = "\n".join([
             f"# Calibration of the {row} row on the paper's baseline columns", "",
             f"Generated by `python reproduction/benchmarks/calibration.py --rows {row} "
             f"--episodes {args.episodes} --steps {args.steps}`"
             f" (levels: 100 episodes from reset seed {CURVE_SEED}); the RL cells are the means over the seeds of "
-            f"`reproduction/benchmarks/sweep.py` runs under `{runs}`, score as this script's docstring fixes it.", "",
+            f"`reproduction/benchmarks/sweep.py` runs under `{runs}`, score as this script's docstring fixes it; stay's "
+            "and random's scores: the same score with those levels in place of every scored column's figures.", "",
             versions_line(), "", table(row, measured, best), ""])  # fmt: skip
         (RESULTS / f"{row}.md").write_text(text)
         (RESULTS / f"{row}.json").write_text(json.dumps({"args": {**vars(args), "runs": str(runs)},

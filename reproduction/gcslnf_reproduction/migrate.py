@@ -67,7 +67,9 @@ def migrate_format_1(result: dict[str, Any]) -> dict[str, Any]:
 
 
 def migrate_file(path: Path) -> str:
-    """Migrate one result file in place; a line saying what it is now."""
+    """Migrate one result file in place; a line saying what it is now. A file that is damaged, of a format this
+    code does not know (anything but the integers 1 and 2: ``load_result`` refuses it) or whose format-1
+    configuration does not build is left as it is, with a line "<path>: not migrated, <why>"."""
     try:
         result = load_result(path)
     except DamagedResult as error:
@@ -75,7 +77,10 @@ def migrate_file(path: Path) -> str:
     found = result.get("format", 1)
     if found == RESULT_FORMAT:
         return f"{path}: format {found} already"
-    migrated = migrate_format_1(result)
+    try:
+        migrated = migrate_format_1(result)
+    except (ValueError, TypeError, KeyError) as error:
+        return f"{path}: not migrated, its format-1 configuration does not build ({type(error).__name__}: {error})"
     write_atomically(path, json.dumps(migrated, indent=1))
     current = current_configuration(migrated["configuration"])
     if current is None:
@@ -88,8 +93,16 @@ def migrate_file(path: Path) -> str:
 
 
 def migrate_folder(results: Path) -> Iterator[str]:
-    """Migrate every result file under ``results`` (``<row>/<run>.json``, checkpoints aside), a line per file."""
+    """Migrate every result file under ``results`` (``<row>/<run>.json``, checkpoints aside), a line per file;
+    a file that resolves outside ``results`` (a link) is not migrated."""
+    from gcslnf_reproduction.paths import OutsideResults, inside
+
     for path in sorted(results.glob("*/*.json")):
+        try:
+            inside(results, path)
+        except OutsideResults as error:
+            yield f"{path}: not migrated, {error}"
+            continue
         yield migrate_file(path)
 
 

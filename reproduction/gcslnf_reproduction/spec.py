@@ -9,6 +9,7 @@ from typing import Any
 import gymnasium as gym
 from stable_baselines3.common.base_class import BaseAlgorithm
 
+from gcslnf_reproduction.paths import check_name, inside
 from gcslnf_reproduction.tables import ROWS
 from sb3_gcslnf.algorithms import ALGORITHMS
 from sb3_gcslnf.common.initial_bias import apply_initial_bias
@@ -18,12 +19,25 @@ from sb3_gcslnf.envs import ENVIRONMENTS
 # first episodes of its final evaluation, ``TableRow.curve_on_final_set``, takes FINAL_SEED for both)
 CURVE_SEED = 10_000
 FINAL_SEED = 20_000
+SEED_LIMIT = 2**32  # numpy's seeds: 0 <= seed < 2**32
 
 
-def check_count(name: str, value: Any, minimum: int = 1) -> None:
-    """Raise a ValueError naming ``name`` unless ``value`` is an int >= ``minimum``."""
+def check_count(name: str, value: Any, minimum: int = 1, limit: int | None = None) -> None:
+    """Raise a ValueError naming ``name`` unless ``value`` is an int >= ``minimum`` (and < ``limit`` if given)."""
     if isinstance(value, bool) or not isinstance(value, int) or value < minimum:
         raise ValueError(f"{name} must be an integer >= {minimum}, got {value!r}")
+    if limit is not None and value >= limit:
+        raise ValueError(f"{name} must be an integer < {limit} (numpy's seed range), got {value!r}")
+
+
+def check_pairs(name: str, pairs: Any) -> None:
+    """Raise a ValueError naming ``name`` unless ``pairs`` is a tuple of (keyword, value) pairs, each keyword an
+    identifier."""
+    if not isinstance(pairs, tuple):
+        raise ValueError(f"{name} must be a tuple of (name, value) pairs, got {pairs!r}")
+    for pair in pairs:
+        if not (isinstance(pair, tuple) and len(pair) == 2 and isinstance(pair[0], str) and pair[0].isidentifier()):
+            raise ValueError(f"{name} must be (name, value) pairs whose names are identifiers, got {pair!r}")
 
 
 @dataclass(frozen=True)
@@ -32,12 +46,12 @@ class RunSpec:
 
     :param algo: a name of ``sb3_gcslnf.ALGORITHMS``.
     :param row: a name of ``gcslnf_reproduction.tables.ROWS``.
-    :param seed: the model's seed (>= 0).
+    :param seed: the model's seed, 0 <= seed < 2**32 (numpy's range).
     :param steps: env steps (the row's budget), >= 1.
     :param eval_freq: env steps between two points of the learning curve (and two checkpoints), >= 1.
     :param eval_episodes: greedy episodes per point of the curve, >= 1.
     :param final_episodes: greedy episodes of the final evaluation, >= 1; None: the row's (``TableRow.final_episodes``).
-    :param variant: the name of a sweep's setting ("": the defaults).
+    :param variant: the name of a sweep's setting ("": the defaults): letters, digits, "_" and "-" (it names files).
     :param overrides: the variant's constructor arguments, as (name, value) pairs.
     :param env_overrides: the env's keyword arguments of the variant (an env reading, e.g. ``(("brake", "stop"),)``),
         as (name, value) pairs: training and every evaluation use them.
@@ -58,11 +72,16 @@ class RunSpec:
     env_overrides: tuple[tuple[str, Any], ...] = ()
 
     def __post_init__(self) -> None:
+        check_name("algo", self.algo)
+        check_name("row", self.row)
+        check_name("variant", self.variant, empty=True)
         if self.algo not in ALGORITHMS:
             raise ValueError(f"unknown algorithm {self.algo!r}; the algorithms are {', '.join(ALGORITHMS)}")
         if self.row not in ROWS:
             raise ValueError(f"unknown row {self.row!r}; the rows are {', '.join(ROWS)}")
-        check_count("seed", self.seed, minimum=0)
+        check_pairs("overrides", self.overrides)
+        check_pairs("env_overrides", self.env_overrides)
+        check_count("seed", self.seed, minimum=0, limit=SEED_LIMIT)
         if self.final_episodes is None:
             object.__setattr__(self, "final_episodes", ROWS[self.row].final_episodes)
         for name in ("steps", "eval_freq", "eval_episodes", "final_episodes"):
@@ -97,13 +116,16 @@ class RunSpec:
         return f"{self.row}__{self.label}__seed{self.seed}"
 
     def result_file(self, results: Path) -> Path:
-        return results / self.row / f"{self.name}.json"
+        """``<results>/<row>/<name>.json``, checked inside ``results``."""
+        return inside(results, results / self.row / f"{self.name}.json")
 
     def checkpoint_folder(self, results: Path) -> Path:
-        return results / ".checkpoints" / self.name
+        """``<results>/.checkpoints/<name>``, checked inside ``results``."""
+        return inside(results, results / ".checkpoints" / self.name)
 
     def lock_file(self, results: Path) -> Path:
-        return results / ".locks" / f"{self.name}.lock"
+        """``<results>/.locks/<name>.lock``, checked inside ``results``."""
+        return inside(results, results / ".locks" / f"{self.name}.lock")
 
 
 def build_model(spec: RunSpec, initial_bias: bool = True) -> BaseAlgorithm:

@@ -57,8 +57,10 @@ def test_before_that_the_finished_columns_bound_the_score_and_rule_a_reading_out
 
 def test_a_reading_of_another_unit_has_the_other_readings_runs_rescaled(runs, monkeypatch):
     """LiDAR's position in units of the map's side (200) instead of half of it: the half-side reading's runs,
-    halved; the registered reading (in units of the side) has the runs of its half-side twin."""
-    assert calibration.runs_of("lidar", "default") == ("center_start_uniform_heading", {"position_distance": 0.5})
+    halved; the registered reading (in half-sides) has the runs of its twin that names the former unit."""
+    assert calibration.runs_of("lidar", "default") == ("center_start_uniform_heading", {})
+    side = calibration.runs_of("lidar", "center_start_uniform_heading_side_unit")
+    assert side == ("center_start_uniform_heading", {"position_distance": 0.5})
     assert calibration.runs_of("lidar", "center_start") == ("center_start", {})
     assert calibration.source_of("lidar", "center_start_side_unit") == "center_start"
     assert calibration.runs_of("pusher", "ee_body") == ("ee_body", {})  # no unit keyword: its own runs
@@ -104,3 +106,33 @@ def test_the_levels_and_gates_are_kept_where_the_env_and_arguments_are_the_same(
     assert kept == {"three_blocks": {"levels": {"stay": 1}, "gate": {"held_out_accuracy": 0.7}}}
     assert calibration.kept_measurements("lidar", argparse.Namespace(episodes=300, steps=1000)) == {}
     assert calibration.kept_measurements("pusher", same) == {}  # no json for the row
+
+
+def test_the_do_nothing_score_is_the_score_of_the_stay_levels_in_every_column(runs, monkeypatch):
+    """The stay agent's score: its final distances given to the score in place of every scored column's."""
+    stay = {"puck_distance": 0.4, "ee_distance": 0.5}
+    expected = np.mean([abs(np.log(stay[metric] / PAPER[metric][algo].mean))
+                        for algo in ("gcsl", "wgcsl", "her_dqn") for metric in PAPER])  # fmt: skip
+    assert calibration.level_score("pusher", stay) == pytest.approx(expected)
+
+    def load_results(folder):  # every column's runs end where the stay agent does
+        return {("pusher", f"{folder.name}-goal_inside"): [{"final": stay}] * 3}
+
+    monkeypatch.setattr(calibration, "load_results", load_results)
+    assert calibration.score("pusher", "goal_inside", runs)[0] == pytest.approx(expected)
+    assert calibration.level_score("pusher", {**stay, "ee_distance": 0.0}) == np.inf  # a level at 0 is infinitely far
+
+
+def test_the_table_shows_the_do_nothing_scores_and_marks_the_readings_added_later():
+    levels = {name: {"puck_distance": 0.4, "ee_distance": 0.5} for name in ("random", "stay", "scripted")}
+    entry = {"kwargs": {}, "levels": levels, "gate": {"moved_share": 0.1, "mean_displacement": 0.01}, "cells": {},
+             "seeds": {"gcsl": 0, "wgcsl": 0, "her_dqn": 0}, "score": 0.56, "bound": 0.56, "stay_score": 0.229,
+             "random_score": 0.273, "added": calibration.ADDED["pusher"]["default"], "runs_of": "default"}  # fmt: skip
+    first = {**entry, "kwargs": {"goal_region": None}, "added": None, "runs_of": "goal_inside", "stay_score": 0.209}
+    lines = calibration.table("pusher", {"default": entry, "goal_inside": first}, best=0.56).splitlines()
+    assert lines[0].endswith("| runs | score | stay's score | random's score |")
+    assert lines[1].count("---") == lines[0].count("|") - 1
+    assert lines[2].startswith("| default † |") and lines[2].endswith("| 0.560 | 0.229 | 0.273 |")
+    assert lines[3].startswith("| goal_inside |") and lines[3].endswith("| 0.560 | 0.209 | 0.273 |")
+    assert lines[-1] == f"† added {calibration.LATER}."
+    assert "† added" not in calibration.table("pusher", {"goal_inside": first}, best=0.56)

@@ -47,7 +47,7 @@ def test_a_tiny_grid_runs_on_embedded_ray_resumes_and_reports(tmp_path, capsys):
 
     main(["report", "--results", str(results), "--bounds", str(BOUNDS)])
     tables = (tmp_path / "tables.md").read_text()
-    assert "| point_mass (1000 steps) | final distance | ours |" in tables and "missing" in tables
+    assert "| point_mass (1000 steps) | final distance | 1.098 / 1.061 | ours |" in tables and "missing" in tables
     assert (tmp_path / "figures" / "point_mass.png").stat().st_size > 0
 
 
@@ -101,8 +101,9 @@ def fabricate(results: Path, row: str, algo: str, distances: list[float], steps:
         spec = RunSpec(algo, row, seed, steps)
         configuration_ = configuration(spec)
         curve = [{"steps": steps // 2, "distance": 2 * distance}, {"steps": steps, "distance": distance}]
+        final = {metric: distance for metric in ROWS[row].metrics}
         result = {"format": 2, "configuration": configuration_, "configuration_hash": configuration_hash(configuration_),
-                  "final": {"distance": distance}, "curve": curve, "versions": {"torch": "x"}}  # fmt: skip
+                  "final": final, "curve": curve, "versions": {"torch": "x"}}  # fmt: skip
         path = spec.result_file(results)
         path.parent.mkdir(parents=True, exist_ok=True)
         path.write_text(json.dumps(result))

@@ -1,48 +1,47 @@
-"""The grid survives its parts: locks, atomic writes, damaged result files and checkpoints, bad arguments, the
-report from any folder, Ray's start and a killed driver."""
+"""The grid survives its parts: locks, atomic writes, damaged result files and checkpoints, bad arguments, names
+that would reach another folder, the report and migration from any folder, Ray's start, a crashed worker and a
+killed driver."""
 
 from __future__ import annotations
 
 import json
 import os
+import re
 import signal
 import subprocess
 import sys
 import threading
 import time
-from pathlib import Path
 
 import gymnasium as gym
 import pytest
 
 from gcslnf_reproduction import grid as grid_module
-from gcslnf_reproduction import ray_watchdog
 from gcslnf_reproduction.__main__ import main
-from gcslnf_reproduction.files import RunLock, RunLocked
+from gcslnf_reproduction.files import RunLock, RunLocked, remove_stale_locks, write_atomically
 from gcslnf_reproduction.grid import grid, pending, run_or_skip
+from gcslnf_reproduction.paths import OutsideResults
 from gcslnf_reproduction.ray_watchdog import watch
 from gcslnf_reproduction.report import report
 from gcslnf_reproduction.runs import run
 from gcslnf_reproduction.spec import RunSpec
-from reproduction.tests.grid_runs import killed_after_the_first_checkpoint, tiny
+from reproduction.tests import grid_runs
+from reproduction.tests.grid_runs import RaySlowToStart, fabricated, killed_after_the_first_checkpoint, tiny
 from sb3_gcslnf import GCSLNF
-from sb3_gcslnf.common.checkpoints import (
-    checkpoint_files,
-    latest_checkpoint,
-    load_latest_checkpoint,
-    save_checkpoint,
-    write_atomically,
-)
+from sb3_gcslnf.common.checkpoints import checkpoint_files, latest_checkpoint, load_latest_checkpoint, save_checkpoint
 from tests.algorithm_checks import POINT_MASS
 
 
-def test_a_run_lock_admits_one_writer_and_names_the_holder(tmp_path):
-    path = tmp_path / "run.lock"
+def test_a_run_lock_admits_one_writer_names_the_holder_and_the_locks_of_gone_holders_are_removed(tmp_path):
+    path = tmp_path / "locks" / "run.lock"
     with RunLock(path), pytest.raises(RunLocked, match=rf"pid {os.getpid()} on host"):
         RunLock(path).acquire()
     assert not path.exists()
+    (tmp_path / "locks" / "gone.lock").write_text('{"pid": 1}')  # what a killed run leaves: a file no process holds
     with RunLock(path):  # free again
         assert json.loads(path.read_text())["pid"] == os.getpid()
+        assert remove_stale_locks(path.parent) == ["gone"] and [file.name for file in path.parent.iterdir()] == ["run.lock"]
+    assert remove_stale_locks(path.parent) == [] and not path.parent.exists()
 
 
 def test_a_lock_of_a_killed_process_is_free(tmp_path):
@@ -62,11 +61,13 @@ def test_a_lock_of_a_killed_process_is_free(tmp_path):
         pass
 
 
-def test_a_locked_run_is_skipped_by_the_grid_not_trained_twice(tmp_path):
+def test_a_locked_run_is_skipped_by_the_grid_not_trained_twice_and_a_run_leaves_no_lock_folder(tmp_path):
     spec = tiny()
     with RunLock(spec.lock_file(tmp_path)):
         assert "is being run by pid" in run_or_skip(spec, tmp_path)["skipped"]
     assert not spec.result_file(tmp_path).exists()
+    run(spec, fabricated(spec, tmp_path).parents[1])  # finished: read back under its lock
+    assert not (tmp_path / ".locks").exists()
 
 
 def test_atomic_writes_of_concurrent_writers_are_always_whole_to_readers(tmp_path):
@@ -86,8 +87,7 @@ def test_atomic_writes_of_concurrent_writers_are_always_whole_to_readers(tmp_pat
 
     threads = [threading.Thread(target=writer, args=(k * 1000,)) for k in range(2)]
     watcher = threading.Thread(target=reader)
-    watcher.start()
-    for thread in threads:
+    for thread in (watcher, *threads):
         thread.start()
     for thread in threads:
         thread.join()
@@ -111,6 +111,7 @@ def test_repeated_seeds_rows_and_algorithms_make_one_run_each():
         (["--final-episodes", "0"], "argument --final-episodes: must be an integer >= 1, got 0"),
         (["--eval-episodes", "x"], "argument --eval-episodes: must be an integer >= 1, got 'x'"),
         (["--seeds", "-1"], "argument --seeds: must be an integer >= 0, got -1"),
+        (["--seeds", "4294967296"], "argument --seeds: must be an integer < 4294967296 (numpy's seed range), got 4294967296"),
     ],
 )
 def test_run_refuses_bad_arguments_naming_them(arguments, message, tmp_path, capsys):
@@ -121,9 +122,15 @@ def test_run_refuses_bad_arguments_naming_them(arguments, message, tmp_path, cap
 
 
 def test_a_spec_refuses_values_that_cannot_run():
-    for field, value in [("steps", 0), ("eval_freq", -1), ("final_episodes", 0), ("seed", -1), ("steps", 2.5)]:
+    refused = [("steps", 0), ("eval_freq", -1), ("final_episodes", 0), ("seed", -1), ("seed", 2**32), ("steps", 2.5)]
+    for field, value in refused:
         with pytest.raises(ValueError, match=f"{field} must be an integer"):
             RunSpec("gcslnf", "point_mass", **{"seed": 0, "steps": 10, field: value})
+    for field, value, said in [("variant", "../../../../victim", "variant '../../../../victim' is not a name"),
+                               ("variant", ".hidden", "variant '.hidden' is not a name"),
+                               ("overrides", (("../x", 1),), "names are identifiers, got ('../x', 1)")]:  # fmt: skip
+        with pytest.raises(ValueError, match=re.escape(said)):
+            tiny(**{field: value})
     with pytest.raises(ValueError, match="unknown row 'nowhere'"):
         RunSpec("gcslnf", "nowhere", 0, 10)
 
@@ -134,13 +141,30 @@ def test_a_choice_with_no_runs_says_which_algorithm_cannot_act_in_which_row(tmp_
     assert grid(["her_ddpg", "gcslnf"], ["point_mass"], [0], 10)[0].algo == "gcslnf"
 
 
-def test_report_refuses_a_folder_that_does_not_exist_or_holds_no_results(tmp_path, capsys):
-    for folder in (tmp_path / "mistyped", tmp_path):
+def test_report_and_migrate_refuse_a_folder_without_results_given_or_by_default(tmp_path, monkeypatch, capsys):
+    (tmp_path / "notes" / "sub").mkdir(parents=True)
+    (tmp_path / "notes" / "sub" / "a.json").write_text('{"what": "not a result"}')
+    (tmp_path / "tables.md").write_text("the former tables")
+    monkeypatch.chdir(tmp_path)
+    for argv in (["report", "--results", "mistyped"], ["report", "--results", "."], ["report", "--results", "notes"],
+                 ["report"], ["migrate"], ["migrate", "--results", "notes"]):  # fmt: skip
         with pytest.raises(SystemExit) as exit_:
-            main(["report", "--results", str(folder)])
-        assert exit_.value.code == 2
+            main(argv)
+        assert exit_.value.code == 2, argv
     error = capsys.readouterr().err
-    assert "is not a folder" in error and "holds no result files" in error and not (tmp_path / "mistyped").exists()
+    assert "is not a folder" in error and "holds no result files" in error and "notes holds no result file of the" in error
+    assert "argument --results (default reproduction/grid/results, under the current folder" in error
+    assert (tmp_path / "tables.md").read_text() == "the former tables" and not (tmp_path / "reproduction").exists()
+
+
+def test_a_checkpoint_folder_that_resolves_outside_the_results_is_refused_before_any_work(tmp_path):
+    (victim := tmp_path / "victim" / tiny().name).mkdir(parents=True)
+    (victim / "keep.txt").write_text("mine")
+    (tmp_path / "results").mkdir()
+    (tmp_path / "results" / ".checkpoints").symlink_to(tmp_path / "victim")
+    with pytest.raises(OutsideResults, match=r"\.checkpoints/point_mass__gcslnf__seed0 resolves to .*, outside the results"):
+        run(tiny(), tmp_path / "results")
+    assert (victim / "keep.txt").read_text() == "mine"
 
 
 def test_a_damaged_result_is_moved_aside_named_and_rerun(tmp_path):
@@ -203,16 +227,8 @@ def test_report_works_from_any_folder_with_the_packaged_bounds(tmp_path, monkeyp
     assert "| point_mass (300 steps) |" in (tmp_path / "tables.md").read_text()
 
 
-DRIVER = """
-import subprocess, sys, time
-child = subprocess.Popen([sys.executable, "-c", "import time; time.sleep(120)", "ray::FakeAgent"])
-print(child.pid, flush=True)
-time.sleep(120)
-"""
-
-
 def test_the_watchdog_stops_the_ray_processes_of_a_killed_driver():
-    driver = subprocess.Popen([sys.executable, "-c", DRIVER], stdout=subprocess.PIPE, text=True)
+    driver = subprocess.Popen([sys.executable, "-c", grid_runs.DRIVER], stdout=subprocess.PIPE, text=True)
     agent = int(driver.stdout.readline())
     watcher = threading.Thread(target=watch, args=(driver.pid,))
     watcher.start()
@@ -222,55 +238,25 @@ def test_the_watchdog_stops_the_ray_processes_of_a_killed_driver():
     watcher.join(timeout=30)
     assert not watcher.is_alive()
     deadline = time.monotonic() + 10
-    while not _ended(agent) and time.monotonic() < deadline:
+    while not grid_runs.ended(agent) and time.monotonic() < deadline:
         time.sleep(0.1)
-    assert _ended(agent)
-
-
-def _ended(pid: int) -> bool:
-    """Whether ``pid`` is gone, or a zombie waiting for its new parent to reap it."""
-    try:
-        return Path(f"/proc/{pid}/stat").read_text().rsplit(")", 1)[1].split()[0] == "Z"
-    except OSError:
-        return True
-
-
-class _RaySlowToStart:
-    """Stands in for ``ray``: its first ``failures`` starts time out as Ray's do on a loaded machine."""
-
-    def __init__(self, failures: int, error: str = "The current node timed out during startup. This could happen"):
-        self.failures, self.error, self.starts, self.shutdowns = failures, error, 0, 0
-
-    def init(self, **kwargs):
-        self.starts += 1
-        if self.starts <= self.failures:
-            raise Exception(self.error)
-
-    def shutdown(self):
-        self.shutdowns += 1
-
-
-def _embed(ray: _RaySlowToStart, monkeypatch: pytest.MonkeyPatch) -> None:
-    """``start_ray`` with ``ray`` in place of Ray, no watchdog process, and no cluster address."""
-    monkeypatch.setattr(grid_module, "require", lambda *_: ray)
-    monkeypatch.setattr(ray_watchdog, "start_watchdog", lambda: "watchdog")
-    monkeypatch.delenv("RAY_ADDRESS", raising=False)
+    assert grid_runs.ended(agent)
 
 
 @pytest.mark.parametrize("failures", [1, 2])
 def test_an_embedded_ray_that_times_out_while_starting_is_started_again(monkeypatch, failures):
-    ray = _RaySlowToStart(failures)
-    _embed(ray, monkeypatch)
+    ray = RaySlowToStart(failures)
+    grid_runs.embed(ray, monkeypatch)
     assert grid_module.start_ray(None) == "watchdog"
     assert (ray.starts, ray.shutdowns) == (failures + 1, failures)
 
 
 @pytest.mark.parametrize(
     "ray, starts",
-    [(_RaySlowToStart(grid_module.RAY_START_TRIES), grid_module.RAY_START_TRIES), (_RaySlowToStart(1, "no such option"), 1)],
+    [(RaySlowToStart(grid_module.RAY_START_TRIES), grid_module.RAY_START_TRIES), (RaySlowToStart(1, "no such option"), 1)],
 )
 def test_ray_start_gives_up_after_its_tries_and_at_once_on_any_other_error(monkeypatch, ray, starts):
-    _embed(ray, monkeypatch)
+    grid_runs.embed(ray, monkeypatch)
     with pytest.raises(Exception, match=ray.error):
         grid_module.start_ray(None)
     assert ray.starts == starts
@@ -296,3 +282,18 @@ def test_a_tiny_grid_runs_on_a_local_ray_cluster_through_address(tmp_path):
         "point_mass__gcslnf__seed0.json",
         "point_mass__gcslnf__seed1.json",
     ]
+
+
+def test_a_runs_warnings_reach_the_user_and_a_crashed_or_failed_run_or_a_dead_address_is_named(tmp_path, capsys):
+    started = time.monotonic()
+    with pytest.raises(SystemExit, match=r"run: no Ray cluster answers at 127\.0\.0\.1:1 \("):
+        main(["run", "--rows", "point_mass", "--results", str(tmp_path / "r"), "--address", "127.0.0.1:1"])
+    assert time.monotonic() - started < 10 and not (tmp_path / "r").exists()  # Ray itself tries it for minutes
+    task = grid_runs.crashing_task(tmp_path / "crashed")
+    done = {spec.seed: result for spec, result in grid_module.run_on_ray([tiny(s) for s in range(4)], tmp_path, task=task)}
+    assert done[0] == done[1] == {"final": {"distance": 0.5}}  # seed 1's worker died once: run again
+    assert done[2] == {"failed": "its Ray worker died on both tries (WorkerCrashedError)"}
+    assert done[3] == {"failed": "ValueError: a bad run"}
+    error = capsys.readouterr().err
+    assert "point_mass__gcslnf__seed0: UserWarning: rl_model_progress_150_steps.json is damaged (cut short)" in error
+    assert "point_mass__gcslnf__seed3 failed:\nTraceback" in error

@@ -1,22 +1,27 @@
 """A result is trusted only as what it is: the configuration hash covers what changes results, a stale result is
-named and rerun, the report shows one configuration per cell, migration keeps recorded values, and the committed
-grid holds the current code's configurations."""
+named and rerun, the report shows one configuration per cell and one run per seed (copies and variants not counted),
+a malformed result or checkpoint is damaged and named, migration keeps recorded values and refuses unknown formats,
+and the committed grid holds the current code's configurations."""
 
 from __future__ import annotations
 
 import json
+import re
 from dataclasses import replace
 from pathlib import Path
 
 import pytest
 
+from gcslnf_reproduction.__main__ import main
 from gcslnf_reproduction.grid import pending
 from gcslnf_reproduction.identity import NEUTRAL_SETTINGS, cell_hash, configuration, configuration_hash, differences
 from gcslnf_reproduction.migrate import adopt, migrate_file, move_to_reading
-from gcslnf_reproduction.report import load_grid, report
+from gcslnf_reproduction.report import load_grid, load_results, report
+from gcslnf_reproduction.report.loading import NothingToReport
 from gcslnf_reproduction.runs import finished_result, run
 from gcslnf_reproduction.spec import RunSpec
-from reproduction.tests.grid_runs import TINY, killed_after_the_first_checkpoint, tiny
+from reproduction.tests.grid_runs import TINY, fabricated, killed_after_the_first_checkpoint, killed_at_point, tiny
+from sb3_gcslnf.common.checkpoints import checkpoint_files
 
 
 def test_a_result_of_another_configuration_is_stale_named_rerun_and_kept_beside_the_new_one(tmp_path):
@@ -90,8 +95,77 @@ def test_the_report_puts_one_configuration_in_a_cell_and_lists_the_others_apart(
     assert [r["configuration"]["seed"] for r in loaded.shown["point_mass", "gcslnf"]] == [0, 1]  # the most runs
     assert list(loaded.others["point_mass", "gcslnf"]) == [cell_hash(other["configuration"])]
     text = report(tmp_path, tmp_path / "out")
-    assert "| point_mass (300 steps) | final distance | ours | " in text and " (2) |" in text  # 2 seeds, not 3
+    assert "| point_mass (300 steps) | final distance | 1.098 / 1.061 | ours | " in text
+    assert re.search(r" \(2\)( ∅)? \|", text)  # 2 seeds, not 3
     assert f"| point_mass | gcslnf | {cell_hash(other['configuration'])} | 1 |" in text and "| steps 300 -> 450 |" in text
+
+
+def test_a_configuration_run_again_after_another_counts_once_in_its_cell_as_any_copy_does(tmp_path):
+    first = run(tiny(), tmp_path)
+    run(tiny(steps=450), tmp_path)
+    with pytest.warns(UserWarning, match="kept as"):
+        run(tiny(), tmp_path)  # A -> B -> A: the first A is kept as <name>.<its hash>.json beside the second
+    (tmp_path / "point_mass" / "backup.json").write_text(tiny().result_file(tmp_path).read_text())
+    loaded, own = load_grid(tmp_path), str(tiny().result_file(tmp_path))
+    assert len(loaded.shown["point_mass", "gcslnf"]) == 1 and list(loaded.copies.values()) == [own, own]
+    kept = f"{tiny().name}.{first['configuration_hash']}.json"  # the first A, kept when B ran
+    assert sorted(Path(copy).name for copy in loaded.copies) == ["backup.json", kept]
+    text = report(tmp_path, tmp_path / "out")
+    line = next(line for line in text.splitlines() if line.startswith("| point_mass (300 steps) |"))
+    assert " (1)" in line and " (2)" not in line and "(2 copies of a run counted once)" in text
+
+
+def test_a_result_without_its_rows_metrics_is_damaged_not_finished_and_unread(tmp_path):
+    path = fabricated(tiny(), tmp_path, final={"is_success": 0.0})
+    fabricated(tiny(seed=1), tmp_path)
+    damage = f"{path} is damaged: its final evaluation lacks its row's distance"
+    with pytest.warns(UserWarning, match="not in the report"):
+        assert damage in report(tmp_path, tmp_path / "out")
+    with pytest.warns(UserWarning, match="moved aside"):
+        assert pending([tiny()], tmp_path)[1][tiny().name] == f"damaged: {damage}"
+
+
+def test_variant_runs_are_not_counted_by_the_tables_and_said_left_out(tmp_path, capsys):
+    fabricated(replace(tiny(steps=450), variant="batch512", overrides=(("batch_size", 512),)), tmp_path)
+    with pytest.raises(NothingToReport, match=rf"{tmp_path} holds no run that the tables show .*gcslnf-batch512"):
+        report(tmp_path, tmp_path / "out")
+    with pytest.raises(SystemExit) as exit_:
+        main(["report", "--results", str(tmp_path), "--out", str(tmp_path / "out")])
+    assert exit_.value.code == 2 and "holds no run that the tables show" in capsys.readouterr().err
+    assert not (tmp_path / "out").exists()  # no table replaced by an empty one
+    fabricated(tiny(), tmp_path)
+    text = report(tmp_path, tmp_path / "out")
+    assert "from 1 result files (1 run of no column of the tables left out (gcslnf-batch512))." in text
+    assert "| point_mass (300 steps) |" in text and ("point_mass", "gcslnf-batch512") in load_results(tmp_path)
+
+
+MALFORMED = [("configuration", None), ("configuration.seed", "0"), ("configuration.hyperparameters", []), ("format", 3),
+             ("configuration_hash", "a/b"), ("final", {"distance": "far"}), ("curve", [{"distance": 1}]), ("versions", None),
+             ("format", "2")]  # fmt: skip
+
+
+@pytest.mark.parametrize("key, value", MALFORMED)
+def test_a_malformed_result_is_damaged_naming_its_file_for_the_report_migrate_and_run(tmp_path, key, value):
+    fabricated(tiny(seed=1), tmp_path)
+    path = fabricated(tiny(), tmp_path)
+    result, (*parent, last) = json.loads(path.read_text()), key.split(".")
+    (result[parent[0]] if parent else result)[last] = value
+    path.write_text(before := json.dumps(result))
+    with pytest.warns(UserWarning, match="not in the report"):
+        assert f"{path} is damaged: " in report(tmp_path, tmp_path / "out")
+    assert migrate_file(path).startswith(f"{path}: not migrated, {path} is damaged: ") and path.read_text() == before
+    with pytest.warns(UserWarning, match="moved aside"):
+        assert pending([tiny()], tmp_path)[1][tiny().name].startswith(f"damaged: {path} is damaged: ")
+
+
+def test_a_foreign_progress_file_moves_aside_and_the_checkpoint_before_it_resumes(tmp_path, monkeypatch):
+    spec = tiny(steps=450)
+    killed_at_point(spec, tmp_path, monkeypatch, point=3)  # checkpoints at 150 and 300 steps
+    checkpoint_files(spec.checkpoint_folder(tmp_path), 300)["progress"].write_text("{}")
+    with pytest.warns(UserWarning, match=r"progress_300_steps\.json is damaged \(not a grid run's progress") as said:
+        result = run(spec, tmp_path)
+    assert result["resumed_at_steps"] == [150] and [point["steps"] for point in result["curve"]] == [150, 300, 450]
+    assert f"{spec.name} resumes from its checkpoint at 150 of 450 steps" in [str(w.message) for w in said]
 
 
 def test_the_report_marks_a_cell_whose_configuration_is_not_the_current_codes(tmp_path):
@@ -101,10 +175,11 @@ def test_the_report_marks_a_cell_whose_configuration_is_not_the_current_codes(tm
     result["configuration_hash"] = configuration_hash(result["configuration"])
     path.write_text(json.dumps(result))
     text = report(tmp_path, tmp_path / "out")
-    assert " (1) † |" in text and "- point_mass / gcslnf: alpha 0.3 -> 0.2" in text
+    assert re.search(r" \(1\)( ∅)? † \|", text) and "- point_mass / gcslnf: alpha 0.3 -> 0.2" in text  # ∅: not learned
     summary = (tmp_path / "out" / "summary.md").read_text()  # the README's table marks it too
     line = next(line for line in summary.splitlines() if line.startswith("| point_mass |"))
-    assert " (1) † |" in line and line.endswith(" † |")  # GCSL-NF's cell and the best column's, GCSL-NF here
+    here, _, best, _ = line.split(" | ")[2:6]
+    assert here.endswith("†") and best.startswith("GCSL-NF") and best.endswith("†")  # GCSL-NF the best column here
     assert "†: a configuration that is not the current code's" in summary
 
 
@@ -118,7 +193,7 @@ def test_the_best_cell_is_of_the_current_codes_configurations_where_there_is_one
     report(tmp_path, tmp_path / "out")
     summary = (tmp_path / "out" / "summary.md").read_text()
     line = next(line for line in summary.splitlines() if line.startswith("| point_mass |"))
-    assert line.endswith(f"| GCSL {current['final']['distance']:.3f} |")
+    assert line.split(" | ")[4].startswith(f"GCSL {current['final']['distance']:.3f}")  # the best column's cell
     tables = (tmp_path / "out" / "tables.md").read_text()
     line = next(line for line in tables.splitlines() if line.startswith("| point_mass (300 steps) |"))
     assert f"**{current['final']['distance']:.3f}" in line and line.count("**") == 2
@@ -156,28 +231,26 @@ def test_a_variants_run_is_adopted_only_by_a_spec_of_the_same_configuration(tmp_
 
 
 def test_a_run_that_reported_in_another_unit_is_adopted_with_that_metric_rescaled(tmp_path):
-    """A LiDAR run of the half-side unit (position_unit=None) adopted by the registered reading (the side, 200)."""
-    half = RunSpec("gcsl", "lidar", 0, 300, variant="half", env_overrides=(("position_unit", None),))
-    recorded = configuration(half)
-    source = half.result_file(tmp_path / "sweep")
+    """A LiDAR run of the side unit (position_unit=200) adopted by the registered reading (half-sides, 100)."""
+    side = RunSpec("gcsl", "lidar", 0, 300, variant="side", env_overrides=(("position_unit", 200.0),))
+    recorded = configuration(side)
+    source = side.result_file(tmp_path / "sweep")
     source.parent.mkdir(parents=True)
-    final, curve = {"position_distance": 0.8, "orientation_distance": 1.5}, [{"steps": 150, "position_distance": 1.0}]
+    final, curve = {"position_distance": 0.4, "orientation_distance": 1.5}, [{"steps": 150, "position_distance": 0.5}]
     source.write_text(json.dumps({"format": 2, "configuration": recorded, "configuration_hash": "x", "final": final,
                                   "curve": curve}))  # fmt: skip
     registered = RunSpec("gcsl", "lidar", 0, 300)
-    adopted = json.loads(adopt(source, registered, tmp_path / "grid", why="the side became the unit").read_text())
-    assert adopted["final"] == {"position_distance": 0.4, "orientation_distance": 1.5}
-    assert adopted["curve"] == [{"steps": 150, "position_distance": 0.5}]
-    assert adopted["relabelled"]["rescaled"] == {"position_distance": 0.5}
-    assert adopted["configuration"]["env"]["position_unit"] == 200.0 and adopted["configuration"]["env_overrides"] == []
+    adopted = json.loads(adopt(source, registered, tmp_path / "grid", why="half-sides became the unit").read_text())
+    assert adopted["final"] == {"position_distance": 0.8, "orientation_distance": 1.5}
+    assert adopted["curve"] == [{"steps": 150, "position_distance": 1.0}]
+    assert adopted["relabelled"]["rescaled"] == {"position_distance": 2.0}
+    assert adopted["configuration"]["env"]["position_unit"] == 100.0 and adopted["configuration"]["env_overrides"] == []
     assert adopted["configuration_hash"] == configuration_hash(configuration(registered))
-    del recorded["env"]["position_unit"]  # a run from before the option: it reported in half-sides
+    del recorded["env"]["position_unit"]  # a run from before the option: it reported in half-sides already
     source.write_text(json.dumps({"format": 2, "configuration": recorded, "configuration_hash": "x", "final": final,
                                   "curve": curve}))  # fmt: skip
-    unrecorded = json.loads(adopt(source, registered, tmp_path / "grid2", why="the side became the unit").read_text())
-    assert unrecorded["final"]["position_distance"] == 0.4 and unrecorded["relabelled"]["rescaled"] == {
-        "position_distance": 0.5
-    }
+    unrecorded = json.loads(adopt(source, registered, tmp_path / "grid2", why="half-sides became the unit").read_text())
+    assert unrecorded["final"]["position_distance"] == 0.4 and "rescaled" not in unrecorded["relabelled"]
     with pytest.raises(ValueError, match=r"not a run of lidar__gcsl__seed0: env\.start center"):  # not only a unit
         adopt(source, replace(registered, env_overrides=(("start", "uniform"),)), tmp_path / "grid", why="no")
 
@@ -205,7 +278,7 @@ def _pusher_result(folder: Path, variant: str, env_overrides: dict, drop: str | 
     path = spec.result_file(folder)
     path.parent.mkdir(parents=True)
     path.write_text(json.dumps({"format": 2, "configuration": recorded, "configuration_hash": "x",
-                                "final": {"puck_distance": 0.4}, "curve": []}))  # fmt: skip
+                                "final": {"puck_distance": 0.4, "ee_distance": 0.3}, "curve": []}))  # fmt: skip
     return path
 
 
@@ -217,7 +290,8 @@ def test_a_changed_env_default_moves_the_runs_of_a_reading_to_its_new_name(tmp_p
     assert not source.exists() and path.name == "pusher__gcsl-goal_inside__seed0.json"
     moved = json.loads(path.read_text())
     assert moved["configuration"]["env"]["goal_region"] is None  # the unrecorded argument, as the reading names it
-    assert moved["configuration"]["env_overrides"] == [["goal_region", None]] and moved["final"] == {"puck_distance": 0.4}
+    assert moved["configuration"]["env_overrides"] == [["goal_region", None]]
+    assert moved["final"] == {"puck_distance": 0.4, "ee_distance": 0.3}
     assert moved["configuration_hash"] == configuration_hash(moved["configuration"])
     assert moved["relabelled"]["why"] == "the goal map became the default"
     other = _pusher_result(tmp_path / "other", "goal_map", {"goal_region": "map"})

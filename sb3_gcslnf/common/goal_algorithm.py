@@ -178,21 +178,17 @@ class GoalConditionedAlgorithm(OffPolicyAlgorithm):
     def load_replay_buffer(self, path: str | pathlib.Path | io.BufferedIOBase, truncate_last_traj: bool = True) -> None:
         """SB3's ``load_replay_buffer``. The episodes that were running when the buffer was saved are dropped
         (with a warning): their ends were never stored, and the env has moved on. The episode the env runs now
-        is stored from its next step on, as an episode of its own. A file of another buffer, or of a buffer of other
-        observation or action shapes (another env's), is refused, and the model keeps the buffer it had."""
-
-        def shapes(observation_space: spaces.Space, action_space: spaces.Space) -> str:
-            keys = observation_space.spaces.items() if isinstance(observation_space, spaces.Dict) else [("", observation_space)]
-            actions = f"Discrete({action_space.n})" if isinstance(action_space, spaces.Discrete) else action_space.shape
-            return f"observations {dict((key, space.shape) for key, space in keys)} and actions {actions}"
-
+        is stored from its next step on, as an episode of its own. A file of another buffer, or of other observation
+        or action shapes (another env's), is refused; the model keeps the buffer it had."""
         previous = self.replay_buffer
         super().load_replay_buffer(path, truncate_last_traj)
         if not isinstance(self.replay_buffer, self.buffer_class):
             loaded, self.replay_buffer = self.replay_buffer, previous
             raise ValueError(f"{type(self).__name__} needs a {self.buffer_class.__name__}, the file holds a {type(loaded)}")
-        held, expected = (shapes(self.replay_buffer.observation_space, self.replay_buffer.action_space),
-                          shapes(self.observation_space, self.action_space))  # fmt: skip
+        held, expected = ({**{key: space.shape for key, space in getattr(obs, "spaces", {}).items()},
+                           "actions": act.shape or act}  # a Discrete space has no shape: itself, Discrete(n)
+                          for obs, act in [(self.replay_buffer.observation_space, self.replay_buffer.action_space),
+                                           (self.observation_space, self.action_space)])  # fmt: skip
         if held != expected:
             self.replay_buffer = previous
             raise ValueError(f"the replay buffer in {path} holds {held}; this {type(self).__name__} takes {expected}")

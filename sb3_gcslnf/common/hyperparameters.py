@@ -73,6 +73,36 @@ def _gradient_steps(value: Any) -> str | None:
     return None if _integer(value) and (value >= 1 or value == -1) else "must be an integer >= 1, or -1 (one per env step)"
 
 
+def _seed(value: Any) -> str | None:
+    fits = value is None or (_integer(value) and 0 <= value < 2**32)
+    return None if fits else "must be an integer in [0, 2**32 - 1] (numpy's seeds) or None"
+
+
+def _net_arch(value: Any) -> str | None:
+    sizes = value is None or (isinstance(value, (list, tuple)) and all(_integer(size) and size >= 1 for size in value))
+    return None if sizes else "must be a list of hidden layer sizes (integers >= 1) or None"
+
+
+def _keyword_arguments(value: Any) -> str | None:
+    plain = value is None or (isinstance(value, Mapping) and all(isinstance(key, str) for key in value))
+    return None if plain else "must be a mapping of keyword arguments (in a yml file a nested mapping, not a string) or None"
+
+
+_TUNED = 'must be a finite real number >= 0, "auto" or "auto_<initial value > 0>"'
+
+
+def _tuned_ent_coef(value: Any) -> str | None:
+    """SB3's SAC and sb3-contrib's TQC: a fixed coefficient >= 0, or ``"auto"`` / ``"auto_<initial value>"`` (tuned)."""
+    if isinstance(value, str):
+        parts = value.split("_")  # SB3 reads the initial value as its second part
+        try:
+            initial = float(parts[1]) if parts[0] == "auto" and len(parts) == 2 else (1.0 if value == "auto" else math.nan)
+        except ValueError:
+            initial = math.nan
+        return None if math.isfinite(initial) and initial > 0 else _TUNED
+    return None if _real(value) and value >= 0 else _TUNED
+
+
 RULES: dict[str, Rule] = {
     # SB3's off-policy arguments
     "learning_rate": _learning_rate,
@@ -91,6 +121,9 @@ RULES: dict[str, Rule] = {
     "policy_delay": integer(1),
     "target_policy_noise": real(0.0),
     "n_timesteps": integer(1),  # rl-zoo3's budget
+    "total_timesteps": integer(1),  # learn()'s budget
+    "seed": _seed,
+    "net_arch": _net_arch,  # policy_kwargs' (checked where the package's policies are built)
     # the package's algorithms
     "alpha": real(0.0),
     "beta_plus": real(0.0),
@@ -107,15 +140,23 @@ RULES: dict[str, Rule] = {
     "ent_coef": real(0.0),
     "importance_clip": optional(real(0.0, low_open=True)),
     "logsumexp_coef": real(0.0),
+    "distance_kwargs": _keyword_arguments,
+    # the goal envs' arguments, as a yml file's env_kwargs gives them (the envs check their own)
+    "distance_threshold": real(0.0, low_open=True),
 }
+#: the rules of SB3's SAC and sb3-contrib's TQC, whose ent_coef may also be tuned ("auto", "auto_0.1")
+ENTROPY_TUNED_RULES: dict[str, Rule] = {**RULES, "ent_coef": _tuned_ent_coef}
 
 
-def check_hyperparameters(owner: str, values: Mapping[str, Any], skip: Iterable[str] = ()) -> None:
-    """Raise a ValueError naming the first argument of ``values`` that breaks its rule in ``RULES`` (names
-    without a rule, and those in ``skip``, pass): "GCSLNF: batch_size must be an integer >= 1, got 0"."""
+def check_hyperparameters(
+    owner: str, values: Mapping[str, Any], skip: Iterable[str] = (), rules: Mapping[str, Rule] = RULES
+) -> None:
+    """Raise a ValueError naming the first argument of ``values`` that breaks its rule in ``rules`` (``RULES``, or
+    ``ENTROPY_TUNED_RULES`` for SAC and TQC; names without a rule, and those in ``skip``, pass):
+    "GCSLNF: batch_size must be an integer >= 1, got 0"."""
     skipped = set(skip)
     for name, value in values.items():
-        rule = RULES.get(name)
+        rule = rules.get(name)
         problem = None if rule is None or name in skipped else rule(value)
         if problem is not None:
             raise ValueError(f"{owner}: {name} {problem}, got {value!r}")

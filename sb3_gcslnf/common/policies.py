@@ -12,6 +12,7 @@ from stable_baselines3.common.policies import BasePolicy
 from stable_baselines3.common.type_aliases import PyTorchObs, Schedule
 from torch import nn
 
+from sb3_gcslnf.common.hyperparameters import check_hyperparameters
 from sb3_gcslnf.common.torch_layers import DEFAULT_NET_ARCH, OptimizerFactory, concat_state_goal, default_optimizer_kwargs, mlp
 
 
@@ -40,6 +41,21 @@ def check_observation_shapes(observation: dict[str, Any], space: spaces.Space) -
     if len(set(batch_sizes.values())) > 1:
         sizes = ", ".join(f"{key} {'unbatched' if size is None else size}" for key, size in batch_sizes.items())
         raise ValueError(f"the observation's keys hold different batch sizes: {sizes}")
+
+
+def check_observation(observation: Any, space: spaces.Space) -> None:
+    """Raise a ValueError naming what is wrong with an observation given to ``predict`` for the Dict ``space``: not
+    a dict (a flat array), a key missing, one the space lacks, a shape (``check_observation_shapes``), NaN or inf."""
+    assert isinstance(space, spaces.Dict)
+    keys = ", ".join(map(repr, space.spaces))
+    if not isinstance(observation, dict):
+        shape = f" of shape {np.shape(observation)}" if isinstance(observation, np.ndarray) else ""
+        raise ValueError(f"the observation must be a dict with the keys {keys}, got a {type(observation).__name__}{shape}")
+    check_observation_shapes(observation, space)
+    extra = [key for key in observation if key not in space.spaces]
+    if extra:
+        raise ValueError(f"the observation has the key(s) {', '.join(map(repr, extra))} the observation space lacks: {keys}")
+    check_finite(observation)
 
 
 class GoalConditionedPolicy(BasePolicy):
@@ -77,6 +93,7 @@ class GoalConditionedPolicy(BasePolicy):
             squash_output=squash_output,
             normalize_images=False,
         )
+        check_hyperparameters(f"{type(self).__name__} policy_kwargs", {"net_arch": net_arch})
         self.net_arch = list(DEFAULT_NET_ARCH if net_arch is None else net_arch)
         self.activation_fn = activation_fn
         self.observation_dim = spaces.flatdim(observation_space["observation"])
@@ -103,9 +120,7 @@ class GoalConditionedPolicy(BasePolicy):
         return self.state_goal(observation["observation"], observation["desired_goal"])
 
     def predict(self, observation, state=None, episode_start=None, deterministic: bool = False):
-        if isinstance(observation, dict):
-            check_observation_shapes(observation, self.observation_space)
-            check_finite(observation)
+        check_observation(observation, self.observation_space)
         return super().predict(observation, state, episode_start, deterministic)
 
     def _get_constructor_parameters(self) -> dict[str, Any]:

@@ -4,32 +4,34 @@ DQN + HER with rl-zoo3's tuned DQN settings, and sb3-contrib's TQC + HER with rl
 FetchReach-v1 entry or its FetchPush-v1 one).
 
 These helpers only fix the settings; pass the env with the paper's reward (``reward_type="l2"``,
-r = -||s - g||) and override anything by keyword.
+r = -||s - g||) and override anything by keyword. Each builds SB3's class with its inputs checked
+(``checked_models``: ``predict`` refuses NaN goals, ``learn`` a budget that is not an integer >= 1), from a copy
+of the arguments it is given.
 """
 
 from __future__ import annotations
 
 import functools
 from collections.abc import Callable
-from typing import Any, NamedTuple, TypeVar
+from typing import Any, NamedTuple
 
 import gymnasium as gym
 import numpy as np
 import torch as th
 from sb3_contrib import TQC
 from stable_baselines3 import DDPG, DQN, HerReplayBuffer
-from stable_baselines3.common.base_class import BaseAlgorithm
 from stable_baselines3.common.noise import NormalActionNoise
 from stable_baselines3.common.type_aliases import GymEnv
-from stable_baselines3.common.vec_env import VecCheckNan, VecEnv, VecNormalize
 
-from sb3_gcslnf.common.hyperparameters import check_hyperparameters
 from sb3_gcslnf.common.torch_layers import DEFAULT_NET_ARCH
+from sb3_gcslnf.her.checked_models import DDPG as CheckedDDPG
+from sb3_gcslnf.her.checked_models import DQN as CheckedDQN
+from sb3_gcslnf.her.checked_models import TQC as CheckedTQC
+from sb3_gcslnf.her.checked_models import build_her_model
 from sb3_gcslnf.her.learned_reward import DEFAULT_REWARD_FORM, LearnedRewardHerReplayBuffer
 from sb3_gcslnf.her.learned_reward_models import LearnedRewardDDPG, LearnedRewardDQN
 
 HER_KWARGS = dict(n_sampled_goal=4, goal_selection_strategy="future")
-Model = TypeVar("Model", bound=BaseAlgorithm)
 
 
 def her_dqn_kwargs(episode_length: int = 50) -> dict[str, Any]:
@@ -189,46 +191,6 @@ def her_ddpg_learned_reward_kwargs(action_dim: int, episode_length: int = 50) ->
     return with_learned_reward(her_ddpg_kwargs(action_dim, episode_length))
 
 
-def _episode_length(env: gym.Env | VecEnv, episode_length: int | None) -> int:
-    """``episode_length`` if given, else the env's ``spec.max_episode_steps``."""
-    if episode_length is not None:
-        return episode_length
-    spec = env.get_attr("spec", indices=[0])[0] if isinstance(env, VecEnv) else env.spec
-    if spec is None or spec.max_episode_steps is None:
-        raise ValueError("the HER baselines need the episode length: pass episode_length or an env with a TimeLimit spec")
-    return int(spec.max_episode_steps)
-
-
-def _her_model(
-    model_class: type[Model],
-    settings: Callable[[int], dict[str, Any]],
-    env: GymEnv | str,
-    episode_length: int | None,
-    overrides: dict[str, Any],
-    normalize: bool = False,
-) -> Model:
-    """``model_class("MultiInputPolicy", env)`` with ``settings(T)``, any of them replaced by ``overrides``, after
-    checking them (``check_hyperparameters``); the env refuses NaN or inf observations (SB3's ``VecCheckNan``), as
-    the package's own algorithms do.
-
-    :param model_class: SB3's (or sb3-contrib's) off-policy class.
-    :param settings: T -> the class's keyword arguments.
-    :param env: the goal env, or its id.
-    :param episode_length: T; None reads the env's spec.
-    :param overrides: keyword arguments replacing those of ``settings``.
-    :param normalize: observations and rewards through SB3's ``VecNormalize``, as rl-zoo3's ``normalize: True``
-        does (its ``gamma`` the model's); the model's ``get_vec_normalize_env()`` returns it.
-    """
-    env = gym.make(env) if isinstance(env, str) else env
-    arguments = {**settings(_episode_length(env, episode_length)), **overrides}
-    # TQC's ent_coef may be "auto"; SB3 checks its own
-    check_hyperparameters(model_class.__name__, arguments, skip=("ent_coef",) if model_class is TQC else ())
-    checked_env: VecEnv = VecCheckNan(BaseAlgorithm._wrap_env(env, arguments.get("verbose", 0)), raise_exception=True)
-    if normalize:
-        checked_env = VecNormalize(checked_env, gamma=arguments.get("gamma", 0.99))
-    return model_class("MultiInputPolicy", checked_env, **arguments)
-
-
 def make_her_dqn(env: GymEnv | str, episode_length: int | None = None, **overrides: Any) -> DQN:
     """SB3's DQN + ``HerReplayBuffer`` with the paper's settings; T from the env's spec unless given.
 
@@ -236,7 +198,7 @@ def make_her_dqn(env: GymEnv | str, episode_length: int | None = None, **overrid
     :param episode_length: T (target net copy interval, learning starts); None reads the env's spec.
     :param overrides: any DQN keyword argument, replacing the paper's.
     """
-    return _her_model(DQN, her_dqn_kwargs, env, episode_length, overrides)
+    return build_her_model(CheckedDQN, her_dqn_kwargs, env, episode_length, overrides)
 
 
 def make_her_ddpg(env: GymEnv | str, episode_length: int | None = None, **overrides: Any) -> DDPG:
@@ -248,7 +210,7 @@ def make_her_ddpg(env: GymEnv | str, episode_length: int | None = None, **overri
     """
     env = gym.make(env) if isinstance(env, str) else env
     settings = functools.partial(her_ddpg_kwargs, gym.spaces.flatdim(env.action_space))
-    return _her_model(DDPG, settings, env, episode_length, overrides)
+    return build_her_model(CheckedDDPG, settings, env, episode_length, overrides)
 
 
 def make_her_dqn_tuned(env: GymEnv | str, episode_length: int | None = None, **overrides: Any) -> DQN:
@@ -258,7 +220,7 @@ def make_her_dqn_tuned(env: GymEnv | str, episode_length: int | None = None, **o
     :param episode_length: T (learning starts); None reads the env's spec.
     :param overrides: any DQN keyword argument, replacing rl-zoo3's.
     """
-    return _her_model(DQN, her_dqn_tuned_kwargs, env, episode_length, overrides)
+    return build_her_model(CheckedDQN, her_dqn_tuned_kwargs, env, episode_length, overrides)
 
 
 def make_her_tqc(env: GymEnv | str, episode_length: int | None = None, entry: str = "FetchPush", **overrides: Any) -> TQC:
@@ -273,7 +235,7 @@ def make_her_tqc(env: GymEnv | str, episode_length: int | None = None, entry: st
     if entry not in TQC_ENTRIES:
         raise ValueError(f"unknown TQC entry {entry!r}; the entries are {', '.join(TQC_ENTRIES)}")
     settings, normalize = TQC_ENTRIES[entry]
-    return _her_model(TQC, settings, env, episode_length, overrides, normalize=normalize)
+    return build_her_model(CheckedTQC, settings, env, episode_length, overrides, normalize=normalize)
 
 
 def make_her_dqn_learned_reward(env: GymEnv | str, episode_length: int | None = None, **overrides: Any) -> DQN:
@@ -284,7 +246,7 @@ def make_her_dqn_learned_reward(env: GymEnv | str, episode_length: int | None = 
     :param episode_length: T (target net copy interval, learning starts); None reads the env's spec.
     :param overrides: any DQN keyword argument (``replay_buffer_kwargs=dict(reward_form=...)``, ...).
     """
-    return _her_model(LearnedRewardDQN, her_dqn_learned_reward_kwargs, env, episode_length, overrides)
+    return build_her_model(LearnedRewardDQN, her_dqn_learned_reward_kwargs, env, episode_length, overrides)
 
 
 def make_her_ddpg_learned_reward(env: GymEnv | str, episode_length: int | None = None, **overrides: Any) -> DDPG:
@@ -296,4 +258,4 @@ def make_her_ddpg_learned_reward(env: GymEnv | str, episode_length: int | None =
     """
     env = gym.make(env) if isinstance(env, str) else env
     settings = functools.partial(her_ddpg_learned_reward_kwargs, gym.spaces.flatdim(env.action_space))
-    return _her_model(LearnedRewardDDPG, settings, env, episode_length, overrides)
+    return build_her_model(LearnedRewardDDPG, settings, env, episode_length, overrides)

@@ -9,6 +9,8 @@ the pairs GCSL-NF draws (eq. 6-8) from the buffer's finished episodes, with GCSL
 
 from __future__ import annotations
 
+import inspect
+import warnings
 from collections.abc import Callable
 from typing import Any
 
@@ -17,11 +19,14 @@ import torch as th
 import torch.nn.functional as F
 from gymnasium import spaces
 from stable_baselines3 import HerReplayBuffer
+from stable_baselines3.common.base_class import BaseAlgorithm
+from stable_baselines3.common.off_policy_algorithm import OffPolicyAlgorithm
 from stable_baselines3.common.type_aliases import DictReplayBufferSamples
 from stable_baselines3.common.utils import ConstantSchedule
 from stable_baselines3.common.vec_env import VecEnv, VecNormalize
 
 from sb3_gcslnf.common.episode_buffer import distance_pairs, normalised
+from sb3_gcslnf.common.hyperparameters import check_hyperparameters
 from sb3_gcslnf.common.samples import DistancePairs
 from sb3_gcslnf.common.torch_layers import minimise
 from sb3_gcslnf.distances.learned import LearnedDistance
@@ -49,12 +54,58 @@ REWARD_FORMS: dict[str, Callable[[th.Tensor], th.Tensor]] = {
     "threshold": proximity_threshold,
 }
 
+#: SB3's DQN, DDPG, SAC and TQC -> their subclasses that save p_phi (``learned_reward_models`` defines and enters them)
+SAVING_P_PHI: dict[type[BaseAlgorithm], type[BaseAlgorithm]] = {}
+
+
+class UnsavedPPhi:
+    """Kept by a model whose class does not save p_phi (SB3's own DQN, ...) with this buffer: SB3's ``save`` pickles
+    the model's attributes, and pickling this one warns that the file will not hold p_phi.
+
+    :param model_class: the model's class name.
+    :param saving_class: the package's class that saves p_phi, to use instead.
+    """
+
+    def __init__(self, model_class: str, saving_class: str) -> None:
+        self.model_class, self.saving_class = model_class, saving_class
+
+    def __reduce__(self) -> tuple[type[UnsavedPPhi], tuple[str, str]]:
+        warnings.warn(
+            f"{self.model_class}.save does not save p_phi, the learned reward of its LearnedRewardHerReplayBuffer: a "
+            f"reloaded model starts from a fresh p_phi. Build the model as sb3_gcslnf.her.{self.saving_class}, "
+            "which saves it",
+            UserWarning,
+            stacklevel=2,
+        )
+        return UnsavedPPhi, (self.model_class, self.saving_class)
+
+    def __deepcopy__(self, memo: dict[int, Any]) -> UnsavedPPhi:
+        return self  # copying a model keeps p_phi: no warning
+
+
+def mark_if_p_phi_is_not_saved(buffer: HerReplayBuffer) -> None:
+    """Give the algorithm building ``buffer`` (SB3 passes the buffer no reference to it: the ``self`` of the calling
+    ``_setup_model``) an ``UnsavedPPhi`` unless its class saves p_phi (``SAVING_P_PHI``)."""
+    frame, owner = inspect.currentframe(), None
+    for _ in range(8):  # this function, the buffer's __init__ (and its subclasses'), then the algorithm's
+        frame = frame.f_back if frame is not None else None
+        candidate = frame.f_locals.get("self") if frame is not None else None
+        if isinstance(candidate, OffPolicyAlgorithm) and candidate.replay_buffer_class is type(buffer):
+            owner = candidate
+            break
+    del frame  # no reference cycle through this frame
+    if owner is None or isinstance(owner, tuple(SAVING_P_PHI.values())):
+        return
+    base = next((cls for cls in type(owner).__mro__ if cls in SAVING_P_PHI), None)
+    saving = SAVING_P_PHI[base].__name__ if base is not None else " / ".join(c.__name__ for c in SAVING_P_PHI.values())
+    owner._unsaved_p_phi = UnsavedPPhi(type(owner).__name__, saving)  # type: ignore[attr-defined]
+
 
 class LearnedRewardHerReplayBuffer(HerReplayBuffer):
     """SB3's ``HerReplayBuffer`` whose rewards, original and relabelled, come from p_phi trained online.
 
     Use it as ``replay_buffer_class`` of DQN, DDPG, SAC or TQC; the package's ``LearnedRewardDQN`` (``...DDPG``,
-    ``...SAC``, ``...TQC``) save p_phi with the model and log its loss.
+    ``...SAC``, ``...TQC``) save p_phi with the model and log its loss (SB3's own classes warn when saved).
 
     :param reward_form: how the proximity p becomes a reward: ``"log_proximity"`` (log p, the default: the form
         that learned best, ``reproduction/benchmarks/learned_reward.py``), ``"proximity_minus_one"`` (p - 1) or
@@ -86,6 +137,7 @@ class LearnedRewardHerReplayBuffer(HerReplayBuffer):
     ):
         if reward_form not in REWARD_FORMS:
             raise ValueError(f"reward_form must be one of {', '.join(REWARD_FORMS)}, got {reward_form!r}")
+        check_hyperparameters(type(self).__name__, {"distance_kwargs": distance_kwargs})
         super().__init__(
             buffer_size, observation_space, action_space, env, device, n_envs, optimize_memory_usage,
             handle_timeout_termination, n_sampled_goal, goal_selection_strategy, copy_info_dict,
@@ -95,6 +147,7 @@ class LearnedRewardHerReplayBuffer(HerReplayBuffer):
         self.distance = LearnedDistance(goal_dim, ConstantSchedule(distance_learning_rate), **(distance_kwargs or {}))
         self.distance.to(self.device)
         self.distance_loss: float | None = None  # of the last gradient step, for the algorithm's logger
+        mark_if_p_phi_is_not_saved(self)
 
     # ------------------------------------------------------------------ rewards
     def learned_rewards(self, next_achieved: np.ndarray, desired: np.ndarray, env: VecNormalize | None) -> th.Tensor:

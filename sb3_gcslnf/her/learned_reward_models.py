@@ -1,17 +1,18 @@
 """SB3's DQN, DDPG, SAC and sb3-contrib's TQC that save p_phi with the model when their replay buffer is a
-``LearnedRewardHerReplayBuffer``, and log its loss; with any other buffer they are SB3's classes unchanged."""
+``LearnedRewardHerReplayBuffer``, and log its loss; with any other buffer they are SB3's classes with their inputs
+checked (``CheckedInputs``). SB3's own classes with that buffer warn when saved, naming the class to use instead."""
 
 from __future__ import annotations
 
 from sb3_contrib import TQC
 from stable_baselines3 import DDPG, DQN, SAC
-from stable_baselines3.common.base_class import BaseAlgorithm
 from stable_baselines3.common.off_policy_algorithm import OffPolicyAlgorithm
 
-from sb3_gcslnf.her.learned_reward import LearnedRewardHerReplayBuffer
+from sb3_gcslnf.her.checked_models import CheckedInputs
+from sb3_gcslnf.her.learned_reward import SAVING_P_PHI, LearnedRewardHerReplayBuffer
 
 
-class LearnedRewardSaving(OffPolicyAlgorithm):
+class LearnedRewardSaving(CheckedInputs, OffPolicyAlgorithm):
     """Adds p_phi and its optimizer to what ``save`` writes and ``load`` restores, and p_phi's loss to the logs
     (``train/loss_distance``)."""
 
@@ -44,10 +45,6 @@ class LearnedRewardTQC(LearnedRewardSaving, TQC):
     """sb3-contrib's TQC; p_phi saved with it under ``LearnedRewardHerReplayBuffer``."""
 
 
-#: SB3's class -> the one that saves p_phi (the zoo trains these, so a learned reward's p_phi is saved)
-SAVING_P_PHI: dict[type[BaseAlgorithm], type[BaseAlgorithm]] = {
-    DQN: LearnedRewardDQN,
-    DDPG: LearnedRewardDDPG,
-    SAC: LearnedRewardSAC,
-    TQC: LearnedRewardTQC,
-}
+# SB3's class -> the one that saves p_phi (the zoo trains these, so a learned reward's p_phi is saved); the buffer
+# reads it to name the class a model that does not save p_phi should be
+SAVING_P_PHI.update({DQN: LearnedRewardDQN, DDPG: LearnedRewardDDPG, SAC: LearnedRewardSAC, TQC: LearnedRewardTQC})

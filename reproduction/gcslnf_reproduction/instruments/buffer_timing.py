@@ -32,6 +32,7 @@ def interleaved_milliseconds(calls: dict[Any, Callable[[], None]], repeats: int,
 def filled_buffer(transitions: int, columns: int = 100) -> EpisodeReplayBuffer:
     """A point-mass-shaped buffer holding ``transitions`` transitions in episodes of 50."""
     space = gym.make("sb3_gcslnf/PointMass-v0").observation_space
+    assert isinstance(space, gym.spaces.Dict)
     buffer = EpisodeReplayBuffer(transitions, space, gym.spaces.Discrete(5), device="cpu", n_envs=columns)
     rng = np.random.default_rng(0)
     for step in range(transitions // columns):
@@ -80,7 +81,11 @@ def gather_floor(buffer: EpisodeReplayBuffer) -> Callable[[], None]:
 
 def sb3_sampler_call(buffer: EpisodeReplayBuffer) -> Callable[[], None]:
     """SB3's own uniform ``DictReplayBuffer.sample`` of 256 transitions from the same storage, for reference."""
-    return lambda: DictReplayBuffer.sample(buffer, 256)
+
+    def call() -> None:
+        DictReplayBuffer.sample(buffer, 256)
+
+    return call
 
 
 def bytes_per_transition(buffer: EpisodeReplayBuffer) -> float:
