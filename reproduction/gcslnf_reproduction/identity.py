@@ -1,8 +1,9 @@
 """What a run is, in full: its resolved configuration, and a hash of the parts that change its results.
 
 The configuration holds the spec (budget, evaluation, seeds), the env's constructor arguments after its defaults
-resolve, and every constructor argument of the model, its policy, its replay buffer and its distance, read off
-the built model, so that a default changed anywhere gives another hash. Two result files with the same hash
+resolve, every constructor argument of the model, its policy, its replay buffer and its distance, read off the
+built model, so that a default changed anywhere gives another hash, and the behaviour versions of the env and the
+algorithm (``behaviour.py``), so that a change of their code does too. Two result files with the same hash
 come from the same configuration; ``run`` counts a result as finished only when its hash is the current one.
 """
 
@@ -23,6 +24,7 @@ from gymnasium.envs.registration import load_env_creator
 from stable_baselines3.common.base_class import BaseAlgorithm
 
 import sb3_gcslnf
+from gcslnf_reproduction.behaviour import ALGORITHM_VERSIONS, ENV_VERSIONS
 from gcslnf_reproduction.spec import FINAL_SEED, RunSpec, build_model
 from gcslnf_reproduction.tables import ROWS
 from sb3_gcslnf.common.initial_bias import apply_initial_bias
@@ -49,6 +51,9 @@ NEUTRAL_SETTINGS: dict[str, dict[str, Any]] = {
         "env.ee_size": 0.0,
         "env.goal_region": None,
         "env.observation": "scan",  # LiDAR's scan, its only observation before the pose reading
+        # the behaviour versions of the run's env and algorithm (``behaviour.py``): 1, the code the runs before them had
+        "env_behaviour": 1,
+        "algorithm_behaviour": 1,
     },
     "GCSL": {"hyperparameters.future_discount": None},  # uniform hindsight offsets, GCSL's only reading before
     "GCSLNF": {  # the continuous variant's options: inputs unscaled, tanh actor without penalty
@@ -183,6 +188,8 @@ def configuration(spec: RunSpec) -> dict[str, Any]:
         "env_kwargs": plain(spec.env_kwargs),
         "env": env_configuration(row.env_id, spec.env_kwargs),
         "initial_bias": _initial_bias(row.env_id) if row.initial_bias else False,
+        "env_behaviour": ENV_VERSIONS[row.env_id],
+        "algorithm_behaviour": ALGORITHM_VERSIONS[spec.algo],
         **_model_configuration_of(spec),
         "package_version": sb3_gcslnf.__version__,
         "git_commit": git_commit(),
