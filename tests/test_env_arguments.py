@@ -48,7 +48,9 @@ def refused(env_id: str, value, name: str, **others) -> tuple:
 def attacks() -> list[tuple]:
     cases = [refused(env_id, value, "reward_type") for env_id in ENVIRONMENTS for value in ("sprase", None, 1)]
     cases += [refused(env_id, value, "render_mode") for env_id in ENVIRONMENTS for value in ("bogus", 3)]
-    cases += [refused(env_id, value, "distance_threshold") for env_id in CORE for value in (0.0, -0.05, NAN, INF, "0.05")]
+    cases += [
+        refused(env_id, value, "distance_threshold") for env_id in CORE + FETCH for value in (0.0, -0.05, NAN, INF, "0.05")
+    ]
     for env_id in (POINT_MASS, OBSTACLE, FOUR_ROOM, PUSHER):
         cases += [refused(env_id, value, "step_size") for value in (0.0, -0.05, NAN, INF, "0.05", True)]
         cases += [refused(env_id, value, "noise_std") for value in (-0.01, NAN, INF, "0")]

@@ -5,7 +5,6 @@ from __future__ import annotations
 
 import json
 import os
-import site
 import subprocess
 import sys
 import venv
@@ -45,8 +44,10 @@ def installed(wheels, tmp_path_factory) -> Path:
                          text=True, check=True).stdout.strip()  # fmt: skip
     install = [sys.executable, "-m", "pip", "--python", str(python), "install", "--no-deps", "--no-index"]
     subprocess.run([*install, *map(str, wheels.values())], check=True, capture_output=True)
-    outer = [*site.getsitepackages(), site.getusersitepackages()]  # after the install: pip would see this checkout there
-    (Path(own) / "outer_environment.pth").write_text("\n".join(path for path in outer if Path(path).is_dir()) + "\n")
+    # after the install: pip would see this checkout there. The package folders this interpreter imports from, in
+    # its order: a venv's own, and the base interpreter's where the venv was made with --system-site-packages
+    outer = [path for path in sys.path if Path(path).name in ("site-packages", "dist-packages") and Path(path).is_dir()]
+    (Path(own) / "outer_environment.pth").write_text("\n".join(dict.fromkeys(outer)) + "\n")
     return python
 
 

@@ -35,7 +35,7 @@ import gymnasium as gym
 import numpy as np
 
 from sb3_gcslnf.envs.actions import checked_action
-from sb3_gcslnf.envs.arguments import choice, instance, integer, render_mode_choice
+from sb3_gcslnf.envs.arguments import choice, instance, integer, positive, render_mode_choice
 from sb3_gcslnf.envs.registry import EnvEntry
 
 
@@ -65,8 +65,11 @@ RENDER_MODES = ("human", "rgb_array")  # the tasks' metadata["render_modes"]
 
 def check_fetch_arguments(kwargs: dict[str, Any]) -> None:
     """A ValueError naming the first keyword argument of a Fetch task that the task would misread: an unknown
-    ``reward_type`` (Fetch reads every value but "sparse" as dense) or ``render_mode``, a frame size that is not a
-    positive integer, a camera configuration that is not a dict. Unknown names are the task's TypeError."""
+    ``reward_type`` (Fetch reads every value but "sparse" as dense) or ``render_mode``, a success radius that is not a
+    finite number > 0, a frame size that is not a positive integer, a camera configuration that is not a dict.
+    Unknown names are the task's TypeError."""
+    if "distance_threshold" in kwargs:
+        positive("distance_threshold", kwargs["distance_threshold"])
     if "reward_type" in kwargs:
         choice("reward_type", kwargs["reward_type"], REWARD_TYPES)
     render_mode_choice(kwargs.get("render_mode"), RENDER_MODES)
