@@ -130,6 +130,17 @@ def closest_budget(row: str, runs: dict[tuple[str, str], list[dict]]) -> str:
             f"three there: {'yes' if below else 'no'}")  # fmt: skip
 
 
+def cost(folders: list[Path]) -> str:
+    """The training time of the 5x runs: core-hours in all (one core a run), and by column."""
+    by_algo: dict[str, list[float]] = {}
+    for (_, algo), runs in runs_of(sorted(set(folders))).items():
+        by_algo.setdefault(algo, []).extend(run["learn_seconds"] / 3600 for run in runs)
+    total = sum(sum(hours) for hours in by_algo.values())
+    parts = ", ".join(f"{ALGORITHMS[algo].paper_name} {np.mean(hours):.2f} h a run ({len(hours)})"
+                      for algo, hours in sorted(by_algo.items()))  # fmt: skip
+    return f"{total:.1f} core-hours of training in {sum(map(len, by_algo.values()))} runs at 5x: {parts}"
+
+
 def main() -> None:
     levels = load_levels()
     grid = load_results(GRID)
@@ -153,6 +164,9 @@ def main() -> None:
         text = closest_budget(row, runs_of(FIVE_TIMES[row]))
         lines.append(f"- {row}: {text}")
         record[f"{row}/closest"] = text
+    spent = cost([folder for row, folders in FIVE_TIMES.items() if row != "fetch_push" for folder in folders])
+    lines += ["", f"Cost (the runs' own training time, evaluations left out): {spent}."]
+    record["cost"] = spent
     RESULTS.mkdir(parents=True, exist_ok=True)
     (RESULTS / "budget_claims.md").write_text("\n".join(lines) + "\n")
     (RESULTS / "budget_claims.json").write_text(json.dumps(record, indent=1) + "\n")

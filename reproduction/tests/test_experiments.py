@@ -49,6 +49,9 @@ def test_a_tiny_grid_runs_on_embedded_ray_resumes_and_reports(tmp_path, capsys):
     tables = (tmp_path / "tables.md").read_text()
     assert "| point_mass (1000 steps) | final distance | 1.098 / 1.061 | ours |" in tables and "missing" in tables
     assert (tmp_path / "figures" / "point_mass.png").stat().st_size > 0
+    assert (tmp_path / "figures" / "point_mass_finals.png").stat().st_size > 0  # the results page leads with these
+    assert tables.index("](figures/point_mass_finals.png)") < tables.index("| point_mass (1000 steps)")
+    assert not (tmp_path / "figures" / "four_room_finals.png").exists()  # a row without runs draws nothing
 
 
 def test_a_run_killed_between_evaluations_resumes_from_its_last_checkpoint(tmp_path, monkeypatch):

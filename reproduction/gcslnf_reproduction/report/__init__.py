@@ -1,7 +1,7 @@
 """The report of the grid: a one-table summary (GCSL-NF against the paper and the best column), Tables 3 and 4
 beside the paper's (the paper's columns, then the extra ones, which the paper has no figure for), an aggregate over
 rows (rliable's interquartile mean with 95% stratified bootstrap intervals, each row normalised by its random and
-scripted bounds), and one learning-curve figure per row."""
+scripted bounds), and one learning-curve figure and one figure of the final distances per row."""
 
 from __future__ import annotations
 
@@ -21,6 +21,7 @@ from gcslnf_reproduction.report.cells import (
     versions_text,
 )
 from gcslnf_reproduction.report.configurations import configurations_section, resumed_text
+from gcslnf_reproduction.report.figures import finals_figure
 from gcslnf_reproduction.report.learned import learned_section
 from gcslnf_reproduction.report.loading import Loaded, finals, left_out, load_grid, load_results, nothing_to_report
 from gcslnf_reproduction.report.summary import summary
@@ -47,8 +48,9 @@ def curve_figure(row: TableRow, results: Results, path: Path, levels: Levels | N
 
 
 def report(results: Path, out: Path, bounds_file: Path = BOUNDS) -> str:
-    """Write ``out/tables.md`` and ``out/figures/<row>.png`` from the result files; return the tables' text. A
-    folder without a run that the tables show raises ``NothingToReport`` and writes nothing (a former table stays)."""
+    """Write ``out/tables.md``, ``out/figures/<row>.png`` and ``<row>_finals.png`` from the result files; return
+    the tables' text. A folder without a run that the tables show raises ``NothingToReport`` and writes nothing (a
+    former table stays)."""
     grid = load_grid(results)
     if not grid.shown:
         raise nothing_to_report(grid, results, out)
@@ -58,6 +60,9 @@ def report(results: Path, out: Path, bounds_file: Path = BOUNDS) -> str:
     bounds = json.loads(bounds_file.read_text())["bounds"]
     levels = load_levels()
     figures = [row.name for row in ROWS.values() if curve_figure(row, loaded, out / "figures" / f"{row.name}.png", levels)]
+    finals_figures = [
+        row.name for row in ROWS.values() if finals_figure(row, loaded, levels, out / "figures" / f"{row.name}_finals.png")
+    ]
     n_runs = sum(len(runs) for runs in loaded.values())
     extras = [ALGORITHMS[algo].paper_name for algo in (*EXTRAS[TABLE_3], *EXTRAS[TABLE_4])]
     sections = [
@@ -73,6 +78,13 @@ def report(results: Path, out: Path, bounds_file: Path = BOUNDS) -> str:
         f"learned distance p_phi. Beside each row its no-learning levels, an agent that never moves and a random "
         f"policy on the same final episodes; {NOT_LEARNED_LEGEND}. Versions: {versions_text(loaded)}. "
         f"{resumed_text(loaded)}",
+        "",
+        "### Final distances by row",
+        "",
+        "Each column's final distance, a dot per seed and its mean ± std, the paper's figure (a diamond) beside it, "
+        "and the row's no-learning levels: stay (dashed) and a random policy (dotted).",
+        "",
+        *[f"![{name}](figures/{name}_finals.png)" for name in finals_figures],
         "",
         table(TABLE_3, loaded, "Table 3: discrete actions", grid.stale, levels),
         "",

@@ -15,7 +15,7 @@ from sb3_gcslnf.algorithms import ALGORITHMS
 
 
 def finals_figure(row: TableRow, results: Results, levels: Levels, path: Path) -> bool:
-    """One panel per metric of ``row``: a column per algorithm with a dot per seed and its mean ± std, the paper's
+    """One panel per metric of ``row``, stacked: a column per algorithm with a dot per seed and its mean ± std, the paper's
     figure (mean ± std) as a diamond beside it, and the stay and random levels as dashed and dotted lines; False,
     and no file, without runs."""
     import matplotlib
@@ -26,9 +26,9 @@ def finals_figure(row: TableRow, results: Results, levels: Levels, path: Path) -
     algorithms = [algo for algo in row.all_algorithms if any(len(finals(results, row.name, algo, m)) for m in row.metrics)]
     if not algorithms:
         return False
-    figure, axes = plt.subplots(1, len(row.metrics), figsize=(1.1 * len(row.all_algorithms) * len(row.metrics) + 1.5, 3.4),
-                                squeeze=False)  # fmt: skip
-    for axis, metric in zip(axes[0], row.metrics, strict=True):
+    width = 0.85 * len(row.all_algorithms) + 2.5  # one panel per metric, stacked: each fits a page's width
+    figure, axes = plt.subplots(len(row.metrics), 1, figsize=(width, 3.3 * len(row.metrics)), squeeze=False)
+    for axis, metric in zip(axes[:, 0], row.metrics, strict=True):
         for x, algo in enumerate(row.all_algorithms):
             values = finals(results, row.name, algo, metric)
             if len(values):
@@ -50,7 +50,7 @@ def finals_figure(row: TableRow, results: Results, levels: Levels, path: Path) -
             "final final", "final"))  # fmt: skip
         axis.set_ylim(bottom=0)
         axis.grid(axis="y", alpha=0.3)
-        axis.legend(fontsize=7)
+        axis.legend(fontsize=7, loc="upper left", bbox_to_anchor=(1.01, 1.0))
     figure.tight_layout()
     path.parent.mkdir(parents=True, exist_ok=True)
     figure.savefig(path, dpi=110)
