@@ -56,6 +56,7 @@ class AlgorithmEntry:
     env_kwargs: dict[str, Any] = field(default_factory=dict)
 
     def supports(self, action_space: spaces.Space) -> bool:
+        """Whether the algorithm has a policy for ``action_space``."""
         return isinstance(action_space, self.action_spaces)
 
 
@@ -65,6 +66,7 @@ def _package_algorithm(name: str, paper_name: str, model_class: Any) -> Algorith
     return AlgorithmEntry(name, paper_name, model_class, make, model_class.supported_action_spaces())
 
 
+#: name -> how to build the algorithm: every column of the paper's Tables 3-4, and the extra ones beside them
 ALGORITHMS: dict[str, AlgorithmEntry] = {
     entry.name: entry
     for entry in (

@@ -70,8 +70,8 @@ class EpisodeReplayBuffer(DictReplayBuffer):
         self._episode_firsts: set[int] = set()  # flat index (position * n_envs + env) of each finished episode's start
         self._firsts_cache: np.ndarray | None = None  # the same, sorted; rebuilt after an episode finishes or goes
 
-    episode_start = property(lambda self: self.episode_bounds[..., 0])
-    episode_length = property(lambda self: self.episode_bounds[..., 1], doc="0 where no finished episode is")
+    episode_start = property(lambda self: self.episode_bounds[..., 0], doc="(position, env): where its episode starts")
+    episode_length = property(lambda self: self.episode_bounds[..., 1], doc="(position, env): its finished episode's T or 0")
 
     def __setstate__(self, state: dict[str, Any]) -> None:
         """Buffers pickled before start and length shared one record load into it."""
@@ -187,6 +187,7 @@ class EpisodeReplayBuffer(DictReplayBuffer):
         return (self.dones[index.position, index.env] * (1 - self.timeouts[index.position, index.env])).astype(bool)
 
     def observations_and_actions(self, index: EpisodeIndex, env: VecNormalize | None) -> tuple[np.ndarray, np.ndarray]:
+        """The observation (normalised as the policy sees it) and the action of each sampled transition."""
         observations = self.observations["observation"][index.position, index.env]
         return normalised(observations, "observation", env), self.actions[index.position, index.env]
 

@@ -153,6 +153,8 @@ class GoalConditionedAlgorithm(OffPolicyAlgorithm):
         return self.policy_aliases[policy_name]
 
     def set_env(self, env: GymEnv, force_reset: bool = True) -> None:
+        """SB3's ``set_env``; the new env is checked as the constructor checks its env (a goal env with a ``Dict``
+        observation and an action space this algorithm supports)."""
         env = self._wrap_env(env, self.verbose)
         check_goal_env(env, self.supported_action_spaces(), type(self).__name__)
         super().set_env(env, force_reset)
@@ -213,7 +215,18 @@ class GoalConditionedAlgorithm(OffPolicyAlgorithm):
         reset_num_timesteps: bool = True,
         progress_bar: bool = False,
     ) -> SelfGoalAlgorithm:
-        """SB3's ``learn``; the TensorBoard run is named after the algorithm unless ``tb_log_name`` is given."""
+        """SB3's ``learn``: collect ``total_timesteps`` env steps, training every ``train_freq`` steps once the buffer
+        holds enough finished episodes. The TensorBoard run is named after the algorithm unless ``tb_log_name`` is given.
+
+        :param total_timesteps: env steps to collect (summed over the env columns).
+        :param callback: SB3 callback(s) called at every step.
+        :param log_interval: episodes between two logger dumps.
+        :param tb_log_name: the TensorBoard run's name (None: the class's name).
+        :param reset_num_timesteps: start the step count (and the env) anew; False continues a run, as after
+            ``load_latest_checkpoint``.
+        :param progress_bar: show a progress bar (tqdm and rich).
+        :return: the model itself.
+        """
         tb_log_name = tb_log_name or type(self).__name__
         return super().learn(total_timesteps, callback, log_interval, tb_log_name, reset_num_timesteps, progress_bar)
 
@@ -262,6 +275,10 @@ class GoalConditionedAlgorithm(OffPolicyAlgorithm):
         return self.replay_buffer.n_finished_episodes >= self.min_episodes_to_train
 
     def train(self, gradient_steps: int, batch_size: int = 256) -> None:
+        """``gradient_steps`` updates of every network, each from ``batch_size`` sampled rows, once the buffer holds
+        ``min_episodes_to_train`` finished episodes (before that, none; a warning where the buffer is too small to
+        ever hold them). The mean of each value an update returns is logged as ``train/<key>`` and kept in
+        ``last_train_means``."""
         if not self._ready_to_train():
             self._warn_if_buffer_too_small()
             return

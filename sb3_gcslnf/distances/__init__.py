@@ -8,6 +8,7 @@ from sb3_gcslnf.distances.learned import LearnedDistance
 from sb3_gcslnf.distances.simclr_tt import SimCLRTTDistance
 from sb3_gcslnf.distances.successor import SuccessorDistance
 
+#: name -> distance class, the names ``GCSLNF(distance_class=...)`` takes
 DISTANCES: dict[str, type[GoalDistance]] = {
     "learned": LearnedDistance,  # p_phi, section 3.3 (the default)
     "simclr_tt": SimCLRTTDistance,  # section 6.2, eq. 12

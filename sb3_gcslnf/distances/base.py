@@ -55,6 +55,7 @@ class GoalDistance(nn.Module):
         raise NotImplementedError
 
     def loss(self, batch: Any) -> th.Tensor:
+        """The training loss on ``batch`` (one of ``sample``'s), a scalar for this distance's ``optimizer``."""
         raise NotImplementedError
 
     def loss_and_proximity(self, batch: Any, x: th.Tensor, x_prime: th.Tensor) -> tuple[th.Tensor, th.Tensor]:

@@ -88,6 +88,8 @@ class LearnedDistance(GoalDistance):
         return buffer.sample_distance_pairs(max((self.pairs_per_step or batch_size) // 3, 1), self.threshold, env)
 
     def loss(self, batch: DistancePairs) -> th.Tensor:
+        """Eq. 9 on ``batch``: p pushed to 1 on the D+ pairs, to 0 on the D-1 pairs (where the episode has one) and
+        the D-2 pairs. With ``normalize_inputs``, the batch's goals update the running statistics first."""
         partners = th.cat([batch.near, batch.far, batch.other_episode])
         if self.normalize_inputs:
             cast(RunningNormalizer, self.input_normalizer).update(th.cat([batch.anchors, partners]))

@@ -68,6 +68,7 @@ class SimCLRTTDistance(GoalDistance):
         self._make_optimizer()
 
     def embed(self, x: th.Tensor) -> th.Tensor:
+        """z(x) for each row of a (batch, goal_dim) tensor, shape (batch, representation_dim)."""
         return self.encoder(x.flatten(1).float())
 
     def proximity(self, x: th.Tensor, x_prime: th.Tensor) -> th.Tensor:
@@ -79,6 +80,8 @@ class SimCLRTTDistance(GoalDistance):
         return buffer.sample_distance_pairs(max(batch_size // 2, 2), self.threshold, env)
 
     def loss(self, batch: DistancePairs) -> th.Tensor:
+        """Eq. 12's NT-Xent on the D+ pairs: each anchor's temporal neighbour is its positive, the batch's other
+        states are its negatives."""
         return nt_xent_loss(self.embed(batch.anchors), self.embed(batch.near), self.temperature)
 
     loss_and_proximity = LearnedDistance.loss_and_proximity  # the targets from p before its update, as p_phi's

@@ -107,6 +107,8 @@ class SuccessorDistance(GoalDistance):
                               goals(states, same_episode, anywhere), bootstrap)  # fmt: skip
 
     def loss(self, batch: SuccessorBatch) -> th.Tensor:
+        """Eq. 13's TD loss of M on ``batch``; it also moves the target network by ``tau`` and sets M_hat to this
+        batch's quantile."""
         states, queries = batch.states, batch.queries
         with th.no_grad():
             polyak_update(self.net.parameters(), self.target_net.parameters(), self.tau)

@@ -15,6 +15,7 @@ from sb3_gcslnf.envs.point_mass_obstacle import POINT_MASS_OBSTACLE_ENTRY, Point
 from sb3_gcslnf.envs.pusher import PUSHER_ENTRY, PusherEnv
 from sb3_gcslnf.envs.registry import EnvEntry
 
+#: Gymnasium id -> what the package knows about the env (horizon, table metrics, scripted policy, ...)
 ENVIRONMENTS: dict[str, EnvEntry] = {
     entry.id: entry
     for entry in (

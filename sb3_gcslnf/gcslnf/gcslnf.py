@@ -243,8 +243,9 @@ class GCSLNF(GoalConditionedAlgorithm):
     def predict_proximity(self, x: np.ndarray, x_prime: np.ndarray) -> np.ndarray:
         """The distance function p(x, x') in [0, 1] (1 = close), one value per pair.
 
-        :param x, x_prime: goals as the networks see them (normalised when training used a ``VecNormalize``),
-            each of the goal space's shape or a batch of them, shape (batch, *goal_shape); finite.
+        :param x: goals as the networks see them (normalised when training used a ``VecNormalize``), one of the
+            goal space's shape or a batch of them, shape ``(batch, *goal_shape)``; finite.
+        :param x_prime: the goals each row of ``x`` is compared with, as many and in the same form.
         """
         x_batch, x_prime_batch = (self._goal_batch(goals, name) for goals, name in ((x, "x"), (x_prime, "x_prime")))
         if len(x_batch) != len(x_prime_batch):
