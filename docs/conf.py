@@ -17,7 +17,7 @@ exclude_patterns = ["_build"]
 suppress_warnings = ["myst.header"]  # pages moved from the README keep their own heading depths
 
 autodoc_member_order = "bysource"
-autodoc_default_options = {"members": False, "show-inheritance": True}
+autodoc_default_options = {"members": True, "show-inheritance": True}
 autodoc_typehints = "none"  # the :param: fields of the docstrings say what each argument is
 
 html_theme = "furo"
