@@ -171,6 +171,7 @@ def test_the_math_extension_numbers_and_splits_display_math_and_warns_on_unknown
     assert html.count('class="eqno"') == 1 and '<span class="eqno">(1)' in html
     assert '<mi>log</mi><mspace width="0.1667em"></mspace><mi>p</mi>' in html  # TeX's thin space after log
     assert "mathjax" not in html.lower()  # the extension alone is picked as the renderer
+    assert 'href="_static/mathml.css' in html and (tmp_path / "html" / "_static" / "mathml.css").exists()
 
 
 def test_the_pages_fetch_no_script_from_a_network(site):

@@ -4,13 +4,14 @@ themselves: the pages need no script and no network to show their formulas.
 Inline math (``$...$``, ``:math:``) becomes an inline ``<math>`` element; display math (``$$...$$``, the ``math``
 directive) one block ``<math>`` per equation (equations are separated by blank lines), in a ``div.math`` with its
 number where it has one. LaTeX that latex2mathml cannot convert, or a command it does not know, is a warning
-naming the page and line (an error under ``sphinx-build -W``).
+naming the page and line (an error under ``sphinx-build -W``). ``mathml_static/mathml.css`` asks for a math font.
 """
 
 from __future__ import annotations
 
 import html
 import re
+from pathlib import Path
 from typing import Any
 
 from docutils import nodes
@@ -28,6 +29,7 @@ UNKNOWN_COMMAND = re.compile(r"\\[A-Za-z]+")
 # an operator name (\log, \max, ...: latex2mathml's only <mi> of several letters) not followed by an opening fence
 OPERATOR_NAME = re.compile(r"(<mi>[A-Za-z]{2,}</mi>)(?!<mo[^>]*>(?:&#x00028;|\[|&#x0007B;))")
 THIN_SPACE = '<mspace width="0.1667em"></mspace>'
+STATIC = Path(__file__).parent / "mathml_static"
 
 
 def to_mathml(latex: str, display: str, node: nodes.Element) -> str:
@@ -68,6 +70,12 @@ def visit_math_block(translator: HTML5Translator, node: nodes.math_block) -> Non
     raise nodes.SkipNode
 
 
+def add_static_folder(app: Sphinx) -> None:
+    app.config.html_static_path.append(str(STATIC))
+
+
 def setup(app: Sphinx) -> dict[str, Any]:
     app.add_html_math_renderer("mathml", (visit_math, None), (visit_math_block, None))
+    app.connect("builder-inited", add_static_folder)
+    app.add_css_file("mathml.css")
     return {"parallel_read_safe": True, "parallel_write_safe": True}
