@@ -23,6 +23,7 @@ suppress_warnings = ["myst.header"]  # pages moved from the README keep their ow
 autodoc_member_order = "bysource"
 autodoc_default_options = {"members": True, "show-inheritance": True}
 autodoc_typehints = "none"  # the :param: fields of the docstrings say what each argument is
+autodoc_preserve_defaults = True  # defaults as the source writes them (LearnedDistance, nn.SiLU), not their repr
 
 html_theme = "furo"
 html_title = f"sb3-gcslnf {release}"
