@@ -32,6 +32,10 @@ def evaluate_final_distance(
     (``model.get_vec_normalize_env()``) where it has one; the statistics are read, never updated, and the metrics
     are computed on the raw observations.
 
+    :param model: the model to evaluate (any SB3 algorithm, or an object with SB3's ``predict``).
+    :param env: a goal env, or a VecEnv of them over whose columns the episodes are shared out.
+    :param n_episodes: episodes to run, over all columns.
+    :param deterministic: passed to ``model.predict`` (True: the greedy action).
     :param seed: reset seed of the first episode (a VecEnv's column i gets ``seed + i``), so that the same model
         meets the same goals at every call; None continues the env's own random stream.
     :param label_key: an ``info`` key that labels each episode (e.g. the obstacle env's ``"route"``); its value at
