@@ -70,7 +70,8 @@ class Page(HTMLParser):
 def site(tmp_path_factory) -> dict[str, Page]:
     """The docs built once from this checkout with the CI's command (warnings are errors), page name -> page."""
     out = tmp_path_factory.mktemp("docs") / "html"
-    environment = {**os.environ, "PYTHONPATH": os.pathsep.join([str(ROOT), os.environ.get("PYTHONPATH", "")])}
+    paths = [str(ROOT), *filter(None, os.environ.get("PYTHONPATH", "").split(os.pathsep))]
+    environment = {**os.environ, "PYTHONPATH": os.pathsep.join(paths)}
     command = [sys.executable, "-m", "sphinx", "-W", "--keep-going", "-q", "-b", "html", str(ROOT / "docs"), str(out)]
     built = subprocess.run(command, env=environment, capture_output=True, text=True, timeout=600)
     assert built.returncode == 0, built.stdout[-3000:] + built.stderr[-3000:]
