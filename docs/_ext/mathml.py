@@ -71,7 +71,8 @@ def visit_math_block(translator: HTML5Translator, node: nodes.math_block) -> Non
 
 
 def add_static_folder(app: Sphinx) -> None:
-    app.config.html_static_path.append(str(STATIC))
+    # a new list: the default one may be shared by every Sphinx application of the process
+    app.config.html_static_path = [*app.config.html_static_path, str(STATIC)]
 
 
 def setup(app: Sphinx) -> dict[str, Any]:
