@@ -22,7 +22,7 @@ def main() -> None:
     parser.add_argument("--seed", type=int, default=0)
     args = parser.parse_args()
 
-    configure_torch_for_small_networks(1)  # one thread, denormals flushed: the fast settings for these networks
+    configure_torch_for_small_networks(1)  # one torch thread per process, denormals flushed (getting started says why)
     model = GCSLNF("MultiInputPolicy", "sb3_gcslnf/PointMass-v0", seed=args.seed, verbose=0)
     start = time.perf_counter()
     model.learn(args.steps, progress_bar=True)
