@@ -8,7 +8,9 @@ spans, link targets and URLs, it holds a ``±`` or a decimal number (digits, a p
 is not part of a dotted version or section number (``2.13.0``, ``5.4.1``), an arXiv id (``2509.03206``), a
 comparison of versions (``>= 3.3``) or a section reference (``section 5.3``). Figures belong in the files the
 benchmarks and the report generate, which the pages include; the share of such lines among the prose lines (the
-non-blank lines outside fenced blocks) of the pages written by hand is held at 2% at most.
+non-blank lines outside fenced blocks) of the pages written by hand (the docs' Markdown sources and the files outside
+``reproduction/`` that they include) is held at 2% at most. The pages listed in ``NOT_YET_REWRITTEN`` are held to
+their present count instead, until their figures move into generated files too.
 """
 
 from __future__ import annotations
@@ -19,6 +21,8 @@ import subprocess
 import sys
 import warnings
 from pathlib import Path
+
+import pytest
 
 ROOT = Path(__file__).parents[1]
 
@@ -98,3 +102,115 @@ def test_the_getting_started_zoo_commands_run(tmp_path):
         )
         assert done.returncode == 0, done.stdout[-2000:] + done.stderr[-2000:]
     assert (tmp_path / "logs" / "gcslnf" / "sb3_gcslnf-PointMass-v0_1" / "sb3_gcslnf-PointMass-v0.zip").exists()
+
+
+# --- figures quoted by hand ------------------------------------------------------------------------------------------
+
+MAX_SHARE = 0.02
+FENCE = re.compile(r"^\s*(`{3,}|~{3,})\s*(\{[\w-]+\})?")
+PROSE_DIRECTIVES = {"{note}", "{tip}", "{important}", "{warning}", "{seealso}", "{admonition}", "{hint}", "{caution}"}
+NOT_FIGURES = re.compile(
+    r"`[^`]*`"  # inline code
+    r"|\]\([^)]*\)|https?://\S+"  # link targets, URLs
+    r"|\b\d{4}\.\d{4,5}\b"  # arXiv ids
+    r"|\bsections?\s+\d+(?:\.\d+)*(?:(?:\s*,\s*|\s+and\s+)\d+(?:\.\d+)*)*"  # section references
+    r"|[<>=]=?\s*\d+(?:\.\d+)+",  # version bounds
+    flags=re.I,
+)
+FIGURE = re.compile(r"±|(?<![\w.])\d+\.\d+(?![\w.]*\d)")  # not a dotted version or section number (2.13.0, 5.4.1)
+INCLUDE = re.compile(r"^```\{include\}\s+(\S+)", flags=re.M)
+# Pages of other parts of the documentation whose figures have not moved into generated files yet: each may quote at
+# most this many lines by hand (lower a ceiling when a page is rewritten, and drop the page once it holds none).
+NOT_YET_REWRITTEN = {
+    "docs/environments.md": 5,
+    "docs/grid.md": 3,
+    "docs/training_step.md": 1,
+    "docs/algorithms/crl.md": 2,
+    "docs/algorithms/gcslnf.md": 5,
+    "docs/algorithms/her.md": 5,
+    "docs/algorithms/learned_reward.md": 13,
+    "docs/algorithms/overview.md": 27,
+    "docs/algorithms/wgcsl.md": 1,
+    "CONTRIBUTING.md": 1,
+}
+
+
+def prose_lines(text: str) -> list[str]:
+    """The non-blank lines outside fenced blocks (code, ``{include}``, ``{toctree}``, ...; admonitions are prose)."""
+    lines, fence = [], None
+    for line in text.splitlines():
+        opening = FENCE.match(line)
+        if fence is not None:
+            if opening and opening.group(1)[0] == fence[0] and len(opening.group(1)) >= len(fence) and not opening.group(2):
+                fence = None
+            continue
+        if opening and opening.group(2) not in PROSE_DIRECTIVES:
+            fence = opening.group(1)
+        elif line.strip() and not opening:
+            lines.append(line)
+    return lines
+
+
+def quotes_a_figure(line: str) -> bool:
+    return FIGURE.search(NOT_FIGURES.sub(" ", line)) is not None
+
+
+def hand_written_pages() -> list[Path]:
+    """The documentation's Markdown sources and the hand-written files they include; a file under ``reproduction/``
+    is written by the reproduction's scripts (a generated table), so it is left out."""
+    pages = sorted((ROOT / "docs").glob("*.md")) + sorted((ROOT / "docs" / "algorithms").glob("*.md"))
+    included = {(page.parent / target).resolve() for page in pages for target in INCLUDE.findall(page.read_text())}
+    generated = {path for path in included if path.is_relative_to(ROOT / "reproduction")}
+    return pages + sorted(included - generated - set(pages))
+
+
+def hand_quoted(pages: list[Path]) -> dict[str, tuple[list[str], int]]:
+    """Per page (relative to the repository): its lines that quote a figure, and its number of prose lines."""
+    counts = {}
+    for page in pages:
+        lines = prose_lines(page.read_text())
+        name = page.relative_to(ROOT).as_posix() if page.is_relative_to(ROOT) else page.name
+        counts[name] = ([line for line in lines if quotes_a_figure(line)], len(lines))
+    return counts
+
+
+def assert_few_quoted(pages: list[Path]) -> None:
+    counts = hand_quoted(pages)
+    quoted = sum(len(lines) for lines, _ in counts.values())
+    total = sum(total for _, total in counts.values())
+    offending = "\n".join(f"{name}: {line.strip()[:100]}" for name, (lines, _) in counts.items() for line in lines)
+    assert quoted <= MAX_SHARE * total, f"{quoted} of {total} prose lines quote a figure by hand:\n{offending}"
+
+
+def test_the_pages_quote_at_most_2_percent_of_their_lines_by_hand():
+    pages = [page for page in hand_written_pages() if page.relative_to(ROOT).as_posix() not in NOT_YET_REWRITTEN]
+    assert {"docs/findings.md", "docs/sweeps.md", "docs/getting_started.md", "CHANGELOG.md"} <= {
+        page.relative_to(ROOT).as_posix() for page in pages
+    }
+    assert_few_quoted(pages)
+
+
+def test_the_pages_not_yet_rewritten_quote_no_more_figures_than_now():
+    counts = hand_quoted([ROOT / name for name in NOT_YET_REWRITTEN])
+    grown = {name: len(lines) for name, (lines, _) in counts.items() if len(lines) > NOT_YET_REWRITTEN[name]}
+    assert not grown, f"pages that quote more figures by hand than their ceiling {NOT_YET_REWRITTEN}: {grown}"
+
+
+def test_the_count_fails_a_page_full_of_figures(tmp_path):
+    page = tmp_path / "page.md"
+    page.write_text((ROOT / "reproduction" / "grid" / "tables.md").read_text())  # the report's tables, typed by hand
+    with pytest.raises(AssertionError, match="quote a figure by hand"):
+        assert_few_quoted([page])
+
+
+def test_what_counts_as_a_figure_quoted_by_hand():
+    assert quotes_a_figure("GCSL-NF ends at 0.336 on the obstacle") and quotes_a_figure("mean ± std over seeds")
+    assert quotes_a_figure("1.5 times the budget.")
+    for line in (
+        "torch 2.13.0 and mujoco 3.11.0, the paper's sections 5.3 and 5.4, arXiv 2509.03206",
+        "`future_discount=0.9` with a [link](results/speed.md#a-1.5) and https://example.org/v1.2",
+        "mujoco >= 3.3, 30k env steps, 5 seeds, eq. 1-11",
+    ):
+        assert not quotes_a_figure(line), line
+    text = "prose 0.5\n```python\nx = 0.5\n```\n```{include} ../x.md\n:start-line: 2\n```\n:::{note}\nnoted 0.5\n:::\n"
+    assert prose_lines(text) == ["prose 0.5", ":::{note}", "noted 0.5", ":::"]
