@@ -17,6 +17,7 @@ from __future__ import annotations
 
 import ast
 import re
+import shlex
 import subprocess
 import sys
 import warnings
@@ -84,23 +85,22 @@ def test_the_front_page_of_the_docs_shows_the_readme_quick_start():
 
 
 def test_the_getting_started_zoo_commands_run(tmp_path):
-    commands = [
-        line
-        for block in fenced((ROOT / "docs" / "getting_started.md").read_text(), "bash")
-        for line in block.splitlines()
-        if line.startswith("python -m sb3_gcslnf.zoo ")
-    ]
-    assert [command.split()[3] for command in commands] == ["train", "enjoy"]
+    """The page's shell block, run by bash with each zoo command's budget cut (``-n`` and the evaluations)."""
+    (block,) = fenced((ROOT / "docs" / "getting_started.md").read_text(), "bash")
     budget = {
-        "train": ["-n", str(TINY_STEPS), "--eval-freq", str(TINY_SAVE_FREQ), "--eval-episodes", "2"],
-        "enjoy": ["-n", "60"],
+        "train": f"-n {TINY_STEPS} --eval-freq {TINY_SAVE_FREQ} --eval-episodes 2",
+        "enjoy": "-n 60",
     }
-    for command in commands:
-        arguments = command.split()[1:]
-        done = subprocess.run(
-            [sys.executable, *arguments, *budget[arguments[2]]], cwd=tmp_path, capture_output=True, text=True
-        )
-        assert done.returncode == 0, done.stdout[-2000:] + done.stderr[-2000:]
+    script, commands = ["set -euo pipefail"], []
+    for line in block.splitlines():
+        command = line.split("#", 1)[0].rstrip()
+        if command.startswith("python -m sb3_gcslnf.zoo "):
+            commands.append(command.split()[3])
+            command = f"{shlex.quote(sys.executable)}{command[len('python') :]} {budget[commands[-1]]}"
+        script.append(command)
+    assert commands == ["train", "enjoy"]
+    done = subprocess.run(["bash", "-c", "\n".join(script)], cwd=tmp_path, capture_output=True, text=True)
+    assert done.returncode == 0, done.stdout[-2000:] + done.stderr[-2000:]
     assert (tmp_path / "logs" / "gcslnf" / "sb3_gcslnf-PointMass-v0_1" / "sb3_gcslnf-PointMass-v0.zip").exists()
 
 
