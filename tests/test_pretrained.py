@@ -15,7 +15,8 @@ from sb3_gcslnf import ENVIRONMENTS, GCSLNF, evaluate_final_distance
 from sb3_gcslnf.zoo.launcher import HYPERPARAMS
 
 ROOT = Path(__file__).parents[1]
-SUPPORTED = list(yaml.safe_load((HYPERPARAMS / "gcslnf.yml").read_text()))  # every env GCSL-NF supports
+# every env of the package GCSL-NF supports (the zoo file's other entries are gymnasium-robotics' tasks, none pretrained)
+SUPPORTED = [env_id for env_id in yaml.safe_load((HYPERPARAMS / "gcslnf.yml").read_text()) if env_id in ENVIRONMENTS]
 
 
 def model_file(env_id: str) -> Path:

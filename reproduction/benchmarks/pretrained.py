@@ -28,7 +28,7 @@ import yaml
 
 from gcslnf_reproduction.instruments.versions import versions_line
 from gcslnf_reproduction.spec import FINAL_SEED
-from sb3_gcslnf import GCSLNF, evaluate_final_distance
+from sb3_gcslnf import ENVIRONMENTS, GCSLNF, evaluate_final_distance
 from sb3_gcslnf.zoo.launcher import HYPERPARAMS
 
 FOLDER = Path(__file__).resolve().parents[2] / "pretrained"
@@ -99,7 +99,8 @@ def write_readme(rows: list[str]) -> str:
 
 def main() -> None:
     parser = argparse.ArgumentParser(description=__doc__.splitlines()[0])
-    supported = list(yaml.safe_load((HYPERPARAMS / "gcslnf.yml").read_text()))  # every env GCSL-NF supports
+    # every env of the package GCSL-NF supports (the zoo file's other entries are gymnasium-robotics' tasks)
+    supported = [env_id for env_id in yaml.safe_load((HYPERPARAMS / "gcslnf.yml").read_text()) if env_id in ENVIRONMENTS]
     parser.add_argument("--envs", nargs="+", choices=supported, default=supported)
     parser.add_argument("--retrain", action="store_true", help="train afresh an agent that is already there")
     args = parser.parse_args()

@@ -10,10 +10,15 @@ import pytest
 import yaml
 
 from gcslnf_reproduction.tables import ROWS, TableRow
-from sb3_gcslnf import ALGORITHMS
+from sb3_gcslnf import ALGORITHMS, ENVIRONMENTS
 from sb3_gcslnf.zoo.launcher import HYPERPARAMS
 
-FILES = {name: yaml.safe_load((HYPERPARAMS / f"{name}.yml").read_text()) for name in ALGORITHMS}
+# the entries of the package's envs, the grid's; the files' entries of gymnasium-robotics' tasks are no row's
+FILES = {
+    name: {env_id: entry for env_id, entry in yaml.safe_load((HYPERPARAMS / f"{name}.yml").read_text()).items()
+           if env_id in ENVIRONMENTS}
+    for name in ALGORITHMS
+}  # fmt: skip
 
 
 def first_row(env_id: str) -> TableRow:
