@@ -27,3 +27,39 @@ sb3_gcslnf/CarFourRoom-v0:
 sb3_gcslnf/FetchReach-v0: *long
 
 sb3_gcslnf/FetchPush-v0: *long
+
+# gymnasium-robotics' goal tasks under their own ids (the zoo imports gymnasium-robotics when --env names one): the
+# constructor's defaults, as above; the tasks' rewards are never read. The success of an episode is the task's own:
+# info['is_success'] on Fetch, info['success'] on the mazes (monitor.csv records it). n_timesteps: the same budget
+# for every column of the task (her_tqc.yml, her_sac.yml, her_sac_learned.yml): rl-zoo3's TQC + HER budget on Fetch
+# (its FetchReach-v1, FetchPush-v1, FetchSlide-v1, FetchPickAndPlace-v1 entries), a round number of episodes on the
+# mazes, where rl-zoo3 has none (300, 500 and 1500 episodes; not tuned).
+#   python -m sb3_gcslnf.zoo train --algo gcslnf --env PointMaze_UMaze-v3
+
+FetchReach-v4: &fetch
+  n_timesteps: 20000
+  policy: MultiInputPolicy
+  monitor_kwargs: "dict(info_keywords=('is_success',))"
+
+FetchPush-v4: &fetch_long
+  <<: *fetch
+  n_timesteps: 1000000
+
+FetchSlide-v4:
+  <<: *fetch
+  n_timesteps: 3000000
+
+FetchPickAndPlace-v4: *fetch_long
+
+PointMaze_UMaze-v3: &maze
+  n_timesteps: 90000
+  policy: MultiInputPolicy
+  monitor_kwargs: "dict(info_keywords=('success',))"
+
+PointMaze_Medium-v3:
+  <<: *maze
+  n_timesteps: 300000
+
+AntMaze_UMaze-v5:
+  <<: *maze
+  n_timesteps: 1050000

@@ -1,6 +1,7 @@
-"""The rl-zoo3 files of ``hyperparams/``: one entry per env an algorithm supports, each building its model through
-rl-zoo3's own ExperimentManager, none restating a default, the HER entries holding their helpers' settings; the
-Optuna samplers, converters and objective."""
+"""The rl-zoo3 files of ``hyperparams/``: one entry per env an algorithm supports (the package's, and
+gymnasium-robotics' suite for the suite's columns), each building its model through rl-zoo3's own ExperimentManager,
+none restating a default, the HER entries holding their helpers' settings; the Optuna samplers, converters and
+objective. ``test_zoo_suite.py`` checks the suite's entries against rl-zoo3's and trains each."""
 
 from __future__ import annotations
 
@@ -36,14 +37,20 @@ from sb3_gcslnf.her import (
 from sb3_gcslnf.her.her import TQC_ENTRIES
 from sb3_gcslnf.her.learned_reward_models import SAVING_P_PHI
 from sb3_gcslnf.zoo import register_with_zoo
-from sb3_gcslnf.zoo.launcher import HYPERPARAMS
+from sb3_gcslnf.zoo.launcher import HYPERPARAMS, zoo_algorithms
 from sb3_gcslnf.zoo.objective import FinalDistanceTrialEvalCallback
 from sb3_gcslnf.zoo.samplers import CONVERTERS, SAMPLERS
+from sb3_gcslnf.zoo.suite import ROBOTICS_SUITE, SUITE_ALGORITHMS, ZOO_ALGORITHMS
 from tests.algorithm_checks import POINT_MASS, small_model
 
-FILES = {name: yaml.safe_load((HYPERPARAMS / f"{name}.yml").read_text()) for name in ALGORITHMS}
+NAMES = [*ALGORITHMS, *ZOO_ALGORITHMS]  # every --algo of the package's zoo
+FILES = {name: yaml.safe_load((HYPERPARAMS / f"{name}.yml").read_text()) for name in NAMES}
 ENTRIES = [(name, env_id) for name, entries in FILES.items() for env_id in entries]
-ENTRY_IDS = [f"{name}-{env_id.split('/')[1]}" for name, env_id in ENTRIES]
+ENTRY_IDS = [f"{name}-{env_id.split('/')[-1]}" for name, env_id in ENTRIES]
+# the entries of the package's envs; gymnasium-robotics' (``ROBOTICS_SUITE``) are built and trained by test_zoo_suite.py,
+# with small buffers: SB3's HerReplayBuffer fills one dict per slot of its 1e6, seconds per model
+PACKAGE_ENTRIES = [(name, env_id) for name, env_id in ENTRIES if env_id in ENVIRONMENTS]
+PACKAGE_IDS = [f"{name}-{env_id.split('/')[-1]}" for name, env_id in PACKAGE_ENTRIES]
 # rl-zoo3's own keys: what it reads besides the constructor's arguments (the budget, the noise it builds, VecNormalize)
 ZOO_KEYS = {"n_timesteps", "policy", "monitor_kwargs", "normalize", "noise_type", "noise_std", "env_kwargs"}
 TEXT_KEYS = {"policy_kwargs", "replay_buffer_kwargs"}  # Python text that rl-zoo3 evaluates
@@ -71,11 +78,23 @@ def defaults(function: Any) -> dict[str, Any]:
     return {p.name: p.default for p in inspect.signature(function).parameters.values() if p.default is not p.empty}
 
 
+def registered_class(name: str) -> type:
+    """The class an algorithm is registered with (SB3's own for the HER baselines), not the one the zoo trains."""
+    return ALGORITHMS[name].model_class if name in ALGORITHMS else ZOO_ALGORITHMS[name]
+
+
 def action_space(env_id: str) -> gym.spaces.Space:
-    """The action space of a registered env, without building Fetch (whose gymnasium-robotics may be missing)."""
-    if ENVIRONMENTS[env_id].extra == "robotics":
+    """The action space of a registered env, without building Fetch or a maze (whose gymnasium-robotics may be
+    missing): every task of gymnasium-robotics' suite has Box actions (``test_zoo_suite.py`` builds them)."""
+    if env_id not in ENVIRONMENTS or ENVIRONMENTS[env_id].extra == "robotics":
         return gym.spaces.Box(-1.0, 1.0, shape=(4,))
     return gym.make(env_id).action_space
+
+
+def success_key(env_id: str) -> str:
+    """The ``info`` key of an episode's success: the package's envs and Fetch report ``is_success``, the mazes
+    ``success``."""
+    return "success" if "Maze" in env_id else "is_success"
 
 
 def buffer_class(name: str, entry: dict[str, Any]) -> type:
@@ -83,43 +102,53 @@ def buffer_class(name: str, entry: dict[str, Any]) -> type:
     classes = {"HerReplayBuffer": HerReplayBuffer, "LearnedRewardHerReplayBuffer": LearnedRewardHerReplayBuffer}
     if "replay_buffer_class" in entry:
         return classes[entry["replay_buffer_class"]]
-    return getattr(ALGORITHMS[name].model_class, "buffer_class", EpisodeReplayBuffer)
+    return getattr(registered_class(name), "buffer_class", EpisodeReplayBuffer)
 
 
-@pytest.mark.parametrize("name", ALGORITHMS)
+@pytest.mark.parametrize("name", NAMES)
 def test_each_file_covers_every_env_of_its_action_type(name):
-    expected = [env_id for env_id in ENVIRONMENTS if ALGORITHMS[name].supports(action_space(env_id))]
+    """The package's envs of the algorithm's action type, then gymnasium-robotics' suite for the suite's columns."""
+    entry = ALGORITHMS.get(name)
+    expected = [env_id for env_id in ENVIRONMENTS if entry is not None and entry.supports(action_space(env_id))]
+    expected += list(ROBOTICS_SUITE) if name in SUITE_ALGORITHMS else []
     assert expected  # every algorithm has an env
     assert list(FILES[name]) == expected
-    for entry in FILES[name].values():
+    for env_id, entry in FILES[name].items():
         assert entry["policy"] == "MultiInputPolicy" and entry["n_timesteps"] > 0
-        assert entry["monitor_kwargs"] == "dict(info_keywords=('is_success', 'distance'))"
+        # the package's envs report the distance too; gymnasium-robotics' tasks their success only
+        recorded = ("is_success", "distance") if env_id in ENVIRONMENTS else (success_key(env_id),)
+        assert entry["monitor_kwargs"] == f"dict(info_keywords={recorded!r})", env_id
 
 
-@pytest.mark.parametrize("name, env_id", ENTRIES, ids=ENTRY_IDS)
-def test_every_entry_builds_its_model_in_rl_zoo3(name, env_id, tmp_path):
-    if ENVIRONMENTS[env_id].extra:
-        pytest.importorskip("gymnasium_robotics")
-    config = str(HYPERPARAMS / f"{name}.yml")
-    manager = ExperimentManager(argparse.Namespace(), name, env_id, str(tmp_path), n_timesteps=1, verbose=0, config=config)
-    model, _ = manager.setup_experiment()
-    registered = ALGORITHMS[name].model_class
-    assert type(model) is SAVING_P_PHI.get(registered, registered)  # SB3's classes as those that save p_phi
-    entry = FILES[name][env_id]
-    for key in entry.keys() - ZOO_KEYS - TEXT_KEYS - {"learning_rate", "train_freq", "replay_buffer_class"}:
+def assert_model_follows_entry(name: str, model: Any, entry: dict[str, Any], overridden: set[str] = frozenset()) -> None:
+    """``model``, built by rl-zoo3 from ``entry`` of ``name``'s file (with the keys ``overridden`` replaced), is the
+    class the zoo trains, with each of the entry's settings."""
+    registered = registered_class(name)
+    assert type(model) is SAVING_P_PHI.get(registered, registered) is zoo_algorithms()[name]  # those that save p_phi
+    for key in entry.keys() - ZOO_KEYS - TEXT_KEYS - {"learning_rate", "train_freq", "replay_buffer_class"} - overridden:
         assert getattr(model, key) == entry[key], key
     assert model.lr_schedule(1.0) == entry.get("learning_rate", defaults(registered.__init__)["learning_rate"])
     assert type(model.replay_buffer) is buffer_class(name, entry)
     written = python_value(entry.get("policy_kwargs", "dict()"))
     assert {key: model.policy_kwargs[key] for key in written} == written
     assert (model.get_vec_normalize_env() is not None) == entry.get("normalize", False)  # rl-zoo3 wraps the env
+
+
+@pytest.mark.parametrize("name, env_id", PACKAGE_ENTRIES, ids=PACKAGE_IDS)
+def test_every_entry_builds_its_model_in_rl_zoo3(name, env_id, tmp_path):
+    if ENVIRONMENTS[env_id].extra:
+        pytest.importorskip("gymnasium_robotics")
+    config = str(HYPERPARAMS / f"{name}.yml")
+    manager = ExperimentManager(argparse.Namespace(), name, env_id, str(tmp_path), n_timesteps=1, verbose=0, config=config)
+    model, _ = manager.setup_experiment()
+    assert_model_follows_entry(name, model, FILES[name][env_id])
     model.env.close()
 
 
 @pytest.mark.parametrize("name, env_id", ENTRIES, ids=ENTRY_IDS)
 def test_no_entry_restates_a_default(name, env_id):
     """What an entry writes differs from what its class, policy, buffer and env would take anyway."""
-    entry, model_class = FILES[name][env_id], ALGORITHMS[name].model_class
+    entry, model_class = FILES[name][env_id], registered_class(name)
     for key in entry.keys() - ZOO_KEYS - TEXT_KEYS:
         assert entry[key] != defaults(model_class.__init__).get(key, object()), key
     policy = model_class.policy_aliases["MultiInputPolicy"]
@@ -138,6 +167,8 @@ def test_the_her_entries_hold_their_helpers_settings(name):
     """The zoo trains what ``make_her_*`` builds: each of the helper's settings is written, or is the class's default."""
     model_defaults = defaults(ALGORITHMS[name].model_class.__init__)
     for env_id, entry in FILES[name].items():
+        if env_id not in ENVIRONMENTS:
+            continue  # gymnasium-robotics' tasks under their own reward: rl-zoo3's entries (test_zoo_suite.py)
         helper = HELPERS[name]
         if name == "her_tqc":  # rl-zoo3's FetchReach-v1 entry normalises, its FetchPush-v1 one does not
             normalizes = entry.get("normalize", False)
@@ -183,7 +214,7 @@ def test_the_extra_columns_take_every_setting_of_their_rl_zoo3_entry(helper):
     assert ours["learning_starts"] >= max(zoo.get("learning_starts", 0), 2 * 50)  # HER samples finished episodes only
 
 
-@pytest.mark.parametrize("name", ALGORITHMS)
+@pytest.mark.parametrize("name", NAMES)
 def test_the_converter_rebuilds_what_the_sampler_gave_a_trial(name):
     study = optuna.create_study(sampler=optuna.samplers.RandomSampler(seed=0))
     trial = study.ask()

@@ -1,5 +1,6 @@
 """Registers the package with rl-zoo3 and runs rl-zoo3's train, enjoy, record_video or hyperparameter search, or
-plots the runs' curves by final distance."""
+plots the runs' curves by final distance. gymnasium-robotics' ids (FetchReach-v4, PointMaze_UMaze-v3, ...) need no
+--gym-packages: the launcher imports gymnasium-robotics when --env names an id Gymnasium does not know."""
 
 from __future__ import annotations
 
@@ -7,6 +8,8 @@ import runpy
 import sys
 from collections.abc import Sequence
 from pathlib import Path
+
+from stable_baselines3.common.base_class import BaseAlgorithm
 
 import sb3_gcslnf  # noqa: F401  # registers the envs, here and in subprocess workers that import this module
 from sb3_gcslnf.algorithms import ALGORITHMS
@@ -16,16 +19,24 @@ from sb3_gcslnf.extras import require
 from sb3_gcslnf.her import LearnedRewardHerReplayBuffer
 from sb3_gcslnf.her.learned_reward_models import SAVING_P_PHI
 from sb3_gcslnf.zoo.safe_files import check_settings, guard_run_files, load_yml
+from sb3_gcslnf.zoo.suite import ZOO_ALGORITHMS, register_env
 
 COMMANDS = ("train", "enjoy", "record_video", "optimize", "plot")
 HYPERPARAMS = Path(__file__).with_name("hyperparams")  # the package's rl-zoo3 files (shipped inside it)
 USAGE = f"usage: python -m sb3_gcslnf.zoo {{{','.join(COMMANDS)}}} [rl-zoo3 arguments, e.g. --algo gcslnf --env ID]"
 
 
+def zoo_algorithms() -> dict[str, type[BaseAlgorithm]]:
+    """Every algorithm the zoo trains, by ``--algo`` name: the registered ones (``ALGORITHMS``), then the zoo's own
+    (``ZOO_ALGORITHMS``: SAC + HER on gymnasium-robotics), each by the class ``register_with_zoo`` gives rl-zoo3."""
+    classes = {name: entry.model_class for name, entry in ALGORITHMS.items()} | ZOO_ALGORITHMS
+    return {name: SAVING_P_PHI.get(model_class, model_class) for name, model_class in classes.items()}
+
+
 def register_with_zoo() -> None:
-    """Add every registered algorithm, its Optuna sampler and converter, the final-distance evaluations (the
-    best model and the search's objective) and the learned-reward replay buffer to rl-zoo3 (its modules share one
-    ``ALGOS`` dict, so adding to it reaches them all)."""
+    """Add every algorithm of ``zoo_algorithms``, its Optuna sampler and converter, the final-distance evaluations
+    (the best model and the search's objective) and the learned-reward replay buffer to rl-zoo3 (its modules share
+    one ``ALGOS`` dict, so adding to it reaches them all)."""
     import rl_zoo3.exp_manager
     import rl_zoo3.hyperparams_opt
     import rl_zoo3.utils
@@ -33,8 +44,8 @@ def register_with_zoo() -> None:
     from sb3_gcslnf.zoo.objective import FinalDistanceEvalCallback, FinalDistanceTrialEvalCallback
     from sb3_gcslnf.zoo.samplers import sampler_and_converter
 
-    for name, entry in ALGORITHMS.items():  # SB3's off-policy classes as those that save a learned reward's p_phi
-        rl_zoo3.utils.ALGOS[name] = SAVING_P_PHI.get(entry.model_class, entry.model_class)
+    for name, model_class in zoo_algorithms().items():  # SB3's off-policy classes as those that save p_phi
+        rl_zoo3.utils.ALGOS[name] = model_class
         sampler, converter = sampler_and_converter(name)
         rl_zoo3.hyperparams_opt.HYPERPARAMS_SAMPLER[name] = sampler
         rl_zoo3.hyperparams_opt.HYPERPARAMS_CONVERTER[name] = converter
@@ -67,9 +78,10 @@ def check_algorithm(algo: str | None) -> None:
     """Refuse an ``--algo`` that neither this package nor rl-zoo3 has, listing both."""
     import rl_zoo3.utils
 
-    if algo is not None and algo not in ALGORITHMS and algo not in rl_zoo3.utils.ALGOS:
-        theirs = sorted(set(rl_zoo3.utils.ALGOS) - set(ALGORITHMS))
-        raise SystemExit(f"unknown --algo {algo}: this package has {', '.join(ALGORITHMS)}; rl-zoo3 has {', '.join(theirs)}")
+    ours = zoo_algorithms()
+    if algo is not None and algo not in ours and algo not in rl_zoo3.utils.ALGOS:
+        theirs = sorted(set(rl_zoo3.utils.ALGOS) - set(ours))
+        raise SystemExit(f"unknown --algo {algo}: this package has {', '.join(ours)}; rl-zoo3 has {', '.join(theirs)}")
 
 
 def _rules(algo: str | None) -> dict[str, Rule]:
@@ -78,7 +90,7 @@ def _rules(algo: str | None) -> dict[str, Rule]:
     from sb3_contrib import TQC
     from stable_baselines3 import SAC
 
-    model_class = ALGORITHMS[algo].model_class if algo in ALGORITHMS else rl_zoo3.utils.ALGOS.get(algo or "")
+    model_class = zoo_algorithms().get(algo or "", rl_zoo3.utils.ALGOS.get(algo or ""))
     return ENTROPY_TUNED_RULES if isinstance(model_class, type) and issubclass(model_class, (SAC, TQC)) else RULES
 
 
@@ -151,6 +163,7 @@ def main(argv: Sequence[str] | None = None) -> None:
     require("rl_zoo3", "zoo")
     configure_torch_for_small_networks(1)  # one thread per run; rl-zoo3's --num-threads overrides it
     register_with_zoo()
+    register_env(_option(argv[1:], "--env"))  # gymnasium-robotics' ids, which rl-zoo3 does not import
     if command in ("enjoy", "record_video"):
         guard_run_files()  # a run's args.yml and config.yml checked before rl-zoo3 reads them with its unsafe loader
     sys.argv = [f"sb3_gcslnf.zoo {command}", *zoo_arguments(command, argv[1:])]

@@ -2,7 +2,7 @@
 
 rl-zoo3 calls ``SAMPLERS[algo](trial, n_actions, n_envs, additional_args)`` for a trial's hyperparameters
 and ``CONVERTERS[algo](trial.params)`` to rebuild them for ``--trial-id``; both go through one conversion
-per algorithm, so the two cannot disagree. The HER baselines use rl-zoo3's own DQN / TD3 / TQC spaces.
+per algorithm, so the two cannot disagree. The HER baselines use rl-zoo3's own DQN / TD3 / TQC / SAC spaces.
 """
 
 from __future__ import annotations
@@ -11,7 +11,13 @@ from collections.abc import Callable
 from typing import Any
 
 import optuna
-from rl_zoo3.hyperparams_opt import convert_offpolicy_params, sample_dqn_params, sample_td3_params, sample_tqc_params
+from rl_zoo3.hyperparams_opt import (
+    convert_offpolicy_params,
+    sample_dqn_params,
+    sample_sac_params,
+    sample_td3_params,
+    sample_tqc_params,
+)
 from torch import nn
 
 from sb3_gcslnf.common.torch_layers import DEFAULT_NET_ARCH
@@ -142,10 +148,12 @@ def convert_her_params(params: Params) -> Params:
     return converted
 
 
-# the HER baselines: SB3's classes (and sb3-contrib's TQC) with rl-zoo3's own search space of their class
+# the HER baselines: SB3's classes (and sb3-contrib's TQC) with rl-zoo3's own search space of their class; the zoo's
+# SAC + HER columns (suite.ZOO_ALGORITHMS) with rl-zoo3's SAC space
 HER_SAMPLERS = {"her_dqn": sample_dqn_params, "her_ddpg": sample_td3_params, "her_dqn_tuned": sample_dqn_params,
                 "her_tqc": sample_tqc_params, "her_dqn_learned": sample_dqn_params,
-                "her_ddpg_learned": sample_td3_params}  # fmt: skip
+                "her_ddpg_learned": sample_td3_params, "her_sac": sample_sac_params,
+                "her_sac_learned": sample_sac_params}  # fmt: skip
 SAMPLERS = {**{name: _sampler(*space) for name, space in SPACES.items()}, **HER_SAMPLERS}
 CONVERTERS = {**{name: convert for name, (_, convert) in SPACES.items()}, **dict.fromkeys(HER_SAMPLERS, convert_her_params)}
 # a registered algorithm without a search space of its own: what every algorithm here has (rate, batch, network)
