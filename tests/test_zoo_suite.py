@@ -10,6 +10,7 @@ from __future__ import annotations
 
 import argparse
 import importlib.util
+import os
 import subprocess
 import sys
 from pathlib import Path
@@ -29,7 +30,7 @@ from sb3_gcslnf import GCSL
 from sb3_gcslnf.zoo import register_with_zoo
 from sb3_gcslnf.zoo import suite as suite_module
 from sb3_gcslnf.zoo.launcher import HYPERPARAMS, zoo_arguments
-from sb3_gcslnf.zoo.suite import ROBOTICS_SUITE, SUITE_ALGORITHMS, ZOO_ALGORITHMS, register_env
+from sb3_gcslnf.zoo.suite import ROBOTICS_SUITE, SUITE_ALGORITHMS, ZOO_ALGORITHMS, register_env, use_headless_opengl
 from tests.test_zoo_hyperparams import FILES, assert_model_follows_entry, defaults, python_value, success_key
 
 # gymnasium-robotics' tasks report no distance of their own: GoalMetrics says once per env that it reads the goals'
@@ -195,3 +196,39 @@ def test_a_suite_id_without_gymnasium_robotics_names_the_extra(monkeypatch):
         register_env("PointMaze_UMaze-v3")
     # an id nobody registers is left to rl-zoo3, which suggests the closest one; no --env, nothing to register
     assert register_env("NoSuchEnv-v0") is None and register_env(None) is None
+
+
+def test_record_video_draws_mujocos_frames_through_egl_without_a_display_and_keeps_a_set_mujoco_gl(monkeypatch):
+    monkeypatch.setattr(suite_module.sys, "platform", "linux")
+    for name in ("DISPLAY", "WAYLAND_DISPLAY", "MUJOCO_GL"):
+        monkeypatch.delenv(name, raising=False)
+    use_headless_opengl()
+    assert suite_module.os.environ["MUJOCO_GL"] == "egl"
+    monkeypatch.setenv("MUJOCO_GL", "osmesa")
+    use_headless_opengl()
+    assert suite_module.os.environ["MUJOCO_GL"] == "osmesa"
+    monkeypatch.delenv("MUJOCO_GL")
+    monkeypatch.setenv("DISPLAY", ":0")  # a window can open: MuJoCo's default stays
+    use_headless_opengl()
+    assert "MUJOCO_GL" not in suite_module.os.environ
+
+
+@pytest.mark.slow
+@needs_robotics
+def test_the_zoo_trains_plays_and_films_fetch_reach_under_its_own_id_without_a_display(tmp_path):
+    """As a user runs it, without --gym-packages, DISPLAY or MUJOCO_GL (MuJoCo's frames through EGL)."""
+    environment = {key: value for key, value in os.environ.items() if key not in ("DISPLAY", "WAYLAND_DISPLAY", "MUJOCO_GL")}
+
+    def zoo(*arguments: str) -> str:
+        done = subprocess.run([sys.executable, "-m", "sb3_gcslnf.zoo", *arguments], cwd=tmp_path, capture_output=True,
+                              text=True, timeout=300, env=environment)  # fmt: skip
+        assert done.returncode == 0, done.stdout[-3000:] + done.stderr[-3000:]
+        return done.stdout
+
+    zoo("train", "--algo", "gcslnf", "--env", "FetchReach-v4", "-n", "100", "--eval-freq", "100", "--eval-episodes", "1",
+        "-f", "logs", "--seed", "0")  # fmt: skip
+    assert "2 episodes, mean final distance" in zoo("enjoy", "--algo", "gcslnf", "--env", "FetchReach-v4", "-f", "logs",
+                                                    "--no-render", "-n", "100")  # fmt: skip
+    zoo("record_video", "--algo", "gcslnf", "--env", "FetchReach-v4", "-f", "logs", "-n", "50")
+    (video,) = (tmp_path / "logs" / "gcslnf" / "FetchReach-v4_1" / "videos").glob("*.mp4")
+    assert video.stat().st_size > 0

@@ -19,7 +19,7 @@ from sb3_gcslnf.extras import require
 from sb3_gcslnf.her import LearnedRewardHerReplayBuffer
 from sb3_gcslnf.her.learned_reward_models import SAVING_P_PHI
 from sb3_gcslnf.zoo.safe_files import check_settings, guard_run_files, load_yml
-from sb3_gcslnf.zoo.suite import ZOO_ALGORITHMS, register_env
+from sb3_gcslnf.zoo.suite import ZOO_ALGORITHMS, register_env, use_headless_opengl
 
 COMMANDS = ("train", "enjoy", "record_video", "optimize", "plot")
 HYPERPARAMS = Path(__file__).with_name("hyperparams")  # the package's rl-zoo3 files (shipped inside it)
@@ -163,6 +163,8 @@ def main(argv: Sequence[str] | None = None) -> None:
     require("rl_zoo3", "zoo")
     configure_torch_for_small_networks(1)  # one thread per run; rl-zoo3's --num-threads overrides it
     register_with_zoo()
+    if command == "record_video":
+        use_headless_opengl()  # MuJoCo's frames without a display, before gymnasium-robotics imports MuJoCo
     register_env(_option(argv[1:], "--env"))  # gymnasium-robotics' ids, which rl-zoo3 does not import
     if command in ("enjoy", "record_video"):
         guard_run_files()  # a run's args.yml and config.yml checked before rl-zoo3 reads them with its unsafe loader

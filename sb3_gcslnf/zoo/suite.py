@@ -4,13 +4,16 @@ trains on them that are no column of the paper's tables (SAC + HER, rewarded by 
 
 gymnasium-robotics registers its envs when it is imported; rl-zoo3 imports only what ``--gym-packages`` names, so
 ``python -m sb3_gcslnf.zoo`` imports it itself when ``--env`` names an id Gymnasium does not know yet
-(``register_env``). The envs are built from their registered spec, in subprocess workers too.
+(``register_env``). The envs are built from their registered spec, in subprocess workers too. ``record_video``
+renders MuJoCo's frames off screen, through EGL where no display is set (``use_headless_opengl``).
 """
 
 from __future__ import annotations
 
 import importlib
 import importlib.util
+import os
+import sys
 
 import gymnasium as gym
 from stable_baselines3 import SAC
@@ -60,3 +63,12 @@ def register_env(env_id: str | None) -> None:
         gym.register_envs(importlib.import_module("gymnasium_robotics"))
     except ImportError as error:  # installed, but it or MuJoCo fails to import
         raise SystemExit(f"--env {env_id}: gymnasium-robotics failed to import ({error}); {ROBOTICS_EXTRA}") from None
+
+
+def use_headless_opengl() -> None:
+    """MuJoCo's headless OpenGL, ``MUJOCO_GL=egl``, where no window can open (Linux without ``DISPLAY`` or
+    ``WAYLAND_DISPLAY``) and ``MUJOCO_GL`` is unset: rl-zoo3's ``record_video`` asks gymnasium-robotics' tasks for
+    ``rgb_array`` frames, which MuJoCo's default GLFW cannot draw without a display (the package's own Fetch envs
+    do the same; EGL needs libEGL, e.g. ``apt install libegl1``). A ``MUJOCO_GL`` that is set is kept."""
+    if sys.platform.startswith("linux") and not (os.environ.get("DISPLAY") or os.environ.get("WAYLAND_DISPLAY")):
+        os.environ.setdefault("MUJOCO_GL", "egl")
