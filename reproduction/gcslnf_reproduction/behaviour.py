@@ -36,6 +36,8 @@ FINGERPRINTS = Path(__file__).with_name("behaviour.json")
 ENV_VERSIONS: dict[str, int] = {env_id: 1 for env_id in ENVIRONMENTS}
 ALGORITHM_VERSIONS: dict[str, int] = {name: 1 for name in ALGORITHMS}
 ENV_STEPS, TRAINING_STEPS = 200, 300
+# the key that rl-zoo3, once imported, adds to the info of every step of Gymnasium's TimeLimit: not the env's own
+FOREIGN_INFO_KEY = "TimeLimit.truncated"
 SMALL: dict[str, Any] = {"batch_size": 32, "policy_kwargs": {"net_arch": [32, 32]}}
 SMALL_EXTRA: dict[str, dict[str, Any]] = {  # what each needs to train within a few hundred steps
     "gcslnf": {"distance_kwargs": {"net_arch": [32, 32]}},
@@ -71,13 +73,15 @@ def feed(digest: Any, value: Any) -> None:
 
 
 def env_fingerprint(env_id: str) -> str:
-    """The hash of 200 uniformly random steps (actions seeded 0) from reset seed 0, resets included."""
+    """The hash of 200 uniformly random steps (actions seeded 0) from reset seed 0, resets included, the info of
+    each step without ``FOREIGN_INFO_KEY``."""
     digest = hashlib.sha256()
     env = gym.make(env_id)
     env.action_space.seed(0)
     feed(digest, env.reset(seed=0))
     for _ in range(ENV_STEPS):
         step = env.step(env.action_space.sample())
+        step[4].pop(FOREIGN_INFO_KEY, None)
         feed(digest, step)
         if step[2] or step[3]:
             feed(digest, env.reset())
