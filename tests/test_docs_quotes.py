@@ -9,8 +9,7 @@ is not part of a dotted version or section number (``2.13.0``, ``5.4.1``), an ar
 comparison of versions (``>= 3.3``) or a section reference (``section 5.3``). Figures belong in the files the
 benchmarks and the report generate, which the pages include; the share of such lines among the prose lines (the
 non-blank lines outside fenced blocks) of the pages written by hand (the docs' Markdown sources and the files outside
-``reproduction/`` that they include) is held at 2% at most. The pages listed in ``NOT_YET_REWRITTEN`` are held to
-their present count instead, until their figures move into generated files too.
+``reproduction/`` that they include) is held at 2% at most, over the whole site.
 """
 
 from __future__ import annotations
@@ -119,20 +118,6 @@ NOT_FIGURES = re.compile(
 )
 FIGURE = re.compile(r"±|(?<![\w.])\d+\.\d+(?![\w.]*\d)")  # not a dotted version or section number (2.13.0, 5.4.1)
 INCLUDE = re.compile(r"^```\{include\}\s+(\S+)", flags=re.M)
-# Pages of other parts of the documentation whose figures have not moved into generated files yet: each may quote at
-# most this many lines by hand (lower a ceiling when a page is rewritten, and drop the page once it holds none).
-NOT_YET_REWRITTEN = {
-    "docs/environments.md": 5,
-    "docs/grid.md": 3,
-    "docs/training_step.md": 1,
-    "docs/algorithms/crl.md": 2,
-    "docs/algorithms/gcslnf.md": 5,
-    "docs/algorithms/her.md": 5,
-    "docs/algorithms/learned_reward.md": 13,
-    "docs/algorithms/overview.md": 27,
-    "docs/algorithms/wgcsl.md": 1,
-    "CONTRIBUTING.md": 1,
-}
 
 
 def prose_lines(text: str) -> list[str]:
@@ -183,17 +168,16 @@ def assert_few_quoted(pages: list[Path]) -> None:
 
 
 def test_the_pages_quote_at_most_2_percent_of_their_lines_by_hand():
-    pages = [page for page in hand_written_pages() if page.relative_to(ROOT).as_posix() not in NOT_YET_REWRITTEN]
-    assert {"docs/findings.md", "docs/sweeps.md", "docs/getting_started.md", "CHANGELOG.md"} <= {
-        page.relative_to(ROOT).as_posix() for page in pages
-    }
+    pages = hand_written_pages()
+    assert {
+        "docs/findings.md",
+        "docs/sweeps.md",
+        "docs/getting_started.md",
+        "docs/algorithms/overview.md",
+        "CHANGELOG.md",
+        "CONTRIBUTING.md",
+    } <= {page.relative_to(ROOT).as_posix() for page in pages}
     assert_few_quoted(pages)
-
-
-def test_the_pages_not_yet_rewritten_quote_no_more_figures_than_now():
-    counts = hand_quoted([ROOT / name for name in NOT_YET_REWRITTEN])
-    grown = {name: len(lines) for name, (lines, _) in counts.items() if len(lines) > NOT_YET_REWRITTEN[name]}
-    assert not grown, f"pages that quote more figures by hand than their ceiling {NOT_YET_REWRITTEN}: {grown}"
 
 
 def test_the_count_fails_a_page_full_of_figures(tmp_path):
