@@ -10,7 +10,7 @@ import gymnasium as gym
 import numpy as np
 import pytest
 
-from sb3_gcslnf import ALGORITHMS, GCSLNF, evaluate_final_distance
+from sb3_gcslnf import ALGORITHMS, GCSLNF, evaluate_final_distance, make_her_dqn
 from tests.algorithm_checks import POINT_MASS
 
 
@@ -136,6 +136,19 @@ def test_a_replay_buffer_of_other_shapes_is_refused_at_load_naming_them(tmp_path
         with pytest.raises(ValueError, match=rf"the replay buffer in .*pusher.* holds \{{.*{shapes}"):
             model.load_replay_buffer(tmp_path / "pusher")
         assert model.replay_buffer is kept
+    model.learn(60)  # on the buffer it kept
+
+
+def test_a_her_replay_buffer_is_refused_by_gcslnf_and_its_own_buffer_kept(tmp_path):
+    her = make_her_dqn(POINT_MASS, buffer_size=1000, learning_starts=60)
+    her.learn(80)
+    her.save_replay_buffer(tmp_path / "her")
+    model = GCSLNF("MultiInputPolicy", POINT_MASS, policy_kwargs=dict(net_arch=[8]), distance_kwargs=dict(net_arch=[8]),
+                   batch_size=16, buffer_size=1000)  # fmt: skip
+    kept = model.replay_buffer
+    with pytest.raises(ValueError, match=r"GCSLNF needs a EpisodeReplayBuffer, the file holds a .*HerReplayBuffer"):
+        model.load_replay_buffer(tmp_path / "her")
+    assert model.replay_buffer is kept
     model.learn(60)  # on the buffer it kept
 
 

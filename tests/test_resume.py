@@ -15,7 +15,7 @@ import numpy as np
 import pytest
 from stable_baselines3.common.callbacks import CheckpointCallback
 
-from sb3_gcslnf import GCSLNF, EpisodeReplayBuffer
+from sb3_gcslnf import GCSL, GCSLNF, EpisodeReplayBuffer
 from sb3_gcslnf.common.checkpoints import checkpoint_steps, load_latest_checkpoint
 from tests.algorithm_checks import POINT_MASS, small_model
 
@@ -114,4 +114,6 @@ def test_the_newest_checkpoint_cut_short_by_a_kill_is_skipped(tmp_path):
     with pytest.warns(UserWarning, match="dropped 1 unfinished episode"):
         steps, model = load_latest_checkpoint(GCSLNF, tmp_path, gym.make(POINT_MASS))
     assert steps == model.num_timesteps == 120
+    with pytest.raises(TypeError, match=r"rl_model_180_steps.zip does not load as a GCSL \(KeyError.*saved by another"):
+        load_latest_checkpoint(GCSL, tmp_path, gym.make(POINT_MASS))  # GCSL-NF's checkpoints, read as GCSL's
     assert load_latest_checkpoint(GCSLNF, tmp_path / "empty", gym.make(POINT_MASS)) is None

@@ -147,17 +147,18 @@ def main() -> None:
     lines = [f"# The paper's claims at two budgets ({Path(__file__).name})", "",
              f"Final distances, mean ± std over seeds (their number); the grid's runs at its budget, the 5x runs of "
              f"the columns that ran at 5x. {versions_line()}.", "",
-             "| claim | row | budget | GCSL-NF | paper's GCSL-NF | verdict | reading |",
-             "|---|---|---|---|---|---|---|"]  # fmt: skip
+             "| claim | row | budget | GCSL-NF | paper's GCSL-NF | stay / random | verdict | reading |",
+             "|---|---|---|---|---|---|---|---|"]  # fmt: skip
     record = {}
     for row in (*SUPERIOR, *IMPROVES):
         metric = ROWS[row].metrics[0] if row != "pusher" else "puck_distance"
         claim = "GCSL-NF superior" if row in SUPERIOR else "the paper's columns improve or not"
         for name, runs in (("grid", grid), ("5x", runs_of(FIVE_TIMES[row]))):
             verdict, reading = superior(row, runs) if row in SUPERIOR else improves(row, runs, levels)
-            paper = ROWS[row].paper[metric]["gcslnf"]
+            paper, level = ROWS[row].paper[metric]["gcslnf"], levels[row]
             lines.append(f"| {claim} | {row} | {steps_of(runs, row)} | {figure(runs.get((row, 'gcslnf'), []), metric)} | "
-                         f"{paper.mean:.3f} ± {paper.std:.3f} | {verdict} | {reading} |")  # fmt: skip
+                         f"{paper.mean:.3f} ± {paper.std:.3f} | {level['stay'][metric]:.3f} / "
+                         f"{level['random'][metric]:.3f} | {verdict} | {reading} |")  # fmt: skip
             record[f"{row}/{name}"] = {"verdict": verdict, "reading": reading}
     lines += ["", "The budget at which the baseline columns come closest to the paper's (5x curves):", ""]
     for row in ("obstacle", "four_room"):

@@ -107,13 +107,25 @@ def _damage(files: dict[str, Path], with_progress: bool) -> str | None:
     return f"{files['model'].name} is damaged (bad member {broken})" if broken else None
 
 
+def _load_as(model_class: type[Model], path: Path, env: GymEnv) -> Model:
+    """``model_class.load``, with a TypeError naming the file and the class where the file holds another algorithm's
+    model (SB3 fails inside its loader then, on a parameter or attribute the class lacks)."""
+    try:
+        return model_class.load(path, env=env)
+    except (KeyError, AttributeError, RuntimeError) as error:
+        raise TypeError(
+            f"{path} does not load as a {model_class.__name__} ({type(error).__name__}: {error}): was it saved by "
+            "another algorithm? Load it with the class that saved it"
+        ) from error
+
+
 def latest_checkpoint(
     model_class: type[Model], folder: str | Path, env: GymEnv, name_prefix: str = "rl_model", with_progress: bool = False
 ) -> Checkpoint[Model] | None:
     """The newest checkpoint in ``folder`` whose files are whole, or None. A checkpoint with a missing or damaged
     file (a kill mid-write) is skipped with a warning naming the file; errors that are not damage, such as an
-    ``env`` whose spaces differ from the model's, are raised. ``with_progress``: the grid's checkpoints, which
-    also need their progress file."""
+    ``env`` whose spaces differ from the model's or a checkpoint of another algorithm (a TypeError), are raised.
+    ``with_progress``: the grid's checkpoints, which also need their progress file."""
     folder = Path(folder)
     for steps in checkpoint_steps(folder, name_prefix):
         files = checkpoint_files(folder, steps, name_prefix)
@@ -125,7 +137,7 @@ def latest_checkpoint(
             except ValueError as error:
                 damage = f"{files['progress'].name} is damaged ({error})"
         if damage is None:
-            model = model_class.load(files["model"], env=with_normalization(env, files["normalization"]))
+            model = _load_as(model_class, files["model"], with_normalization(env, files["normalization"]))
             try:
                 model.load_replay_buffer(files["buffer"])  # type: ignore[attr-defined]
             except TRUNCATED_PICKLE as error:
