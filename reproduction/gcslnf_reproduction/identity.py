@@ -188,8 +188,8 @@ def configuration(spec: RunSpec) -> dict[str, Any]:
         "env_kwargs": plain(spec.env_kwargs),
         "env": env_configuration(row.env_id, spec.env_kwargs),
         "initial_bias": _initial_bias(row.env_id) if row.initial_bias else False,
-        "env_behaviour": ENV_VERSIONS[row.env_id],
-        "algorithm_behaviour": ALGORITHM_VERSIONS[spec.algo],
+        "env_behaviour": ENV_VERSIONS.get(row.env_id, 1),  # one registered since the table was made: its first
+        "algorithm_behaviour": ALGORITHM_VERSIONS.get(spec.algo, 1),
         **_model_configuration_of(spec),
         "package_version": sb3_gcslnf.__version__,
         "git_commit": git_commit(),
