@@ -17,6 +17,7 @@ Prints a markdown table and writes it, with the raw numbers, to reproduction/ben
 from __future__ import annotations
 
 import argparse
+import inspect
 import json
 import os
 import time
@@ -24,8 +25,10 @@ from multiprocessing import get_context
 from pathlib import Path
 
 from gcslnf_reproduction.instruments.versions import versions_line
+from sb3_gcslnf import GCSLNF
 
 RESULTS = Path(__file__).parents[1] / "results" / "torch_settings"
+TRAIN_FREQ = inspect.signature(GCSLNF).parameters["train_freq"].default
 SETTINGS = {
     "torch defaults": dict(threads=None, flush_denormal=False),
     "1 thread": dict(threads=1, flush_denormal=False),
@@ -38,8 +41,6 @@ def run(job: tuple[str, int, int, int]) -> dict:
     name, steps, window, seed = job
     import gymnasium as gym
     import torch as th
-
-    from sb3_gcslnf import GCSLNF
 
     setting = SETTINGS[name]
     if setting["threads"] is not None:
@@ -74,7 +75,7 @@ def main() -> None:
     lines = [
         f"# GCSL-NF env steps/s by torch setting ({Path(__file__).name})",
         "",
-        f"Point mass, seed {args.seed}, defaults of GCSLNF (batch 256, one update per env step), steps/s over each "
+        f"Point mass, seed {args.seed}, defaults of GCSLNF (batch 256, train_freq {TRAIN_FREQ}), steps/s over each "
         f"window of {args.window} env steps"
         + (f", the mean of {args.concurrent} processes of each setting run at once" if args.concurrent > 1 else "")
         + f"; {versions_line()}, {os.cpu_count()} cores.",
