@@ -4,7 +4,8 @@ pusher 250k; Fetch Push 300k), beside the paper's figures and the rows' no-learn
 The claims of sections 5.3 and 5.4, each read by a rule fixed before the runs at 5x were read:
 
 - "superior" (obstacle, four-room, LiDAR, pusher): GCSL-NF's mean final distance is below every other paper
-  column's that ran at that budget, on every metric of the row (the pusher's claim is the puck's);
+  column's that ran at that budget, on every metric of the row (the pusher's claim is the puck's); at 5x, before
+  GCSL, W-GCSL and HER DQN have all run there, the verdict reads "so far";
 - "improves" (car four-room: only HER DDPG, CGCRL and GCSL-NF improve, GCSL does not; Fetch Push: GCSL-NF and
   CGCRL learn, GCSL and HER DDPG do not): a column improves where its mean lies below 95% of the row's stay level
   (``levels.not_learned``), on the row's first metric.
@@ -46,6 +47,8 @@ FIVE_TIMES = {  # row -> the folders of its runs at 5x the budget
     ],
 }
 SUPERIOR = ("obstacle", "four_room", "lidar", "pusher")
+# the paper's columns planned at 5x beside GCSL-NF: a verdict before they have all run says "so far"
+FIVE_TIMES_COLUMNS = {"obstacle": ("gcsl", "wgcsl", "her_dqn"), "four_room": ("gcsl", "wgcsl", "her_dqn")}
 IMPROVES = {
     "car_four_room": (("gcslnf", "her_ddpg", "crl"), ("gcsl",)),
     "fetch_push": (("gcslnf", "crl"), ("gcsl", "her_ddpg")),
@@ -73,9 +76,9 @@ def steps_of(runs: dict[tuple[str, str], list[dict]], row: str) -> str:
     return " / ".join(f"{step // 1000}k" for step in steps) or "no runs"
 
 
-def superior(row: str, runs: dict[tuple[str, str], list[dict]]) -> tuple[str, str]:
+def superior(row: str, runs: dict[tuple[str, str], list[dict]], planned: tuple[str, ...] = ()) -> tuple[str, str]:
     """Whether GCSL-NF's mean is below every other paper column's run here, on every metric: the verdict and the
-    closest rival per metric."""
+    closest rival per metric; "so far" while a column of ``planned`` has not run."""
     mine = runs.get((row, "gcslnf"), [])
     if not mine:
         return "not run", ""
@@ -86,11 +89,13 @@ def superior(row: str, runs: dict[tuple[str, str], list[dict]]) -> tuple[str, st
         others = {algo: mean for algo, mean in means.items() if algo != "gcslnf"}
         if not others:
             return "no other column ran", ""
+        missing = [ALGORITHMS[algo].paper_name for algo in planned if algo not in others]
         best = min(others, key=others.__getitem__)
         verdicts.append(means["gcslnf"] < others[best])
         rivals.append(f"{METRIC_NAMES[metric]}: GCSL-NF {means['gcslnf']:.3f}, best other {ALGORITHMS[best].paper_name} "
                       f"{others[best]:.3f} (of {', '.join(ALGORITHMS[algo].paper_name for algo in others)})")  # fmt: skip
-    return ("holds" if all(verdicts) else "does not hold"), "; ".join(rivals)
+    verdict = "holds" if all(verdicts) else "does not hold"
+    return (f"{verdict} so far (not yet run: {', '.join(missing)})" if missing else verdict), "; ".join(rivals)
 
 
 def improves(row: str, runs: dict[tuple[str, str], list[dict]], levels: dict) -> tuple[str, str]:
@@ -154,7 +159,8 @@ def main() -> None:
         metric = ROWS[row].metrics[0] if row != "pusher" else "puck_distance"
         claim = "GCSL-NF superior" if row in SUPERIOR else "the paper's columns improve or not"
         for name, runs in (("grid", grid), ("5x", runs_of(FIVE_TIMES[row]))):
-            verdict, reading = superior(row, runs) if row in SUPERIOR else improves(row, runs, levels)
+            planned = FIVE_TIMES_COLUMNS.get(row, ()) if name == "5x" else ()
+            verdict, reading = superior(row, runs, planned) if row in SUPERIOR else improves(row, runs, levels)
             paper, level = ROWS[row].paper[metric]["gcslnf"], levels[row]
             lines.append(f"| {claim} | {row} | {steps_of(runs, row)} | {figure(runs.get((row, 'gcslnf'), []), metric)} | "
                          f"{paper.mean:.3f} ± {paper.std:.3f} | {level['stay'][metric]:.3f} / "
