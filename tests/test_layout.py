@@ -1,4 +1,4 @@
-"""The library stands alone: no module of it imports the reproduction beside it."""
+"""The library stands alone: no module of it imports the reproduction beside it; and every module of either package is short."""
 
 from __future__ import annotations
 
@@ -72,3 +72,14 @@ def test_no_module_imports_one_of_a_higher_layer_and_no_import_cycle():
 
     for module in graph:
         visit(module, ())
+
+
+MAX_LINES = 300  # short files with one job each
+
+
+def test_no_module_of_either_package_is_over_300_lines():
+    root = Path(sb3_gcslnf.__file__).parents[1]
+    modules = [*(root / "sb3_gcslnf").rglob("*.py"), *(root / "reproduction" / "gcslnf_reproduction").rglob("*.py")]
+    assert len(modules) > 100  # both packages were found
+    long = {str(path.relative_to(root)): n for path in modules if (n := len(path.read_text().splitlines())) > MAX_LINES}
+    assert not long, f"over {MAX_LINES} lines (split by job): {long}"

@@ -79,7 +79,6 @@ class EpisodeReplayBuffer(DictReplayBuffer):
             state["episode_bounds"] = np.stack([state.pop("episode_start"), state.pop("episode_length")], -1).astype(np.int32)
         self.__dict__.update(state)
 
-    # ------------------------------------------------------------------ storage and episodes
     def add(  # type: ignore[override]  # Dict observations, as SB3's own DictReplayBuffer.add (same ignore there)
         self,
         obs: dict[str, np.ndarray],
@@ -188,8 +187,8 @@ class EpisodeReplayBuffer(DictReplayBuffer):
 
     def observations_and_actions(self, index: EpisodeIndex, env: VecNormalize | None) -> tuple[np.ndarray, np.ndarray]:
         """The observation (normalised as the policy sees it) and the action of each sampled transition."""
-        observations = self.observations["observation"][index.position, index.env]
-        return normalised(observations, "observation", env), self.actions[index.position, index.env]
+        observations = normalised(self.observations["observation"][index.position, index.env], "observation", env)
+        return observations, self.actions[index.position, index.env]
 
     # ------------------------------------------------------------------ the paper's samplers
     def sample_hindsight(

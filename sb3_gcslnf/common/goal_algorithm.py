@@ -2,7 +2,6 @@
 
 from __future__ import annotations
 
-import inspect
 import io
 import pathlib
 import warnings
@@ -17,6 +16,7 @@ from stable_baselines3.common.policies import BasePolicy
 from stable_baselines3.common.type_aliases import GymEnv, MaybeCallback, Schedule
 from stable_baselines3.common.utils import safe_mean
 
+from sb3_gcslnf.common.buffer_checks import check_replay_buffer
 from sb3_gcslnf.common.episode_buffer import EpisodeReplayBuffer
 from sb3_gcslnf.common.goal_env_checks import check_action_noise, check_goal_env
 from sb3_gcslnf.common.goal_metrics import GoalMetrics
@@ -24,25 +24,6 @@ from sb3_gcslnf.common.hyperparameters import RULES, check_hyperparameters
 from sb3_gcslnf.common.policies import ActionSpaceSelector, GoalConditionedPolicy
 
 SelfGoalAlgorithm = TypeVar("SelfGoalAlgorithm", bound="GoalConditionedAlgorithm")
-
-
-#: HerReplayBuffer's arguments, and where this package's algorithms take what they do
-HER_KWARGS_HINT = {
-    "n_sampled_goal": "the share of relabelled rows: GCSLNF(original_batch_fraction=...), WGCSL/HerA2C(relabel_fraction=...)",
-    "goal_selection_strategy": "how far ahead relabelled goals lie: GCSLNF/GCSL/ContrastiveRL(future_discount=...)",
-    "copy_info_dict": "nothing: the package's algorithms compute no reward from infos",
-}
-
-
-def check_buffer_kwargs(buffer_class: type[EpisodeReplayBuffer], kwargs: dict[str, Any]) -> None:
-    """Refuse ``replay_buffer_kwargs`` the buffer does not take, naming this package's equivalent of HER's."""
-    accepted = set(inspect.signature(buffer_class).parameters) - {"self", "buffer_size", "observation_space",
-                                                                            "action_space", "device", "n_envs"}  # fmt: skip
-    for key in kwargs:
-        if key in HER_KWARGS_HINT:
-            raise ValueError(f"replay_buffer_kwargs {key!r} is HerReplayBuffer's; here it is {HER_KWARGS_HINT[key]}")
-        if key not in accepted:
-            raise ValueError(f"replay_buffer_kwargs {key!r}: {buffer_class.__name__} takes {', '.join(sorted(accepted))}")
 
 
 class GoalConditionedAlgorithm(OffPolicyAlgorithm):
@@ -86,12 +67,7 @@ class GoalConditionedAlgorithm(OffPolicyAlgorithm):
         action_noise: Any = None,
         tau: float = 1.0,
     ):
-        replay_buffer_class = replay_buffer_class or self.buffer_class
-        if not (isinstance(replay_buffer_class, type) and issubclass(replay_buffer_class, self.buffer_class)):
-            raise ValueError(
-                f"replay_buffer_class must be a {self.buffer_class.__name__} (sub)class, got {replay_buffer_class!r}"
-            )
-        check_buffer_kwargs(replay_buffer_class, replay_buffer_kwargs or {})
+        replay_buffer_class = check_replay_buffer(replay_buffer_class, self.buffer_class, replay_buffer_kwargs)
         super().__init__(
             policy,
             env,  # type: ignore[arg-type]  # SB3 annotates GymEnv | str here, but its load() passes None (BaseAlgorithm takes it)
