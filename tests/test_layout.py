@@ -1,4 +1,4 @@
-"""The library stands alone: no module of it imports the reproduction beside it; and every module of either package is short."""
+"""The library stands alone: no module of it imports the reproduction beside it; every module of both is short."""
 
 from __future__ import annotations
 
