@@ -64,7 +64,7 @@ def test_each_wheel_holds_its_own_package_and_data(wheels):
     assert {name.split("/")[0] for name in library if "dist-info" not in name} == {"sb3_gcslnf"}
     assert {name.split("/")[0] for name in reproduction if "dist-info" not in name} == {"gcslnf_reproduction"}
     assert "sb3_gcslnf/zoo/hyperparams/gcslnf.yml" in library  # hyperparams/, shipped inside the package
-    assert "gcslnf_reproduction/envs_bounds.json" in reproduction
+    assert {f"gcslnf_reproduction/{name}.json" for name in ("envs_bounds", "levels", "behaviour")} <= reproduction
 
 
 def test_the_wheels_import_from_their_install(installed, tmp_path):
