@@ -125,17 +125,28 @@ def test_predict_refuses_an_extra_key_or_a_flat_array_naming_them():
     assert model.predict(observation)[0].shape == ()
 
 
+SMALL_GCSLNF = dict(policy_kwargs=dict(net_arch=[8]), distance_kwargs=dict(net_arch=[8]), batch_size=16, buffer_size=1000)
+
+
+def assert_load_refused_and_buffer_kept(model: GCSLNF, path, message: str) -> None:
+    """``model.load_replay_buffer(path)`` raises a ValueError matching ``message`` and leaves the model's buffer."""
+    kept = model.replay_buffer
+    with pytest.raises(ValueError, match=message):
+        model.load_replay_buffer(path)
+    assert model.replay_buffer is kept
+
+
 def test_a_replay_buffer_of_other_shapes_is_refused_at_load_naming_them(tmp_path):
-    small = dict(policy_kwargs=dict(net_arch=[8]), distance_kwargs=dict(net_arch=[8]), batch_size=16, buffer_size=1000)
-    GCSLNF("MultiInputPolicy", "sb3_gcslnf/Pusher-v0", **small).save_replay_buffer(tmp_path / "pusher")  # 4-d, 5 actions
+    GCSLNF("MultiInputPolicy", "sb3_gcslnf/Pusher-v0", **SMALL_GCSLNF).save_replay_buffer(
+        tmp_path / "pusher"
+    )  # 4-d, 5 actions
     named = {POINT_MASS: r"'achieved_goal': \(4,\).*takes \{'achieved_goal': \(2,\)",  # other observations
              "sb3_gcslnf/CarPointMass-v0": r"'actions': Discrete\(5\)\}; this GCSLNF takes .*'actions': \(4,"}  # fmt: skip
     for env_id, shapes in named.items():
-        model = GCSLNF("MultiInputPolicy", env_id, **small)
-        kept = model.replay_buffer
-        with pytest.raises(ValueError, match=rf"the replay buffer in .*pusher.* holds \{{.*{shapes}"):
-            model.load_replay_buffer(tmp_path / "pusher")
-        assert model.replay_buffer is kept
+        model = GCSLNF("MultiInputPolicy", env_id, **SMALL_GCSLNF)
+        assert_load_refused_and_buffer_kept(
+            model, tmp_path / "pusher", rf"the replay buffer in .*pusher.* holds \{{.*{shapes}"
+        )
     model.learn(60)  # on the buffer it kept
 
 
@@ -143,12 +154,10 @@ def test_a_her_replay_buffer_is_refused_by_gcslnf_and_its_own_buffer_kept(tmp_pa
     her = make_her_dqn(POINT_MASS, buffer_size=1000, learning_starts=60)
     her.learn(80)
     her.save_replay_buffer(tmp_path / "her")
-    model = GCSLNF("MultiInputPolicy", POINT_MASS, policy_kwargs=dict(net_arch=[8]), distance_kwargs=dict(net_arch=[8]),
-                   batch_size=16, buffer_size=1000)  # fmt: skip
-    kept = model.replay_buffer
-    with pytest.raises(ValueError, match=r"GCSLNF needs a EpisodeReplayBuffer, the file holds a .*HerReplayBuffer"):
-        model.load_replay_buffer(tmp_path / "her")
-    assert model.replay_buffer is kept
+    model = GCSLNF("MultiInputPolicy", POINT_MASS, **SMALL_GCSLNF)
+    assert_load_refused_and_buffer_kept(
+        model, tmp_path / "her", r"GCSLNF needs a EpisodeReplayBuffer, the file holds a .*HerReplayBuffer"
+    )
     model.learn(60)  # on the buffer it kept
 
 

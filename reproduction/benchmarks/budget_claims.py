@@ -30,6 +30,7 @@ import numpy as np
 from gcslnf_reproduction.instruments.versions import versions_line
 from gcslnf_reproduction.levels import load_levels, not_learned
 from gcslnf_reproduction.report import METRIC_NAMES, load_results
+from gcslnf_reproduction.report.cells import cell
 from gcslnf_reproduction.tables import ROWS
 from sb3_gcslnf import ALGORITHMS
 
@@ -68,7 +69,7 @@ def runs_of(folders: list[Path]) -> dict[tuple[str, str], list[dict]]:
 
 def figure(runs: list[dict], metric: str) -> str:
     values = np.array([run["final"][metric] for run in runs])
-    return f"{values.mean():.3f} ± {values.std():.3f} ({len(values)})" if len(values) else "not run"
+    return cell(values.mean(), values.std(), False, len(values)) if len(values) else "not run"
 
 
 def steps_of(runs: dict[tuple[str, str], list[dict]], row: str) -> str:

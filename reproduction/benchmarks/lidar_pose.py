@@ -23,6 +23,7 @@ from gcslnf_reproduction.instruments.versions import versions_line
 from gcslnf_reproduction.levels import measure, not_learned
 from gcslnf_reproduction.readings import READINGS
 from gcslnf_reproduction.report import METRIC_NAMES, load_results
+from gcslnf_reproduction.report.cells import cell
 from gcslnf_reproduction.tables import ROWS
 from sb3_gcslnf import ALGORITHMS
 
@@ -33,13 +34,13 @@ OUT = HERE / "results" / "lidar_pose.md"
 ALGOS = ("gcsl", "gcslnf")
 
 
-def cell(runs: list[dict], metric: str, stay: float) -> str:
+def learned_cell(runs: list[dict], metric: str, stay: float) -> str:
     """Mean ± std (seeds) of ``metric``, marked "learned" or "not learned" against ``stay``."""
     if not runs:
         return "not run"
     values = np.array([run["final"][metric] for run in runs])
     word = "not learned" if not_learned(float(values.mean()), stay) else "learned"
-    return f"{values.mean():.3f} ± {values.std():.3f} ({len(values)}), {word}"
+    return f"{cell(values.mean(), values.std(), False, len(values))}, {word}"
 
 
 def main() -> None:
@@ -62,7 +63,7 @@ def main() -> None:
             stay, random = levels["stay"][metric], levels["random"][metric]
             paper = row.paper[metric][algo]
             lines.append(f"| {ALGORITHMS[algo].paper_name} | {METRIC_NAMES[metric]} | "
-                         f"{cell(scan.get(('lidar', algo), []), metric, stay)} | {cell(pose, metric, stay)} | "
+                         f"{learned_cell(scan.get(('lidar', algo), []), metric, stay)} | {learned_cell(pose, metric, stay)} | "
                          f"{paper.mean:.3f} ± {paper.std:.3f} | {stay:.3f} / {random:.3f} |")  # fmt: skip
     OUT.write_text("\n".join(lines) + "\n")
     print("\n".join(lines))

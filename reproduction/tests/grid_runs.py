@@ -18,18 +18,7 @@ from gcslnf_reproduction.tables import ROWS
 
 def killed_after_the_first_checkpoint(spec: RunSpec, results: Path, monkeypatch: pytest.MonkeyPatch) -> None:
     """Run ``spec`` until its second curve point, where the process "dies" (after its first checkpoint)."""
-    evaluate, calls = runs.evaluate, []
-
-    def killed_at_the_second_point(*args, **kwargs):
-        calls.append(1)
-        if len(calls) == 2:
-            raise KeyboardInterrupt
-        return evaluate(*args, **kwargs)
-
-    with monkeypatch.context() as patched:
-        patched.setattr(runs, "evaluate", killed_at_the_second_point)
-        with pytest.raises(KeyboardInterrupt):
-            run(spec, results)
+    killed_at_point(spec, results, monkeypatch, 2)
 
 
 TINY = dict(eval_freq=150, eval_episodes=2, final_episodes=3)

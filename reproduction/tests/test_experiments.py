@@ -19,6 +19,7 @@ from gcslnf_reproduction.report import BOUNDS, aggregate, load_results, normalis
 from gcslnf_reproduction.runs import run
 from gcslnf_reproduction.spec import RunSpec, build_model
 from gcslnf_reproduction.tables import EXTRA_3, ROWS, TABLE_3
+from reproduction.tests.grid_runs import killed_after_the_first_checkpoint
 from sb3_gcslnf.common.checkpoints import checkpoint_steps
 
 TINY = ["--rows", "point_mass", "--seeds", "0", "--steps", "1000", "--eval-freq", "500", "--eval-episodes", "3",
@@ -56,19 +57,8 @@ def test_a_tiny_grid_runs_on_embedded_ray_resumes_and_reports(tmp_path, capsys):
 
 def test_a_run_killed_between_evaluations_resumes_from_its_last_checkpoint(tmp_path, monkeypatch):
     spec = RunSpec("gcslnf", "point_mass", 0, steps=750, eval_freq=250, eval_episodes=2, final_episodes=2)
-    evaluate, calls = runs.evaluate, []
-
-    def killed_at_the_second_point(*args, **kwargs):
-        calls.append(1)
-        if len(calls) == 2:
-            raise KeyboardInterrupt  # the process dies after its first checkpoint
-        return evaluate(*args, **kwargs)
-
-    monkeypatch.setattr(runs, "evaluate", killed_at_the_second_point)
-    with pytest.raises(KeyboardInterrupt):
-        run(spec, tmp_path)
+    killed_after_the_first_checkpoint(spec, tmp_path, monkeypatch)
     assert checkpoint_steps(spec.checkpoint_folder(tmp_path)) == [250]
-    monkeypatch.setattr(runs, "evaluate", evaluate)
     with pytest.warns(UserWarning, match="dropped"):  # the checkpoint's running episode
         result = run(spec, tmp_path)
     assert result["resumed_at_steps"] == [250]
