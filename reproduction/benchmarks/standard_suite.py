@@ -28,7 +28,7 @@ import argparse
 import json
 from pathlib import Path
 
-from gcslnf_reproduction.suite import ALGOS, TASKS, run
+from gcslnf_reproduction.suite import ALGOS, TASKS, VARIANTS, run
 from sb3_gcslnf.zoo import register_with_zoo
 from sb3_gcslnf.zoo.suite import register_env
 
@@ -41,11 +41,12 @@ def main() -> None:
     parser.add_argument("--algo", choices=ALGOS, required=True)
     parser.add_argument("--seed", type=int, default=0)
     parser.add_argument("--steps", type=int, default=None, help="env steps (default: the task's budget)")
+    parser.add_argument("--variant", choices=VARIANTS, default="", help="GCSL-NF's options measured on the mazes")
     parser.add_argument("--results", type=Path, default=RESULTS)
     args = parser.parse_args()
     register_with_zoo()
     register_env(args.env)
-    out = run(args.env, args.algo, args.seed, args.results, args.steps)
+    out = run(args.env, args.algo, args.seed, args.results, args.steps, args.variant)
     final = json.loads(out.read_text())["final"]
     print(f"{args.env} {args.algo} seed {args.seed}: final distance {final['distance']:.3f}, "
           f"success {final.get('is_success', float('nan')):.2f} ({out})")  # fmt: skip

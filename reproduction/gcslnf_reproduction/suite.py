@@ -10,6 +10,7 @@ import shutil
 import subprocess
 import tempfile
 import time
+from collections.abc import Callable
 from pathlib import Path
 from typing import Any
 
@@ -33,6 +34,18 @@ BUDGETS = {"PointMaze_Medium-v3": 100_000}  # where the benchmark's budget is no
 EVAL_FREQ, CURVE_EPISODES, CURVE_SEED = 5_000, 30, 10_000
 FINAL_EPISODES, FINAL_SEED = 100, 20_000
 CHECKPOINT_FREQ = 10_000
+# GCSL-NF's options measured on the mazes: name -> the settings that replace the entry's, given the task's T
+VARIANTS: dict[str, Callable[[int], dict[str, Any]]] = {
+    "unscaled": lambda _: {"policy_kwargs": {"normalize_inputs": False}, "distance_kwargs": {"normalize_inputs": False}},
+    "action_l2": lambda _: {"policy_kwargs": {"action_l2": 1.0}},
+    "pre_tanh_l2": lambda _: {"policy_kwargs": {"pre_tanh_l2": 1.0}},
+    "clip": lambda _: {"policy_kwargs": {"actor_bound": "clip"}},
+    "negatives4": lambda _: {"policy_kwargs": {"random_negatives": 4}},
+    "noise02": lambda _: {"noise_type": "normal", "noise_std": 0.2},
+    "geometric09": lambda _: {"future_discount": 0.9},
+    "every_step": lambda _: {"train_freq": 1},
+    "horizon_gamma": lambda horizon: {"gamma": 1 - 1 / horizon},  # eq. 4's weight over the whole episode
+}
 
 
 def budget(env_id: str, algo: str) -> int:
@@ -78,10 +91,11 @@ class CurveAndCheckpoint(BaseCallback):
         return True
 
 
-def zoo_model(env_id: str, algo: str, seed: int, log_folder: Path) -> BaseAlgorithm:
-    """The model ``python -m sb3_gcslnf.zoo train --algo <algo> --env <env_id> --seed <seed>`` trains."""
+def zoo_model(env_id: str, algo: str, seed: int, log_folder: Path, overrides: dict[str, Any]) -> BaseAlgorithm:
+    """The model ``python -m sb3_gcslnf.zoo train --algo <algo> --env <env_id> --seed <seed>`` trains, with
+    ``overrides`` in place of the entry's settings (its ``--hyperparams``)."""
     manager = ExperimentManager(argparse.Namespace(), algo, env_id, str(log_folder), seed=seed, log_interval=-1,
-                                verbose=0, config=str(HYPERPARAMS / f"{algo}.yml"))  # fmt: skip
+                                hyperparams=dict(overrides), verbose=0, config=str(HYPERPARAMS / f"{algo}.yml"))  # fmt: skip
     experiment = manager.setup_experiment()
     assert experiment is not None  # None only when optimising hyperparameters
     return experiment[0]
@@ -103,16 +117,21 @@ def commit() -> str:
     return f"{head}+changes" if dirty else head
 
 
-def run(env_id: str, algo: str, seed: int, results: Path, steps: int | None = None) -> Path:
-    """Train one column on one task (resuming a checkpoint), evaluate it, write its result file; return the file."""
-    out = results / env_id / f"{algo}__seed{seed}.json"
+def run(env_id: str, algo: str, seed: int, results: Path, steps: int | None = None, variant: str = "") -> Path:
+    """Train one column on one task (resuming a checkpoint), evaluate it, write its result file; return the file.
+    ``variant``: a name of ``VARIANTS``, whose settings replace the zoo entry's ("": the entry as it is)."""
+    if variant and variant not in VARIANTS:
+        raise ValueError(f"unknown variant {variant!r}; the variants are {', '.join(VARIANTS)}")
+    name = "__".join(filter(None, [algo, variant, f"seed{seed}"]))
+    out = results / env_id / f"{name}.json"
     if out.exists():
         return out
     steps = steps or budget(env_id, algo)
-    folder = results / ".checkpoints" / f"{env_id}__{algo}__seed{seed}"
+    folder = results / ".checkpoints" / f"{env_id}__{name}"
+    overrides = VARIANTS[variant](gym.spec(env_id).max_episode_steps or 0) if variant else {}
     th.set_num_threads(1)
     with tempfile.TemporaryDirectory() as log_folder:
-        fresh = zoo_model(env_id, algo, seed, Path(log_folder))
+        fresh = zoo_model(env_id, algo, seed, Path(log_folder), overrides)
         model, progress = resumed(fresh, folder)
         progress = progress or {"curve": [], "wall_seconds": 0.0, "cpu_seconds": 0.0}
         eval_env = gym.make(env_id)
@@ -120,7 +139,8 @@ def run(env_id: str, algo: str, seed: int, results: Path, steps: int | None = No
         model.learn(steps - model.num_timesteps, callback=callback, reset_num_timesteps=False)
         callback.account()
         final = evaluate_final_distance(model, eval_env, FINAL_EPISODES, seed=FINAL_SEED)
-    record = {"env": env_id, "algo": algo, "seed": seed, "steps": steps, "final": summary(final), **progress,
+    record = {"env": env_id, "algo": algo, "variant": variant, "overrides": repr(overrides), "seed": seed,
+              "steps": steps, "final": summary(final), **progress,
               "commit": commit(), "versions": versions()}  # fmt: skip
     write_atomically(out, json.dumps(record, indent=1))
     shutil.rmtree(folder, ignore_errors=True)

@@ -54,3 +54,15 @@ def test_a_finished_run_is_not_run_again(tmp_path):
     first = suite.run(TASK, "gcsl", 0, tmp_path, steps=400)
     written = first.read_text()
     assert suite.run(TASK, "gcsl", 0, tmp_path, steps=400) == first and first.read_text() == written
+
+
+def test_a_variant_replaces_the_entrys_settings_and_names_its_file(tmp_path):
+    model = suite.zoo_model(TASK, "gcslnf", 0, tmp_path, suite.VARIANTS["horizon_gamma"](300))
+    assert model.gamma == pytest.approx(1 - 1 / 300) and model.policy.random_negatives == 0
+    model = suite.zoo_model(TASK, "gcslnf", 0, tmp_path, suite.VARIANTS["negatives4"](50))
+    assert model.policy.random_negatives == 4
+    out = suite.run(TASK, "gcslnf", 0, tmp_path, steps=400, variant="every_step")
+    record = json.loads(out.read_text())
+    assert out.name == "gcslnf__every_step__seed0.json" and record["overrides"] == "{'train_freq': 1}"
+    with pytest.raises(ValueError, match="unknown variant 'fast'"):
+        suite.run(TASK, "gcslnf", 0, tmp_path, variant="fast")
