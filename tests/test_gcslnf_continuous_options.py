@@ -221,6 +221,22 @@ def test_pre_tanh_l2_adds_the_mean_squared_pre_activation_to_eq_11():
     assert logs["actor_saturation"] == pytest.approx((th.tanh(pre_activation).abs() > 0.99).float().mean().item())
 
 
+def test_imitation_l2_adds_the_squared_gap_to_the_hindsight_rows_actions_to_eq_11(tmp_path):
+    model = small_model("gcslnf", "box", policy_kwargs={"net_arch": [16], "imitation_l2": 2.0}).learn(150)
+    hindsight, original = model.replay_buffer.sample_hindsight(8), model.replay_buffer.sample_original(8)
+    policy = model.policy
+    with th.no_grad():
+        state_goal = actor_inputs(policy, hindsight, original)
+        actions = policy.actor(state_goal)
+        q = th.sigmoid(policy.q_logits(state_goal, actions))
+        expected = -q.mean() + 2.0 * (actions[:8] - hindsight.actions).square().mean()  # the hindsight rows only
+    assert policy.actor_step(hindsight, original)["actor_loss"] == pytest.approx(expected.item(), rel=1e-5)
+    model.save(tmp_path / "model")
+    assert GCSLNF.load(tmp_path / "model").policy.imitation_l2 == 2.0
+    with pytest.raises(ValueError, match="imitation_l2 must be a number >= 0"):
+        small_model("gcslnf", "box", policy_kwargs={"imitation_l2": -1.0})
+
+
 def test_a_clipped_actor_acts_inside_the_bounds_and_logs_the_instruments():
     model = small_model("gcslnf", "box", policy_kwargs={"net_arch": [16], "actor_bound": "clip"}).learn(200)
     assert isinstance(model.policy.actor[-1], th.nn.Hardtanh)

@@ -60,6 +60,7 @@ NEUTRAL_SETTINGS: dict[str, dict[str, Any]] = {
         "policy.normalize_inputs": False,
         "policy.pre_tanh_l2": 0.0,
         "policy.actor_bound": "tanh",
+        "policy.imitation_l2": 0.0,
         "distance.normalize_inputs": False,
         # the algorithm's default for both, False where the spaces are bounded (recorded among its kwargs)
         "hyperparameters.policy_kwargs.normalize_inputs": False,

@@ -45,6 +45,10 @@ VARIANTS: dict[str, Callable[[int], dict[str, Any]]] = {
     "geometric09": lambda _: {"future_discount": 0.9},
     "every_step": lambda _: {"train_freq": 1},
     "horizon_gamma": lambda horizon: {"gamma": 1 - 1 / horizon},  # eq. 4's weight over the whole episode
+    # what the diagnosis suggests (maze_diagnosis.py): the hindsight actions imitated by the actor, with and
+    # without noise when collecting (GCSL's two ingredients: imitation and stochastic collection)
+    "imitation1": lambda _: {"policy_kwargs": {"imitation_l2": 1.0}},
+    "imitation1_noise02": lambda _: {"policy_kwargs": {"imitation_l2": 1.0}, "noise_type": "normal", "noise_std": 0.2},
 }
 
 

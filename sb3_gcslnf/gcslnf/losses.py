@@ -61,3 +61,14 @@ def pre_activation_penalty(pre_activation: th.Tensor, weight: float) -> th.Tenso
     :param weight: 0 leaves eq. 11 as the paper has it.
     """
     return weight * pre_activation.square().mean()
+
+
+def imitation_penalty(policy_actions: th.Tensor, taken_actions: th.Tensor, weight: float) -> th.Tensor:
+    """Not in the paper: weight * E[||pi(s_t, g') - a_t||^2 / action_dim] on hindsight rows (behaviour cloning of
+    the actions that reached g', as GCSL's eq. 1 imitates them), added to eq. 11.
+
+    :param policy_actions: pi(s_t, g') of the hindsight rows, shape (B, action_dim).
+    :param taken_actions: a_t of the same rows, shape (B, action_dim).
+    :param weight: 0 leaves eq. 11 as the paper has it.
+    """
+    return weight * (policy_actions - taken_actions.float()).square().mean()

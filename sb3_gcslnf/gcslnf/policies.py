@@ -14,7 +14,7 @@ from torch import nn
 from sb3_gcslnf.common.episode_buffer import HindsightSamples, OriginalGoalSamples
 from sb3_gcslnf.common.normalization import RunningNormalizer
 from sb3_gcslnf.common.policies import ActionSpaceSelector, GoalConditionedPolicy
-from sb3_gcslnf.gcslnf.losses import action_penalty, actor_loss, pre_activation_penalty
+from sb3_gcslnf.gcslnf.losses import action_penalty, actor_loss, imitation_penalty, pre_activation_penalty
 
 SATURATED = 0.99  # an action component beyond this magnitude counts as at the actor's bound
 
@@ -136,6 +136,9 @@ class ContinuousGCSLNFPolicy(GCSLNFPolicy):
         ``action_l2`` (0: eq. 11 alone, as in the paper); it keeps the tanh off its bounds.
     :param pre_tanh_l2: weight of a penalty on the actor's squared pre-activation added to eq. 11 (0: none, as in
         the paper); it pulls a saturated tanh back where its gradient is not zero.
+    :param imitation_l2: weight of a behaviour-cloning term on the hindsight rows added to eq. 11, weight *
+        E[||pi(s_t, g') - a_t||^2 / action_dim] (0: eq. 11 alone, as in the paper); it holds the actor near the
+        actions that reached g', where the critic's landscape is measured, rather than at the bounds it extrapolates to.
     :param actor_bound: how the actor's output is kept in [-1, 1]: ``"tanh"`` (the paper's reading of a
         deterministic actor, as DDPG's) or ``"clip"`` (clipped, the identity inside the bounds).
     :param kwargs: ``normalize_inputs``, ``net_arch``, ``activation_fn``, ``optimizer_class``, ``optimizer_kwargs``.
@@ -153,17 +156,19 @@ class ContinuousGCSLNFPolicy(GCSLNFPolicy):
         action_l2: float = 0.0,
         pre_tanh_l2: float = 0.0,
         actor_bound: str = "tanh",
+        imitation_l2: float = 0.0,
         **kwargs,
     ):
         super().__init__(observation_space, action_space, lr_schedule, squash_output=True, **kwargs)
         if not (isinstance(random_negatives, int) and random_negatives >= 0):
             raise ValueError(f"random_negatives must be an int >= 0, got {random_negatives!r}")
-        for name, weight in (("action_l2", action_l2), ("pre_tanh_l2", pre_tanh_l2)):
+        for name, weight in (("action_l2", action_l2), ("pre_tanh_l2", pre_tanh_l2), ("imitation_l2", imitation_l2)):
             if not (isinstance(weight, (int, float)) and weight >= 0):
                 raise ValueError(f"{name} must be a number >= 0, got {weight!r}")
         if actor_bound not in self.ACTOR_BOUNDS:
             raise ValueError(f"actor_bound must be one of {self.ACTOR_BOUNDS}, got {actor_bound!r}")
         self.random_negatives, self.action_l2, self.pre_tanh_l2 = random_negatives, float(action_l2), float(pre_tanh_l2)
+        self.imitation_l2 = float(imitation_l2)
         self.actor_bound = actor_bound
         action_dim = spaces.flatdim(action_space)
         inputs = self.observation_dim + self.goal_dim
@@ -176,7 +181,8 @@ class ContinuousGCSLNFPolicy(GCSLNFPolicy):
 
     def _get_constructor_parameters(self) -> dict[str, Any]:
         options = {"random_negatives": self.random_negatives, "action_l2": self.action_l2,
-                   "pre_tanh_l2": self.pre_tanh_l2, "actor_bound": self.actor_bound}  # fmt: skip
+                   "pre_tanh_l2": self.pre_tanh_l2, "actor_bound": self.actor_bound,
+                   "imitation_l2": self.imitation_l2}  # fmt: skip
         return {**super()._get_constructor_parameters(), **options}
 
     def q_logits(self, state_goal: th.Tensor, action: th.Tensor) -> th.Tensor:
@@ -207,6 +213,9 @@ class ContinuousGCSLNFPolicy(GCSLNFPolicy):
         loss = actor_loss(self.q_logits(state_goal, actions)) + action_penalty(actions, self.action_l2)
         if self.pre_tanh_l2:
             loss = loss + pre_activation_penalty(pre_activation, self.pre_tanh_l2)
+        if self.imitation_l2:
+            n_hindsight = len(hindsight.observations)
+            loss = loss + imitation_penalty(actions[:n_hindsight], hindsight.actions, self.imitation_l2)
         self.actor_optimizer.zero_grad(set_to_none=True)
         loss.backward()
         self.actor_optimizer.step()
