@@ -1,6 +1,6 @@
 """Why continuous GCSL-NF falls behind SAC + HER on gymnasium-robotics' point mazes: instruments on a run.
 
-A run of GCSL-NF or GCSL (their defaults, or ``--kwargs``) on a maze; every ``--every`` env steps, on 30 greedy
+A run of GCSL-NF, GCSL or SAC + HER (their defaults, or ``--kwargs``) on a maze; every ``--every`` env steps, on 30 greedy
 episodes from the reset seeds 10,000 onwards (T = 300; the maze keeps an episode going after the goal is reached):
 
 - ``final``: the final ||achieved_goal - desired_goal||; ``closest``: the episode's least distance; ``reached``: the
@@ -21,12 +21,16 @@ episodes from the reset seeds 10,000 onwards (T = 300; the maze keeps an episode
 
     python reproduction/benchmarks/probes/maze_diagnosis.py --algo gcslnf --steps 20000 [--kwargs '{"tau": 0.05}']
 
-Writes reproduction/benchmarks/results/maze_diagnosis/<env>__<algo>[__<name>]__seed<seed>.json and prints each record.
+    python reproduction/benchmarks/probes/maze_diagnosis.py --summary   # the table of the runs, beside stay and random
+
+Writes reproduction/benchmarks/results/maze_diagnosis/<env>__<algo>[__<name>]__seed<seed>.json and prints each record;
+``--summary`` writes reproduction/benchmarks/results/maze_diagnosis/<env>.md.
 """
 
 from __future__ import annotations
 
 import argparse
+import functools
 import json
 from pathlib import Path
 from typing import Any
@@ -35,6 +39,7 @@ import gymnasium as gym
 import numpy as np
 import torch as th
 from scipy.stats import spearmanr
+from stable_baselines3 import SAC, HerReplayBuffer
 from stable_baselines3.common.callbacks import BaseCallback
 from stable_baselines3.common.noise import NormalActionNoise
 
@@ -43,7 +48,9 @@ from sb3_gcslnf import GCSL, GCSLNF
 from sb3_gcslnf.common.episode_buffer import future_states
 
 OUT = Path(__file__).parents[1] / "results" / "maze_diagnosis"
-ALGORITHMS = {"gcslnf": GCSLNF, "gcsl": GCSL}
+# SAC + HER as the issue's comparison measured it: SB3's defaults, but two episodes' worth of steps before learning
+ALGORITHMS = {"gcslnf": GCSLNF, "gcsl": GCSL,
+              "her_sac": functools.partial(SAC, replay_buffer_class=HerReplayBuffer, learning_starts=1000)}  # fmt: skip
 RADIUS = 0.45  # the mazes' success radius (their compute_reward)
 EPISODES, SEED = 30, 10_000
 
@@ -95,8 +102,10 @@ def critic_landscape(model: GCSLNF, starts: list[dict[str, np.ndarray]]) -> dict
 
 
 def distance_and_hindsight(model: GCSLNF | GCSL) -> dict[str, float]:
-    """p_phi on replayed episodes (GCSL-NF) and the hindsight goals' offsets and gaps."""
+    """p_phi on replayed episodes (GCSL-NF) and the hindsight goals' offsets and gaps (GCSL-NF, GCSL)."""
     buffer, record = model.replay_buffer, {}
+    if not hasattr(buffer, "sample_transitions"):  # SB3's HerReplayBuffer
+        return record
     index = buffer.sample_transitions(2048)
     future = future_states(index, getattr(model, "future_discount", None))
     gaps = np.linalg.norm(buffer.achieved_goals(index, future) - buffer.achieved_goals(index, index.step), axis=-1)
@@ -134,6 +143,43 @@ class Instruments(BaseCallback):
         return True
 
 
+class StillOrRandom:
+    """The no-learning levels' policies for ``rollouts``: zero force (stay), or uniform random actions."""
+
+    def __init__(self, space: gym.spaces.Box, random: bool):
+        self.space, self.random = space, random
+        space.seed(SEED)
+
+    def predict(self, observation: Any, deterministic: bool = True) -> tuple[np.ndarray, None]:
+        return (self.space.sample() if self.random else np.zeros(self.space.shape, self.space.dtype)), None
+
+
+SUMMARY_KEYS = ("final", "closest", "reached", "kept", "speed", "saturation", "loss_distance", "q_edge",
+                "actor_toward", "p_near", "p_far")  # fmt: skip
+
+
+def summary(env_id: str) -> None:
+    """The last record of every run of ``env_id``, beside the stay and random levels: OUT/<env>.md."""
+    space = gym.make(env_id).action_space
+    assert isinstance(space, gym.spaces.Box)
+    levels = {kind: rollouts(StillOrRandom(space, kind == "random"), env_id)[0] for kind in ("stay", "random")}
+    lines = [f"Seed 0; the last record of each run ({Path(__file__).name}); 30 greedy episodes from the reset seeds "
+             f"{SEED} onwards; {', '.join(f'{name} {version}' for name, version in versions().items())}.", "",
+             "| run | env steps | " + " | ".join(SUMMARY_KEYS) + " |", "|---|---|" + "---|" * len(SUMMARY_KEYS)]  # fmt: skip
+    for kind, record in levels.items():
+        lines.append(
+            f"| {kind} | — | " + " | ".join(f"{record[key]:.3f}" if key in record else "" for key in SUMMARY_KEYS) + " |"
+        )
+    for path in sorted(OUT.glob(f"{env_id}__*.json")):
+        run = json.loads(path.read_text())
+        last, command = run["history"][-1], run["command"]
+        label = " ".join(filter(None, [command["algo"], command["name"]]))
+        cells = [f"{last[key]:.3f}" if key in last else "" for key in SUMMARY_KEYS]
+        lines.append(f"| {label} | {last['steps'] // 1000}k | " + " | ".join(cells) + " |")
+    (OUT / f"{env_id}.md").write_text("\n".join(lines) + "\n")
+    print("\n".join(lines))
+
+
 def main() -> None:
     parser = argparse.ArgumentParser(description=__doc__.splitlines()[0])
     parser.add_argument("--env", default="PointMaze_UMaze-v3")
@@ -144,10 +190,14 @@ def main() -> None:
     parser.add_argument("--kwargs", type=json.loads, default={}, help="constructor arguments, as JSON")
     parser.add_argument("--noise", type=float, default=0.0, help="std of Gaussian action noise when collecting")
     parser.add_argument("--name", default="", help="names the kwargs in the result file's name")
+    parser.add_argument("--summary", action="store_true", help="only write the table of the runs made")
     args = parser.parse_args()
     import gymnasium_robotics
 
     gym.register_envs(gymnasium_robotics)
+    if args.summary:
+        summary(args.env)
+        return
     th.set_num_threads(1)
     env = gym.make(args.env)
     if args.noise:
