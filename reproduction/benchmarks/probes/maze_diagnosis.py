@@ -155,7 +155,7 @@ class StillOrRandom:
 
 
 SUMMARY_KEYS = ("final", "closest", "reached", "kept", "speed", "saturation", "loss_distance", "q_edge",
-                "actor_toward", "p_near", "p_far")  # fmt: skip
+                "actor_toward", "p_rank", "p_near", "p_far")  # fmt: skip
 
 
 def summary(env_id: str) -> None:
