@@ -34,6 +34,13 @@ BUDGETS = {"PointMaze_Medium-v3": 100_000}  # where the benchmark's budget is no
 EVAL_FREQ, CURVE_EPISODES, CURVE_SEED = 5_000, 30, 10_000
 FINAL_EPISODES, FINAL_SEED = 100, 20_000
 CHECKPOINT_FREQ = 10_000
+
+
+def gcsl_warm_up(horizon: int) -> dict[str, int]:
+    """GCSL's warm-up in the zoo's maze entries: about 10k env steps of random actions, in whole episodes."""
+    return {"learning_starts": 10_000 // horizon * horizon}
+
+
 # GCSL-NF's options measured on the mazes: name -> the settings that replace the entry's, given the task's T
 VARIANTS: dict[str, Callable[[int], dict[str, Any]]] = {
     "unscaled": lambda _: {"policy_kwargs": {"normalize_inputs": False}, "distance_kwargs": {"normalize_inputs": False}},
@@ -49,6 +56,7 @@ VARIANTS: dict[str, Callable[[int], dict[str, Any]]] = {
     # without noise when collecting (GCSL's two ingredients: imitation and stochastic collection)
     "imitation1": lambda _: {"policy_kwargs": {"imitation_l2": 1.0}},
     "imitation1_noise02": lambda _: {"policy_kwargs": {"imitation_l2": 1.0}, "noise_type": "normal", "noise_std": 0.2},
+    "random_start_imitation1": lambda horizon: {**gcsl_warm_up(horizon), "policy_kwargs": {"imitation_l2": 1.0}},
 }
 
 
