@@ -3,8 +3,8 @@
 The env is a point in the square [-1, 1]^2 that moves by its action, with a random goal: a Gymnasium Env with a Dict
 observation (observation, achieved_goal, desired_goal) under a time limit. It needs no reward and no info keys:
 GCSL-NF learns from the goals it reaches, and evaluate_final_distance reads the distance from the final
-observation's goals, ||achieved_goal - desired_goal||. The one-line compute_reward is there because the package
-checks that every goal env has one, so that each of its algorithms runs on it (GCSL-NF never calls it).
+observation's goals, ||achieved_goal - desired_goal||. (The baselines rewarded by the env, W-GCSL and SB3's HER,
+would need a vectorised compute_reward(achieved_goal, desired_goal, info) beside it.)
 
     python examples/goal_env_from_scratch.py [--steps 6000] [--episodes 50] [--seed 0]
 """
@@ -40,9 +40,6 @@ class PointGoalEnv(gym.Env):
     def step(self, action):
         self.point = np.clip(self.point + 0.1 * np.clip(action, -1.0, 1.0), -1.0, 1.0).astype(np.float32)
         return self._observation(), 0.0, False, False, {}  # no reward, never terminated: the time limit ends it
-
-    def compute_reward(self, achieved_goal, desired_goal, info):
-        return -np.linalg.norm(achieved_goal - desired_goal, axis=-1)  # vectorised; GCSL-NF does not read it
 
 
 def make_env() -> gym.Env:

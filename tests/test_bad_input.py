@@ -3,9 +3,9 @@
 import gymnasium as gym
 import numpy as np
 import pytest
-from gymnasium.wrappers import FilterObservation, FlattenObservation
+from gymnasium.wrappers import FilterObservation, FlattenObservation, TimeLimit
 
-from sb3_gcslnf import GCSLNF
+from sb3_gcslnf import GCSL, GCSLNF, WGCSL, ContrastiveRL, HerA2C
 from tests.goal_envs import MultiDiscreteGoalEnv, NaNAfterStepsEnv, NoComputeRewardEnv, ScalarRewardEnv, WrongShapeRewardEnv
 
 POINT_MASS = "sb3_gcslnf/PointMass-v0"
@@ -22,9 +22,22 @@ def test_missing_goal_key():
         GCSLNF("MultiInputPolicy", env)
 
 
-def test_missing_compute_reward():
-    with pytest.raises(ValueError, match="needs a compute_reward"):
-        GCSLNF("MultiInputPolicy", NoComputeRewardEnv())
+GCSL_WARM_UP = {"random_episodes": 2, "episode_length": 5}
+
+
+@pytest.mark.parametrize("algorithm, kwargs", [(GCSLNF, {}), (GCSL, GCSL_WARM_UP), (ContrastiveRL, {}), (HerA2C, {})])
+def test_the_algorithms_that_never_read_a_reward_train_without_compute_reward(algorithm, kwargs):
+    env = TimeLimit(NoComputeRewardEnv(), max_episode_steps=5)
+    model = algorithm("MultiInputPolicy", env, batch_size=8, policy_kwargs=dict(net_arch=[8]), **kwargs)
+    model.learn(40)
+    assert model._n_updates > 0
+
+
+@pytest.mark.parametrize("build", [lambda env: WGCSL("MultiInputPolicy", env),
+                                   lambda env: HerA2C("MultiInputPolicy", env, reward_type="env")])  # fmt: skip
+def test_the_algorithms_rewarded_by_the_env_refuse_an_env_without_compute_reward(build):
+    with pytest.raises(ValueError, match=r"(WGCSL|HerA2C) needs a compute_reward.*GCSLNF, GCSL and ContrastiveRL learn"):
+        build(NoComputeRewardEnv())
 
 
 @pytest.mark.parametrize(
@@ -33,7 +46,7 @@ def test_missing_compute_reward():
 )
 def test_non_vectorised_compute_reward(env, message):
     with pytest.raises(ValueError, match=message):
-        GCSLNF("MultiInputPolicy", env)
+        WGCSL("MultiInputPolicy", env)
 
 
 def test_unsupported_action_space():
@@ -61,8 +74,11 @@ def test_nan_observation_in_predict():
 
 def test_set_env_checks_the_new_env():
     model = GCSLNF("MultiInputPolicy", POINT_MASS, policy_kwargs=dict(net_arch=[8]))
-    with pytest.raises(ValueError, match="needs a compute_reward"):
-        model.set_env(NoComputeRewardEnv())
+    with pytest.raises(ValueError, match="needs a Dict observation space"):
+        model.set_env(FlattenObservation(gym.make(POINT_MASS)))
+    wgcsl = WGCSL("MultiInputPolicy", POINT_MASS, policy_kwargs=dict(net_arch=[8]))
+    with pytest.raises(ValueError, match="WGCSL needs a compute_reward"):
+        wgcsl.set_env(NoComputeRewardEnv())
 
 
 def test_replay_buffer_class_must_know_episodes():

@@ -94,7 +94,7 @@ class GoalConditionedAlgorithm(OffPolicyAlgorithm):
         self._warned_no_update = False
         self.last_train_means: dict[str, float] = {}  # the logged means of the latest ``train`` call
         if self.env is not None:
-            check_goal_env(self.env, self.supported_action_spaces(), type(self).__name__)
+            check_goal_env(self.env, self.supported_action_spaces(), type(self).__name__, self.reads_env_reward())
             check_action_noise(self.action_noise, self.action_space)
             self._check_buffer_holds_enough_episodes()
 
@@ -112,6 +112,11 @@ class GoalConditionedAlgorithm(OffPolicyAlgorithm):
                 f"steps while the next one is written, so at least {needed} per column "
                 f"(buffer_size >= {needed * self.env.num_envs})"
             )
+
+    def reads_env_reward(self) -> bool:
+        """Whether training asks the env's ``compute_reward``, which the env is then checked for: GCSL-NF, GCSL and
+        ContrastiveRL learn from the goals alone (the TD baselines say yes)."""
+        return False
 
     @classmethod
     def supported_action_spaces(cls) -> tuple[type[spaces.Space], ...]:
@@ -132,7 +137,7 @@ class GoalConditionedAlgorithm(OffPolicyAlgorithm):
         """SB3's ``set_env``; the new env is checked as the constructor checks its env (a goal env with a ``Dict``
         observation and an action space this algorithm supports)."""
         env = self._wrap_env(env, self.verbose)
-        check_goal_env(env, self.supported_action_spaces(), type(self).__name__)
+        check_goal_env(env, self.supported_action_spaces(), type(self).__name__, self.reads_env_reward())
         super().set_env(env, force_reset)
 
     def _setup_learn(self, total_timesteps, callback=None, reset_num_timesteps=True, tb_log_name="run", progress_bar=False):

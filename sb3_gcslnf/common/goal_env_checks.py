@@ -58,10 +58,13 @@ def check_action_noise(action_noise: object, action_space: spaces.Space) -> None
         raise ValueError(f"action_noise has shape {np.shape(mean)}, the actions {action_space.shape}: build it for those")
 
 
-def check_compute_reward(env: VecEnv, batch_size: int = 3) -> None:
+def check_compute_reward(env: VecEnv, algorithm: str = "this algorithm", batch_size: int = 3) -> None:
     """``compute_reward`` must exist and map (batch, goal_dim) goals to (batch,) rewards in one call."""
     if not env.has_attr("compute_reward"):
-        raise ValueError("a goal env needs a compute_reward(achieved_goal, desired_goal, info) method; this env has none")
+        raise ValueError(
+            f"{algorithm} needs a compute_reward(achieved_goal, desired_goal, info) method of the env for its rewards; "
+            "this env has none (GCSLNF, GCSL and ContrastiveRL learn without one)"
+        )
     goal_space = cast(spaces.Dict, env.observation_space)["achieved_goal"]  # checked by check_observation_space
     achieved = np.stack([goal_space.sample() for _ in range(batch_size)])
     desired = np.stack([goal_space.sample() for _ in range(batch_size)])
@@ -88,9 +91,12 @@ def check_no_frame_stack(env: VecEnv) -> None:
         )
 
 
-def check_goal_env(env: VecEnv, supported_action_spaces: Iterable[type[spaces.Space]], algorithm: str) -> None:
-    """Every check above, on a vectorised env."""
+def check_goal_env(
+    env: VecEnv, supported_action_spaces: Iterable[type[spaces.Space]], algorithm: str, reads_reward: bool = True
+) -> None:
+    """Every check above, on a vectorised env; ``compute_reward``'s only where the algorithm ``reads_reward``."""
     check_no_frame_stack(env)
     check_observation_space(env.observation_space)
     check_action_space(env.action_space, supported_action_spaces, algorithm)
-    check_compute_reward(env)
+    if reads_reward:
+        check_compute_reward(env, algorithm)

@@ -36,6 +36,9 @@ class GoalTDAlgorithm(GoalConditionedAlgorithm):
     relabel_fraction: float
     tau: float
 
+    def reads_env_reward(self) -> bool:
+        return True  # the rewards of _rewards
+
     def _rewards(self, next_achieved_goals: np.ndarray, goals: np.ndarray) -> np.ndarray:
         """The env's ``compute_reward(achieved goal of s_{t+1}, g)``, one batched call (needs an env)."""
         if self.env is None:

@@ -98,6 +98,7 @@ class HerA2C(GoalTDAlgorithm):
         check_hyperparameters(type(self).__name__, locals())
         if reward_type not in REWARD_TYPES:
             raise ValueError(f"reward_type must be one of {REWARD_TYPES}, got {reward_type!r}")
+        self.reward_type = reward_type  # before the env's check: only reward_type="env" reads compute_reward
         super().__init__(
             policy,
             env,
@@ -118,13 +119,15 @@ class HerA2C(GoalTDAlgorithm):
             seed=seed,
             tau=tau,
         )
-        self.reward_type = reward_type
         self.relabel_fraction = relabel_fraction
         self.ent_coef = ent_coef
         self.importance_clip = importance_clip
         self.normalize_advantage = normalize_advantage
         if _init_setup_model:
             self._setup_model()
+
+    def reads_env_reward(self) -> bool:
+        return self.reward_type == "env"
 
     def _rewards(self, next_achieved_goals: np.ndarray, goals: np.ndarray) -> np.ndarray:
         if self.reward_type == "env":
