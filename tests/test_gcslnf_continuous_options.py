@@ -87,15 +87,28 @@ def test_random_negatives_join_the_actors_action_in_eq_10():
     assert not th.allclose(logits.hindsight_negatives[:, 1], actor_logits)
 
 
-def test_action_l2_adds_the_mean_squared_action_to_eq_11():
-    model = small_model("gcslnf", "box", policy_kwargs={"net_arch": [16], "action_l2": 0.5}).learn(150)
+# eq. 11's added terms: option -> its term from the actor's actions on the rows (hindsight, then original) and the batch
+PENALTIES = {
+    "action_l2": lambda actions, hindsight: actions.square().mean(),
+    "imitation_l2": lambda actions, hindsight: (actions[:8] - hindsight.actions).square().mean(),  # hindsight rows only
+}
+
+
+@pytest.mark.parametrize("option", PENALTIES)
+def test_a_penalty_adds_its_weight_times_its_term_to_eq_11_and_is_saved(option, tmp_path):
+    model = small_model("gcslnf", "box", policy_kwargs={"net_arch": [16], option: 0.5}).learn(150)
     hindsight, original = model.replay_buffer.sample_hindsight(8), model.replay_buffer.sample_original(8)
     policy = model.policy
     with th.no_grad():
         state_goal = actor_inputs(policy, hindsight, original)
         actions = policy.actor(state_goal)
-        expected = -th.sigmoid(policy.q_logits(state_goal, actions)).mean() + 0.5 * actions.square().mean()
+        q = th.sigmoid(policy.q_logits(state_goal, actions))
+        expected = -q.mean() + 0.5 * PENALTIES[option](actions, hindsight)
     assert policy.actor_step(hindsight, original)["actor_loss"] == pytest.approx(expected.item(), rel=1e-5)
+    model.save(tmp_path / "model")
+    assert getattr(GCSLNF.load(tmp_path / "model").policy, option) == 0.5
+    with pytest.raises(ValueError, match=f"{option} must be a number >= 0"):
+        small_model("gcslnf", "box", policy_kwargs={option: -1.0})
 
 
 @pytest.mark.parametrize("action_l2", [-1.0, float("nan"), "1"])
@@ -219,22 +232,6 @@ def test_pre_tanh_l2_adds_the_mean_squared_pre_activation_to_eq_11():
     assert logs["actor_loss"] == pytest.approx(expected.item(), rel=1e-5)
     assert logs["actor_pre_activation"] == pytest.approx(pre_activation.abs().mean().item(), rel=1e-5)
     assert logs["actor_saturation"] == pytest.approx((th.tanh(pre_activation).abs() > 0.99).float().mean().item())
-
-
-def test_imitation_l2_adds_the_squared_gap_to_the_hindsight_rows_actions_to_eq_11(tmp_path):
-    model = small_model("gcslnf", "box", policy_kwargs={"net_arch": [16], "imitation_l2": 2.0}).learn(150)
-    hindsight, original = model.replay_buffer.sample_hindsight(8), model.replay_buffer.sample_original(8)
-    policy = model.policy
-    with th.no_grad():
-        state_goal = actor_inputs(policy, hindsight, original)
-        actions = policy.actor(state_goal)
-        q = th.sigmoid(policy.q_logits(state_goal, actions))
-        expected = -q.mean() + 2.0 * (actions[:8] - hindsight.actions).square().mean()  # the hindsight rows only
-    assert policy.actor_step(hindsight, original)["actor_loss"] == pytest.approx(expected.item(), rel=1e-5)
-    model.save(tmp_path / "model")
-    assert GCSLNF.load(tmp_path / "model").policy.imitation_l2 == 2.0
-    with pytest.raises(ValueError, match="imitation_l2 must be a number >= 0"):
-        small_model("gcslnf", "box", policy_kwargs={"imitation_l2": -1.0})
 
 
 def test_a_clipped_actor_acts_inside_the_bounds_and_logs_the_instruments():
