@@ -138,7 +138,7 @@ class ContinuousGCSLNFPolicy(GCSLNFPolicy):
         the paper); it pulls a saturated tanh back where its gradient is not zero.
     :param imitation_l2: weight of a behaviour-cloning term on the hindsight rows added to eq. 11, weight *
         E[||pi(s_t, g') - a_t||^2 / action_dim] (0: eq. 11 alone, as in the paper); it holds the actor near the
-        actions that reached g', where the critic's landscape is measured, rather than at the bounds it extrapolates to.
+        actions that reached g', where the critic has data, rather than where the critic extrapolates (the bounds).
     :param actor_bound: how the actor's output is kept in [-1, 1]: ``"tanh"`` (the paper's reading of a
         deterministic actor, as DDPG's) or ``"clip"`` (clipped, the identity inside the bounds).
     :param kwargs: ``normalize_inputs``, ``net_arch``, ``activation_fn``, ``optimizer_class``, ``optimizer_kwargs``.
