@@ -163,19 +163,23 @@ def summary(env_id: str) -> None:
     space = gym.make(env_id).action_space
     assert isinstance(space, gym.spaces.Box)
     levels = {kind: rollouts(StillOrRandom(space, kind == "random"), env_id)[0] for kind in ("stay", "random")}
-    lines = [f"Seed 0; the last record of each run ({Path(__file__).name}); 30 greedy episodes from the reset seeds "
-             f"{SEED} onwards; {', '.join(f'{name} {version}' for name, version in versions().items())}.", "",
+    lines = [f"The last record of each run ({Path(__file__).name}), the mean over its seeds (their number) where it has "
+             f"several; 30 greedy episodes from the reset seeds {SEED} onwards; "
+             f"{', '.join(f'{name} {version}' for name, version in versions().items())}.", "",
              "| run | env steps | " + " | ".join(SUMMARY_KEYS) + " |", "|---|---|" + "---|" * len(SUMMARY_KEYS)]  # fmt: skip
     for kind, record in levels.items():
-        lines.append(
-            f"| {kind} | — | " + " | ".join(f"{record[key]:.3f}" if key in record else "" for key in SUMMARY_KEYS) + " |"
-        )
+        lines.append(f"| {kind} | — | " + " | ".join(f"{record[key]:.3f}" if key in record else "" for key in SUMMARY_KEYS)
+                     + " |")  # fmt: skip
+    runs: dict[tuple[str, int], list[dict[str, Any]]] = {}
     for path in sorted(OUT.glob(f"{env_id}__*.json")):
         run = json.loads(path.read_text())
-        last, command = run["history"][-1], run["command"]
-        label = " ".join(filter(None, [command["algo"], command["name"]]))
-        cells = [f"{last[key]:.3f}" if key in last else "" for key in SUMMARY_KEYS]
-        lines.append(f"| {label} | {last['steps'] // 1000}k | " + " | ".join(cells) + " |")
+        label = " ".join(filter(None, [run["command"]["algo"], run["command"]["name"]]))
+        runs.setdefault((label, run["history"][-1]["steps"]), []).append(run["history"][-1])
+    for (label, steps), lasts in runs.items():
+        means = {key: np.mean([last[key] for last in lasts]) for key in SUMMARY_KEYS if key in lasts[0]}
+        seeds = f" ({len(lasts)})" if len(lasts) > 1 else ""
+        cells = [f"{means[key]:.3f}" if key in means else "" for key in SUMMARY_KEYS]
+        lines.append(f"| {label}{seeds} | {steps // 1000}k | " + " | ".join(cells) + " |")
     (OUT / f"{env_id}.md").write_text("\n".join(lines) + "\n")
     print("\n".join(lines))
 
