@@ -163,23 +163,25 @@ def summary(env_id: str) -> None:
     space = gym.make(env_id).action_space
     assert isinstance(space, gym.spaces.Box)
     levels = {kind: rollouts(StillOrRandom(space, kind == "random"), env_id)[0] for kind in ("stay", "random")}
-    lines = [f"The last record of each run ({Path(__file__).name}), the mean over its seeds (their number) where it has "
-             f"several; 30 greedy episodes from the reset seeds {SEED} onwards; "
+    lines = [f"The last record of each run ({Path(__file__).name}), and the mean over its seeds where it has several; "
+             f"30 greedy episodes from the reset seeds {SEED} onwards; "
              f"{', '.join(f'{name} {version}' for name, version in versions().items())}.", "",
              "| run | env steps | " + " | ".join(SUMMARY_KEYS) + " |", "|---|---|" + "---|" * len(SUMMARY_KEYS)]  # fmt: skip
     for kind, record in levels.items():
         lines.append(f"| {kind} | — | " + " | ".join(f"{record[key]:.3f}" if key in record else "" for key in SUMMARY_KEYS)
                      + " |")  # fmt: skip
-    runs: dict[tuple[str, int], list[dict[str, Any]]] = {}
+    runs: dict[tuple[str, int], dict[int, dict[str, Any]]] = {}  # (label, env steps) -> seed -> last record
     for path in sorted(OUT.glob(f"{env_id}__*.json")):
         run = json.loads(path.read_text())
         label = " ".join(filter(None, [run["command"]["algo"], run["command"]["name"]]))
-        runs.setdefault((label, run["history"][-1]["steps"]), []).append(run["history"][-1])
-    for (label, steps), lasts in runs.items():
-        means = {key: np.mean([last[key] for last in lasts]) for key in SUMMARY_KEYS if key in lasts[0]}
-        seeds = f" ({len(lasts)})" if len(lasts) > 1 else ""
-        cells = [f"{means[key]:.3f}" if key in means else "" for key in SUMMARY_KEYS]
-        lines.append(f"| {label}{seeds} | {steps // 1000}k | " + " | ".join(cells) + " |")
+        runs.setdefault((label, run["history"][-1]["steps"]), {})[run["command"]["seed"]] = run["history"][-1]
+    for (label, steps), by_seed in runs.items():
+        rows = {f"{label}, seed {seed}": [last] for seed, last in sorted(by_seed.items())}
+        if len(by_seed) > 1:
+            rows = {f"{label}, seed 0": [by_seed[0]], f"{label}, mean of {len(by_seed)}": list(by_seed.values())}
+        for name, lasts in rows.items():
+            cells = [f"{np.mean([last[key] for last in lasts]):.3f}" if key in lasts[0] else "" for key in SUMMARY_KEYS]
+            lines.append(f"| {name} | {steps // 1000}k | " + " | ".join(cells) + " |")
     (OUT / f"{env_id}.md").write_text("\n".join(lines) + "\n")
     print("\n".join(lines))
 
