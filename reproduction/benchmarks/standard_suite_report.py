@@ -53,11 +53,12 @@ def measure_levels(env_id: str) -> dict[str, dict[str, float]]:
 
 
 def load_runs(results: Path) -> dict[tuple[str, str], list[dict[str, Any]]]:
-    """(task, column) -> its finished runs, by seed."""
+    """(task, column) -> its finished runs of the zoo entries as they are, by seed (a variant's runs are left out)."""
     runs: dict[tuple[str, str], list[dict[str, Any]]] = {}
     for path in sorted(results.glob("*/*__seed*.json")):
         run = json.loads(path.read_text())
-        runs.setdefault((run["env"], run["algo"]), []).append(run)
+        if not run.get("variant"):
+            runs.setdefault((run["env"], run["algo"]), []).append(run)
     return runs
 
 
