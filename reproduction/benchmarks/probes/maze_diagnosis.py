@@ -154,8 +154,8 @@ class StillOrRandom:
         return (self.space.sample() if self.random else np.zeros(self.space.shape, self.space.dtype)), None
 
 
-SUMMARY_KEYS = ("final", "closest", "reached", "kept", "speed", "saturation", "loss_distance", "q_edge",
-                "actor_toward", "p_rank", "p_near", "p_far")  # fmt: skip
+SUMMARY_KEYS = ("final", "closest", "reached", "kept", "speed", "saturation", "loss_distance", "q_edge", "actor_toward",
+                "p_rank", "p_near", "p_far", "original_fraction", "hindsight_offset", "hindsight_gap")  # fmt: skip
 
 
 def summary(env_id: str) -> None:
