@@ -8,7 +8,8 @@ The claims of sections 5.3 and 5.4, each read by a rule fixed before the runs at
   GCSL, W-GCSL and HER DQN have all run there, the verdict reads "so far";
 - "improves" (car four-room: only HER DDPG, CGCRL and GCSL-NF improve, GCSL does not; Fetch Push: GCSL-NF and
   CGCRL learn, GCSL and HER DDPG do not): a column improves where its mean lies below 95% of the row's stay level
-  (``levels.not_learned``), on the row's first metric.
+  (``levels.not_learned``), on the row's first metric; at 5x on the car four-room, before HER DDPG has run there,
+  the verdict reads "so far".
 
 Then the budget at which the baseline columns come closest to the paper's: at every curve point (20 greedy episodes
 every 2,500 env steps) of the 5x runs of GCSL, W-GCSL and HER DQN, the calibration's score, the mean over these
@@ -49,7 +50,8 @@ FIVE_TIMES = {  # row -> the folders of its runs at 5x the budget
 }
 SUPERIOR = ("obstacle", "four_room", "lidar", "pusher")
 # the paper's columns planned at 5x beside GCSL-NF: a verdict before they have all run says "so far"
-FIVE_TIMES_COLUMNS = {"obstacle": ("gcsl", "wgcsl", "her_dqn"), "four_room": ("gcsl", "wgcsl", "her_dqn")}
+FIVE_TIMES_COLUMNS = {"obstacle": ("gcsl", "wgcsl", "her_dqn"), "four_room": ("gcsl", "wgcsl", "her_dqn"),
+                      "car_four_room": ("her_ddpg",)}  # fmt: skip
 IMPROVES = {
     "car_four_room": (("gcslnf", "her_ddpg", "crl"), ("gcsl",)),
     "fetch_push": (("gcslnf", "crl"), ("gcsl", "her_ddpg")),
@@ -77,6 +79,11 @@ def steps_of(runs: dict[tuple[str, str], list[dict]], row: str) -> str:
     return " / ".join(f"{step // 1000}k" for step in steps) or "no runs"
 
 
+def so_far(verdict: str, missing: list[str]) -> str:
+    """The verdict, read "so far" while a planned column is ``missing``."""
+    return f"{verdict} so far (not yet run: {', '.join(missing)})" if missing else verdict
+
+
 def superior(row: str, runs: dict[tuple[str, str], list[dict]], planned: tuple[str, ...] = ()) -> tuple[str, str]:
     """Whether GCSL-NF's mean is below every other paper column's run here, on every metric: the verdict and the
     closest rival per metric; "so far" while a column of ``planned`` has not run."""
@@ -96,11 +103,14 @@ def superior(row: str, runs: dict[tuple[str, str], list[dict]], planned: tuple[s
         rivals.append(f"{METRIC_NAMES[metric]}: GCSL-NF {means['gcslnf']:.3f}, best other {ALGORITHMS[best].paper_name} "
                       f"{others[best]:.3f} (of {', '.join(ALGORITHMS[algo].paper_name for algo in others)})")  # fmt: skip
     verdict = "holds" if all(verdicts) else "does not hold"
-    return (f"{verdict} so far (not yet run: {', '.join(missing)})" if missing else verdict), "; ".join(rivals)
+    return so_far(verdict, missing), "; ".join(rivals)
 
 
-def improves(row: str, runs: dict[tuple[str, str], list[dict]], levels: dict) -> tuple[str, str]:
-    """Whether the columns the paper says improve do, and those it says do not, do not (first metric)."""
+def improves(
+    row: str, runs: dict[tuple[str, str], list[dict]], levels: dict, planned: tuple[str, ...] = ()
+) -> tuple[str, str]:
+    """Whether the columns the paper says improve do, and those it says do not, do not (first metric); "so far" while a
+    column of ``planned`` has not run."""
     metric, (learn, fail) = ROWS[row].metrics[0], IMPROVES[row]
     stay = levels[row]["stay"][metric]
     seen = {
@@ -112,7 +122,8 @@ def improves(row: str, runs: dict[tuple[str, str], list[dict]], levels: dict) ->
     right += [not_learned(seen[algo], stay) for algo in fail if algo in seen]
     detail = ", ".join(f"{ALGORITHMS[algo].paper_name} {mean:.3f}{' (learned)' if not not_learned(mean, stay) else ''}"
                        for algo, mean in seen.items())  # fmt: skip
-    return ("holds" if all(right) else "does not hold"), f"{detail}; stay {stay:.3f}"
+    missing = [ALGORITHMS[algo].paper_name for algo in planned if (row, algo) not in runs]
+    return so_far("holds" if all(right) else "does not hold", missing), f"{detail}; stay {stay:.3f}"
 
 
 def closest_budget(row: str, runs: dict[tuple[str, str], list[dict]]) -> str:
@@ -161,7 +172,7 @@ def main() -> None:
         claim = "GCSL-NF superior" if row in SUPERIOR else "the paper's columns improve or not"
         for name, runs in (("grid", grid), ("5x", runs_of(FIVE_TIMES[row]))):
             planned = FIVE_TIMES_COLUMNS.get(row, ()) if name == "5x" else ()
-            verdict, reading = superior(row, runs, planned) if row in SUPERIOR else improves(row, runs, levels)
+            verdict, reading = superior(row, runs, planned) if row in SUPERIOR else improves(row, runs, levels, planned)
             paper, level = ROWS[row].paper[metric]["gcslnf"], levels[row]
             lines.append(f"| {claim} | {row} | {steps_of(runs, row)} | {figure(runs.get((row, 'gcslnf'), []), metric)} | "
                          f"{paper.mean:.3f} ± {paper.std:.3f} | {level['stay'][metric]:.3f} / "
