@@ -52,11 +52,16 @@ VARIANTS: dict[str, Callable[[int], dict[str, Any]]] = {
     "geometric09": lambda _: {"future_discount": 0.9},
     "every_step": lambda _: {"train_freq": 1},
     "horizon_gamma": lambda horizon: {"gamma": 1 - 1 / horizon},  # eq. 4's weight over the whole episode
-    # what the diagnosis suggests (maze_diagnosis.py): the hindsight actions imitated by the actor, with and
-    # without noise when collecting (GCSL's two ingredients: imitation and stochastic collection)
+    # what the diagnosis suggests (maze_diagnosis.py): the actor imitating the hindsight actions as GCSL's does, alone,
+    # with noise, with GCSL's random warm-up, and with both the warm-up and nearer hindsight goals
     "imitation1": lambda _: {"policy_kwargs": {"imitation_l2": 1.0}},
     "imitation1_noise02": lambda _: {"policy_kwargs": {"imitation_l2": 1.0}, "noise_type": "normal", "noise_std": 0.2},
     "random_start_imitation1": lambda horizon: {**gcsl_warm_up(horizon), "policy_kwargs": {"imitation_l2": 1.0}},
+    "geometric09_random_start_imitation1": lambda horizon: {
+        **gcsl_warm_up(horizon),
+        "future_discount": 0.9,
+        "policy_kwargs": {"imitation_l2": 1.0},
+    },
 }
 
 
